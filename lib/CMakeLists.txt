@@ -1,0 +1,29 @@
+# Library sources: every lib/src/<module>/*.cpp except *_test.cpp; tests are the *_test.cpp beside them.
+file(GLOB AEROROM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
+list(FILTER AEROROM_LIB_SOURCES EXCLUDE REGEX "_test\\.cpp$")
+file(GLOB AEROROM_LIB_C_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.c)
+
+add_library(aerorom ${AEROROM_LIB_SOURCES})
+add_library(aerorom::aerorom ALIAS aerorom)
+target_include_directories(aerorom
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${FAST_FLOAT_INCLUDE_DIR} ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(aerorom
+  PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE Ceres::ceres ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
+target_compile_options(aerorom PRIVATE ${AEROROM_WARNINGS})
+target_compile_definitions(aerorom PUBLIC AEROROM_VERSION="${PROJECT_VERSION}")
+
+if(AEROROM_BUILD_TESTS)
+  file(GLOB AEROROM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*_test.cpp)
+  add_executable(aerorom_unit_tests ${AEROROM_UNIT_TESTS})
+  target_include_directories(aerorom_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+    ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(aerorom_unit_tests PRIVATE aerorom Ceres::ceres ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES}
+    GTest::gtest GTest::gtest_main)
+  target_compile_options(aerorom_unit_tests PRIVATE ${AEROROM_WARNINGS})
+  target_compile_definitions(aerorom_unit_tests PRIVATE
+    AEROROM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(aerorom_unit_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "AEROROM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,41 @@
+// The fitted ROM over the (Mach, alpha) grid: Roger coefficients, poles, static polars, metrics.
+// Produced by fit (lib/src/rfa), written/read as `aerorom-model/1` (lib/src/table, schemas/model.md),
+// evaluated by the runtime (lib/src/rom).
+#pragma once
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aerorom/spectra.hpp"
+#include "aerorom/types.hpp"
+
+namespace aerorom {
+
+enum class PoleSharing { grid, point };
+
+/// Roger's form (design §4): Q~(sbar) = C0 + C1 sbar + sum_n sbar/(sbar + gamma_n) C_{n+1}.
+struct ModelData {
+  std::string case_name, airfoil, control_surface = "none";
+  double control_x_c = 0, chord_m = 0, speed_of_sound_mps = 0;
+  std::vector<double> mach;
+  std::vector<double> alpha_deg;
+  std::vector<Load> loads;
+  std::vector<Motion> motions;
+  PoleSharing sharing = PoleSharing::grid;
+  int n_poles = 0;
+  NdArray<double> poles;         // [mach][alpha][pole] (grid sharing: identical at every point)
+  NdArray<double> coefficients;  // [mach][alpha][term = 0..n_poles+1][load][motion]
+  StaticPolars statics;
+  NdArray<double> max_rel_error; // [mach][alpha][load][motion]  max |Q~-Q| / max_k |Q| over data k
+  NdArray<double> rms_rel_error; // [mach][alpha][load][motion]
+  std::map<std::string, std::string> provenance;  // software, created, source hash, fit options...
+  std::optional<Spectra> spectra;  // the data it was fitted to (stored in the file by default)
+};
+
+/// Write / read an `aerorom-model/1` HDF5 file. The reader checks the layout and refuses an
+/// unknown major version with an actionable message.
+void write_model(const std::string& path, const ModelData& m);
+ModelData read_model(const std::string& path);
+
+}  // namespace aerorom

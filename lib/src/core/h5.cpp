@@ -1,0 +1,275 @@
+#include "core/h5.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "aerorom/error.hpp"
+
+namespace aerorom::h5 {
+
+void quiet_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+Handle& Handle::operator=(Handle&& o) noexcept {
+  if (this != &o) {
+    this->~Handle();
+    id_ = o.id_;
+    o.id_ = -1;
+  }
+  return *this;
+}
+
+Handle::~Handle() {
+  if (id_ < 0) return;
+  switch (H5Iget_type(id_)) {
+    case H5I_FILE: H5Fclose(id_); break;
+    case H5I_GROUP: H5Gclose(id_); break;
+    case H5I_DATASET: H5Dclose(id_); break;
+    case H5I_ATTR: H5Aclose(id_); break;
+    case H5I_DATASPACE: H5Sclose(id_); break;
+    case H5I_DATATYPE: H5Tclose(id_); break;
+    default: break;
+  }
+  id_ = -1;
+}
+
+static void check(herr_t r, const std::string& what) {
+  if (r < 0) throw Error("HDF5 error: " + what);
+}
+static hid_t checkid(hid_t id, const std::string& what) {
+  if (id < 0) throw Error("HDF5 error: " + what);
+  return id;
+}
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+  quiet_errors();
+  tmp_ = fmt::format("{}.tmp.{}", path_, static_cast<long>(getpid()));
+  hid_t f = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) throw InputError(path_, "", "cannot create the output file (is the directory there and writable?)");
+  file_ = Handle(f);
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    file_ = Handle();
+    std::remove(tmp_.c_str());
+  }
+}
+
+void AtomicFile::commit() {
+  check(H5Fflush(file_.id(), H5F_SCOPE_GLOBAL), "flush " + tmp_);
+  file_ = Handle();
+  std::error_code ec;
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec) {
+    std::remove(tmp_.c_str());
+    throw InputError(path_, "", "cannot move the finished file into place: " + ec.message());
+  }
+  committed_ = true;
+}
+
+Handle open_read(const std::string& path) {
+  quiet_errors();
+  if (!std::filesystem::exists(path)) throw InputError(path, "", "file not found");
+  htri_t is = H5Fis_hdf5(path.c_str());
+  if (is <= 0)
+    throw InputError(path, "", "not an HDF5 file, or truncated/corrupt (its HDF5 signature or superblock is unreadable)");
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw InputError(path, "", "cannot open as HDF5: the file is truncated or corrupt");
+  return Handle(f);
+}
+
+Handle create_group(hid_t loc, const std::string& name) {
+  return Handle(checkid(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + name));
+}
+
+bool exists(hid_t loc, const std::string& path) {
+  // walk each component so that intermediate missing groups do not error
+  std::string cur;
+  std::size_t pos = 0;
+  while (pos <= path.size()) {
+    auto next = path.find('/', pos);
+    if (next == std::string::npos) next = path.size();
+    if (!cur.empty()) cur.push_back('/');
+    cur.append(path, pos, next - pos);
+    if (H5Lexists(loc, cur.c_str(), H5P_DEFAULT) <= 0) return false;
+    pos = next + 1;
+  }
+  return true;
+}
+
+Handle open_group(hid_t loc, const std::string& name, const std::string& file) {
+  if (!exists(loc, name)) throw InputError(file, "group /" + name, "missing group (the file is incomplete or not of this format)");
+  return Handle(checkid(H5Gopen2(loc, name.c_str(), H5P_DEFAULT), "open group " + name));
+}
+
+void write_attr(hid_t obj, const std::string& name, const std::string& value) {
+  Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.id(), value.size() ? value.size() : 1);
+  H5Tset_strpad(type.id(), H5T_STR_NULLTERM);
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle a(checkid(H5Acreate2(obj, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), "attr " + name));
+  check(H5Awrite(a.id(), type.id(), value.c_str()), "write attr " + name);
+}
+void write_attr(hid_t obj, const std::string& name, double value) {
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle a(checkid(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT), "attr " + name));
+  check(H5Awrite(a.id(), H5T_NATIVE_DOUBLE, &value), "write attr " + name);
+}
+void write_attr(hid_t obj, const std::string& name, long long value) {
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle a(checkid(H5Acreate2(obj, name.c_str(), H5T_STD_I64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT), "attr " + name));
+  check(H5Awrite(a.id(), H5T_NATIVE_LLONG, &value), "write attr " + name);
+}
+
+std::optional<std::string> read_attr_string(hid_t obj, const std::string& name) {
+  if (H5Aexists(obj, name.c_str()) <= 0) return std::nullopt;
+  Handle a(H5Aopen(obj, name.c_str(), H5P_DEFAULT));
+  Handle ftype(H5Aget_type(a.id()));
+  if (H5Tget_class(ftype.id()) != H5T_STRING) return std::nullopt;
+  if (H5Tis_variable_str(ftype.id()) > 0) {
+    char* s = nullptr;
+    Handle mt(H5Tcopy(H5T_C_S1));
+    H5Tset_size(mt.id(), H5T_VARIABLE);
+    if (H5Aread(a.id(), mt.id(), &s) < 0 || !s) return std::nullopt;
+    std::string out(s);
+    H5free_memory(s);
+    return out;
+  }
+  std::size_t n = H5Tget_size(ftype.id());
+  std::string buf(n + 1, '\0');
+  Handle mt(H5Tcopy(H5T_C_S1));
+  H5Tset_size(mt.id(), n + 1);
+  if (H5Aread(a.id(), mt.id(), buf.data()) < 0) return std::nullopt;
+  buf.resize(std::char_traits<char>::length(buf.c_str()));
+  return buf;
+}
+
+std::optional<double> read_attr_double(hid_t obj, const std::string& name) {
+  if (H5Aexists(obj, name.c_str()) <= 0) return std::nullopt;
+  Handle a(H5Aopen(obj, name.c_str(), H5P_DEFAULT));
+  double v = 0;
+  if (H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v) < 0) return std::nullopt;
+  return v;
+}
+
+static void write_raw(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims, const double* data,
+                      const std::string& units, const std::string& description) {
+  Handle space(dims.empty() ? H5Screate(H5S_SCALAR)
+                            : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
+  Handle d(checkid(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                   "create dataset " + name));
+  bool empty = false;
+  for (auto x : dims) empty |= (x == 0);
+  if (!empty) check(H5Dwrite(d.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name);
+  write_attr(d.id(), "units", units);
+  if (!description.empty()) write_attr(d.id(), "description", description);
+}
+
+void write(hid_t loc, const std::string& name, const NdArray<double>& a, const std::string& units,
+           const std::string& description) {
+  std::vector<hsize_t> dims(a.shape.begin(), a.shape.end());
+  write_raw(loc, name, dims, a.data.data(), units, description);
+}
+void write(hid_t loc, const std::string& name, const std::vector<double>& v, const std::string& units,
+           const std::string& description) {
+  write_raw(loc, name, {v.size()}, v.data(), units, description);
+}
+void write(hid_t loc, const std::string& name, const NdArray<cplx>& a, const std::string& units,
+           const std::string& description) {
+  std::vector<hsize_t> dims(a.shape.begin(), a.shape.end());
+  dims.push_back(2);
+  write_raw(loc, name, dims, reinterpret_cast<const double*>(a.data.data()), units,
+            description.empty() ? "complex: trailing dimension is (re, im)" : description + "; trailing dimension is (re, im)");
+}
+void write(hid_t loc, const std::string& name, const std::vector<std::string>& v, const std::string& description) {
+  Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.id(), H5T_VARIABLE);
+  hsize_t n = v.size();
+  Handle space(H5Screate_simple(1, &n, nullptr));
+  Handle d(checkid(H5Dcreate2(loc, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                   "create dataset " + name));
+  std::vector<const char*> ptrs;
+  for (auto& s : v) ptrs.push_back(s.c_str());
+  if (n) check(H5Dwrite(d.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), "write dataset " + name);
+  write_attr(d.id(), "units", std::string("1"));
+  if (!description.empty()) write_attr(d.id(), "description", description);
+}
+
+static Handle open_dataset(hid_t loc, const std::string& name, const std::string& file) {
+  if (!exists(loc, name))
+    throw InputError(file, "dataset " + name, "missing dataset (the file is incomplete or was written by another tool)");
+  hid_t d = H5Dopen2(loc, name.c_str(), H5P_DEFAULT);
+  if (d < 0) throw InputError(file, "dataset " + name, "cannot open dataset (file corrupt?)");
+  return Handle(d);
+}
+
+NdArray<double> read_doubles(hid_t loc, const std::string& name, const std::string& file, int expected_rank) {
+  Handle d = open_dataset(loc, name, file);
+  Handle space(H5Dget_space(d.id()));
+  int rank = H5Sget_simple_extent_ndims(space.id());
+  if (rank < 0) throw InputError(file, "dataset " + name, "unreadable dataspace (file corrupt?)");
+  if (expected_rank >= 0 && rank != expected_rank)
+    throw InputError(file, "dataset " + name, fmt::format("expected rank {}, found rank {}", expected_rank, rank));
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (rank > 0) H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
+  NdArray<double> a(std::vector<std::size_t>(dims.begin(), dims.end()));
+  if (a.size() && H5Dread(d.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, a.data.data()) < 0)
+    throw InputError(file, "dataset " + name, "cannot read data (file truncated or corrupt)");
+  return a;
+}
+
+std::vector<double> read_vector(hid_t loc, const std::string& name, const std::string& file) {
+  return read_doubles(loc, name, file, 1).data;
+}
+
+NdArray<cplx> read_complex(hid_t loc, const std::string& name, const std::string& file, int expected_rank) {
+  auto raw = read_doubles(loc, name, file, expected_rank < 0 ? -1 : expected_rank + 1);
+  if (raw.shape.empty() || raw.shape.back() != 2)
+    throw InputError(file, "dataset " + name, "expected a complex array (trailing dimension 2 = re, im)");
+  std::vector<std::size_t> shape(raw.shape.begin(), raw.shape.end() - 1);
+  NdArray<cplx> a(shape);
+  for (std::size_t i = 0; i < a.size(); ++i) a.data[i] = cplx(raw.data[2 * i], raw.data[2 * i + 1]);
+  return a;
+}
+
+std::vector<std::string> read_strings(hid_t loc, const std::string& name, const std::string& file) {
+  Handle d = open_dataset(loc, name, file);
+  Handle space(H5Dget_space(d.id()));
+  if (H5Sget_simple_extent_ndims(space.id()) != 1) throw InputError(file, "dataset " + name, "expected a 1-d list of strings");
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(space.id(), &n, nullptr);
+  Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.id(), H5T_VARIABLE);
+  std::vector<char*> ptrs(n, nullptr);
+  if (n && H5Dread(d.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
+    throw InputError(file, "dataset " + name, "cannot read strings (file corrupt?)");
+  std::vector<std::string> out;
+  for (auto* p : ptrs) {
+    out.emplace_back(p ? p : "");
+    if (p) H5free_memory(p);
+  }
+  return out;
+}
+
+void check_format(hid_t file, const std::string& path, const std::string& family, int supported_major) {
+  auto f = read_attr_string(file, "format");
+  if (!f)
+    throw InputError(path, "root attribute 'format'",
+                     fmt::format("missing: this is not an {} file (expected format = \"{}/{}\")", family, family, supported_major));
+  auto slash = f->find('/');
+  std::string fam = f->substr(0, slash);
+  if (fam != family)
+    throw InputError(path, "root attribute 'format'",
+                     fmt::format("is \"{}\", expected an {} file; pass the right file to this command", *f, family));
+  int major = slash == std::string::npos ? -1 : std::atoi(f->c_str() + slash + 1);
+  if (major != supported_major)
+    throw InputError(path, "root attribute 'format'",
+                     fmt::format("version \"{}\" is not supported by aerorom {} (reads {}/{}.x); "
+                                 "upgrade aerorom, or regenerate the file with this version",
+                                 *f, AEROROM_VERSION, family, supported_major));
+}
+
+}  // namespace aerorom::h5

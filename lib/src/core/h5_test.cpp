@@ -1,0 +1,60 @@
+#include "core/h5.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "aerorom/error.hpp"
+
+using namespace aerorom;
+
+TEST(H5, RoundTripArraysStringsAndAttributes) {
+  auto path = (std::filesystem::temp_directory_path() / "aerorom_h5_test.h5").string();
+  NdArray<double> a({2, 3});
+  for (std::size_t i = 0; i < a.size(); ++i) a.data[i] = 0.5 * static_cast<double>(i) - 1.0;
+  NdArray<cplx> c({2});
+  c(0) = {1.0, -2.0};
+  c(1) = {3.5, 4.25};
+  {
+    h5::AtomicFile f(path);
+    h5::write_attr(f.id(), "format", std::string("test-family/1.0"));
+    h5::write(f.id(), "a", a, "1");
+    h5::write(f.id(), "c", c, "1");
+    h5::write(f.id(), "names", std::vector<std::string>{"cl", "cm"});
+    f.commit();
+  }
+  auto f = h5::open_read(path);
+  h5::check_format(f.id(), path, "test-family", 1);
+  EXPECT_EQ(h5::read_doubles(f.id(), "a", path, 2), a);
+  EXPECT_EQ(h5::read_complex(f.id(), "c", path, 1), c);
+  EXPECT_EQ(h5::read_strings(f.id(), "names", path), (std::vector<std::string>{"cl", "cm"}));
+  EXPECT_THROW(h5::check_format(f.id(), path, "test-family", 2), InputError);
+  EXPECT_THROW(h5::read_doubles(f.id(), "missing", path), InputError);
+  std::filesystem::remove(path);
+}
+
+TEST(H5, UncommittedFileLeavesNothingBehind) {
+  auto path = (std::filesystem::temp_directory_path() / "aerorom_h5_uncommitted.h5").string();
+  std::filesystem::remove(path);
+  { h5::AtomicFile f(path); }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  for (auto& e : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
+    EXPECT_EQ(e.path().filename().string().rfind("aerorom_h5_uncommitted.h5.tmp", 0), std::string::npos);
+}
+
+TEST(H5, TruncatedFileIsAClearError) {
+  auto path = (std::filesystem::temp_directory_path() / "aerorom_h5_trunc.h5").string();
+  {
+    h5::AtomicFile f(path);
+    h5::write(f.id(), "v", std::vector<double>(1000, 1.0), "1");
+    f.commit();
+  }
+  std::filesystem::resize_file(path, 100);
+  try {
+    h5::open_read(path);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}

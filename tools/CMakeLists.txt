@@ -1,0 +1,7 @@
+# The CLI: main.cpp plus one thin file per subcommand (cmd_<name>.cpp).
+file(GLOB AEROROM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(aerorom_cli ${AEROROM_CLI_SOURCES})
+set_target_properties(aerorom_cli PROPERTIES OUTPUT_NAME aerorom RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_include_directories(aerorom_cli PRIVATE ${CLI11_INCLUDE_DIR})
+target_link_libraries(aerorom_cli PRIVATE aerorom::aerorom)
+target_compile_options(aerorom_cli PRIVATE ${AEROROM_WARNINGS})
