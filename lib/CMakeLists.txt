@@ -1,7 +1,18 @@
 # Library sources: every lib/src/<module>/*.cpp except *_test.cpp; tests are the *_test.cpp beside them.
-file(GLOB AEROROM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
+# Developers working on one module may restrict the build: -DAEROROM_MODULES="ingest;spectral"
+# (core is always in). The default, "all", is what CI and users build.
+set(AEROROM_MODULES "all" CACHE STRING "Modules to build (all, or a ;-list of lib/src subfolders)")
+if(AEROROM_MODULES STREQUAL "all")
+  file(GLOB AEROROM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
+else()
+  set(AEROROM_LIB_SOURCES "")
+  foreach(m core ${AEROROM_MODULES})
+    file(GLOB ms CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${m}/*.cpp)
+    list(APPEND AEROROM_LIB_SOURCES ${ms})
+  endforeach()
+endif()
+set(AEROROM_ALL_SOURCES ${AEROROM_LIB_SOURCES})
 list(FILTER AEROROM_LIB_SOURCES EXCLUDE REGEX "_test\\.cpp$")
-file(GLOB AEROROM_LIB_C_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.c)
 
 add_library(aerorom ${AEROROM_LIB_SOURCES})
 add_library(aerorom::aerorom ALIAS aerorom)
@@ -15,7 +26,8 @@ target_compile_options(aerorom PRIVATE ${AEROROM_WARNINGS})
 target_compile_definitions(aerorom PUBLIC AEROROM_VERSION="${PROJECT_VERSION}")
 
 if(AEROROM_BUILD_TESTS)
-  file(GLOB AEROROM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*_test.cpp)
+  set(AEROROM_UNIT_TESTS ${AEROROM_ALL_SOURCES})
+  list(FILTER AEROROM_UNIT_TESTS INCLUDE REGEX "_test\\.cpp$")
   add_executable(aerorom_unit_tests ${AEROROM_UNIT_TESTS})
   target_include_directories(aerorom_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
     ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})

@@ -1,5 +1,14 @@
 # The CLI: main.cpp plus one thin file per subcommand (cmd_<name>.cpp).
-file(GLOB AEROROM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# Developers may restrict it: -DAEROROM_CLI_COMMANDS="ingest;inspect" (default all).
+set(AEROROM_CLI_COMMANDS "all" CACHE STRING "Subcommands to build (all, or a ;-list)")
+if(AEROROM_CLI_COMMANDS STREQUAL "all")
+  file(GLOB AEROROM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+else()
+  set(AEROROM_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  foreach(c ${AEROROM_CLI_COMMANDS})
+    list(APPEND AEROROM_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${c}.cpp)
+  endforeach()
+endif()
 add_executable(aerorom_cli ${AEROROM_CLI_SOURCES})
 set_target_properties(aerorom_cli PROPERTIES OUTPUT_NAME aerorom RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_include_directories(aerorom_cli PRIVATE ${CLI11_INCLUDE_DIR})

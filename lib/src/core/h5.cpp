@@ -273,3 +273,13 @@ void check_format(hid_t file, const std::string& path, const std::string& family
 }
 
 }  // namespace aerorom::h5
+
+#include "aerorom/inspect.hpp"
+namespace aerorom {
+std::string file_format(const std::string& path) {
+  auto f = h5::open_read(path);
+  auto fmt = h5::read_attr_string(f.id(), "format");
+  if (!fmt) throw InputError(path, "root attribute 'format'", "missing: not an aerorom file");
+  return *fmt;
+}
+}  // namespace aerorom

@@ -1,0 +1,53 @@
+// The case manifest `aerorom-case/1` (design §5, schemas/case.schema.json): what CFD runs exist,
+// at which conditions, with which motion. Paths in the manifest are relative to it.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aerorom {
+
+enum class RunFormat { csv, openfoam, openfoam_foundation, su2, polar };
+enum class MotionKind { steady, pitch, plunge, flap, microflap, W0, W1, D0, D1, general };
+
+std::string_view name(RunFormat f);
+std::string_view name(MotionKind m);
+
+/// One run of the manifest. For foreign formats (no motion columns) the motion is analytic:
+/// signal(t) = mean + amplitude * sin(omega t + phase), omega = 2 k U / c.
+struct CaseRun {
+  std::string file;           // as written in the manifest
+  std::string path;           // resolved against the manifest directory
+  RunFormat format = RunFormat::csv;
+  double mach = 0;
+  double alpha_deg = 0;       // mean angle of attack
+  std::optional<double> k;    // required for oscillatory runs
+  MotionKind motion = MotionKind::steady;
+  double pitch_axis_c = 0.25; // pitch axis, fraction of chord from the leading edge
+  // Analytic motion for foreign formats (units: pitch deg, plunge fraction of c, flap deg,
+  // microflap fraction of c). amplitude_c for plunge; amplitude_deg for pitch / flap.
+  std::optional<double> amplitude_deg, amplitude_c, phase_deg;
+  double delta_mean = 0;      // mean control deflection of the run (flap deg / microflap c)
+  // OpenFOAM moment reference point (x/c) and lift/drag sign conventions, when not c/4.
+  double moment_ref_c = 0.25;
+  double t0_s = 0;            // time of motion start (foreign formats), s
+  std::size_t index = 0;      // position in the manifest's runs array (for messages)
+};
+
+struct Case {
+  std::string manifest_path;  // as opened
+  std::string manifest_sha256;
+  std::string name, airfoil;
+  double chord_m = 0, speed_of_sound_mps = 0;
+  std::string control_surface = "none";  // none | plain_flap | microflap
+  double control_x_c = 0;
+  std::vector<std::string> loads;        // subset of cl, cm, cd, chm in manifest order
+  std::vector<CaseRun> runs;
+};
+
+/// Parse and check a manifest. Any violation is an InputError naming the manifest, the field
+/// (e.g. "runs[3].k") and what was expected; the rules are those of schemas/case.schema.json.
+Case load_case(const std::string& path);
+Case parse_case(const std::string& json_text, const std::string& manifest_path);
+
+}  // namespace aerorom

@@ -1,0 +1,51 @@
+// Time histories of one CFD run, in design §3 conventions whatever the source format, and the
+// generalized motions W0, W1, D0, D1 derived from them.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "aerorom/case.hpp"
+#include "aerorom/types.hpp"
+
+namespace aerorom {
+
+/// Samples of one run. Motion columns are always filled (from the file for our CSV, from the
+/// run's analytic description for foreign formats). Loads: cl, cm (about c/4, nose up +), cd, chm.
+struct TimeHistory {
+  std::string file;                 // for messages
+  std::vector<double> time_s;
+  std::vector<double> alpha_deg;    // pitch angle
+  std::vector<double> plunge_c;     // pitch-axis displacement, up +, fraction of chord
+  std::vector<double> delta;        // flap deg or microflap fraction of c (zeros when none)
+  std::vector<double> mach;         // per sample (constant = run mach when not recorded)
+  std::vector<Load> loads;          // which load columns are present
+  std::vector<std::vector<double>> load;  // load[i] = samples of loads[i]
+  const std::vector<double>& of(Load l) const;  // throws Error when absent
+  bool has(Load l) const;
+};
+
+/// Read a run's time history with the reader its format names, apply the analytic motion for
+/// foreign formats, and convert sign / moment-reference conventions. Errors name file and line.
+TimeHistory read_run(const CaseRun& run, const Case& c);
+
+/// Individual readers (exposed for tests and for `eval`): our CSV, OpenFOAM ESI coefficient.dat,
+/// OpenFOAM Foundation forceCoeffs.dat, SU2 history.csv, polar CSV (alpha_deg, cl, cm, cd).
+TimeHistory read_csv_history(const std::string& path, const std::string& control_surface);
+TimeHistory read_openfoam(const std::string& path);      // detects ESI vs Foundation header
+TimeHistory read_su2_history(const std::string& path);
+struct Polar { std::string file; std::vector<double> alpha_deg; std::vector<Load> loads; std::vector<std::vector<double>> load; };
+Polar read_polar_csv(const std::string& path);
+
+/// Generalized motions (design §3), as velocities, per sample:
+/// W0 = U alpha + hdot_c4 (hdot_c4: downward velocity of the quarter chord), W1 = b alphadot,
+/// D0 = U delta, D1 = b deltadot (plain flap; delta in rad). Microflap: D0 = U delta_c (height/c).
+/// Pitch about x_a (fraction of c) is converted to the quarter chord. Rates by the spectral-
+/// accurate central differences of the sampled signals.
+struct GeneralizedMotions {
+  std::vector<double> U;          // m/s per sample
+  std::vector<Motion> motions;    // which are present (W0, W1 always; D0/D1 per control surface)
+  std::vector<std::vector<double>> h;  // h[i] = samples of motions[i]
+};
+GeneralizedMotions generalized_motions(const TimeHistory& th, const Case& c, double pitch_axis_c);
+
+}  // namespace aerorom
