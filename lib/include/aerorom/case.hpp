@@ -3,6 +3,7 @@
 #pragma once
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace aerorom {
@@ -30,7 +31,9 @@ struct CaseRun {
   double delta_mean = 0;      // mean control deflection of the run (flap deg / microflap c)
   // OpenFOAM moment reference point (x/c) and lift/drag sign conventions, when not c/4.
   double moment_ref_c = 0.25;
+  bool moment_ref_c_given = false;  // true when the manifest sets moment_ref_c (else OpenFOAM CofR / c/4)
   double t0_s = 0;            // time of motion start (foreign formats), s
+  std::optional<double> time_step_s;  // SU2 without a Cur_Time column: t = Time_Iter * time_step_s
   std::size_t index = 0;      // position in the manifest's runs array (for messages)
 };
 
@@ -49,5 +52,13 @@ struct Case {
 /// (e.g. "runs[3].k") and what was expected; the rules are those of schemas/case.schema.json.
 Case load_case(const std::string& path);
 Case parse_case(const std::string& json_text, const std::string& manifest_path);
+
+/// True for motions that need a reduced frequency k (pitch, plunge, flap, microflap, W0..D1).
+bool is_oscillatory(MotionKind m);
+/// Parse a format / motion name; nullopt when unknown.
+std::optional<RunFormat> parse_run_format(std::string_view s);
+std::optional<MotionKind> parse_motion_kind(std::string_view s);
+/// SHA-256 of a byte string, lower-case hex (manifest provenance hash).
+std::string sha256_hex(std::string_view bytes);
 
 }  // namespace aerorom

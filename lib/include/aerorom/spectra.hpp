@@ -44,6 +44,8 @@ struct Spectra {
   double chord_m = 0, speed_of_sound_mps = 0;
   std::string source_manifest;           // path as given
   std::string source_manifest_sha256;    // hash of the manifest bytes
+  std::string ingest_options;            // JSON text of the ingest options used ("{}" when unknown)
+  std::string created;                   // ISO 8601 UTC; write_spectra fills it when empty
   std::vector<double> mach;
   std::vector<double> alpha_deg;
   std::vector<double> k;                 // ascending, k[0] == 0

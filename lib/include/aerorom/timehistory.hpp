@@ -1,6 +1,7 @@
 // Time histories of one CFD run, in design §3 conventions whatever the source format, and the
 // generalized motions W0, W1, D0, D1 derived from them.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@ struct TimeHistory {
   std::vector<double> mach;         // per sample (constant = run mach when not recorded)
   std::vector<Load> loads;          // which load columns are present
   std::vector<std::vector<double>> load;  // load[i] = samples of loads[i]
+  // Reference values from a foreign file's header (OpenFOAM forceCoeffs), checked by read_run:
+  // lRef (must be the chord), magUInf (must be mach * speed of sound), CofR x (moment reference,
+  // leading edge at the origin, chord along +x). cm as read is about that CofR (nose up +).
+  std::optional<double> header_lref_m, header_uinf_mps, header_cofr_x_m;
   const std::vector<double>& of(Load l) const;  // throws Error when absent
   bool has(Load l) const;
 };
@@ -32,20 +37,25 @@ TimeHistory read_run(const CaseRun& run, const Case& c);
 /// OpenFOAM Foundation forceCoeffs.dat, SU2 history.csv, polar CSV (alpha_deg, cl, cm, cd).
 TimeHistory read_csv_history(const std::string& path, const std::string& control_surface);
 TimeHistory read_openfoam(const std::string& path);      // detects ESI vs Foundation header
-TimeHistory read_su2_history(const std::string& path);
+// SU2: time from the "Cur_Time" column, else Time_Iter * time_step_s (InputError when neither).
+TimeHistory read_su2_history(const std::string& path, std::optional<double> time_step_s = std::nullopt);
 struct Polar { std::string file; std::vector<double> alpha_deg; std::vector<Load> loads; std::vector<std::vector<double>> load; };
 Polar read_polar_csv(const std::string& path);
 
 /// Generalized motions (design §3), as velocities, per sample:
 /// W0 = U alpha + hdot_c4 (hdot_c4: downward velocity of the quarter chord), W1 = b alphadot,
 /// D0 = U delta, D1 = b deltadot (plain flap; delta in rad). Microflap: D0 = U delta_c (height/c).
-/// Pitch about x_a (fraction of c) is converted to the quarter chord. Rates by the spectral-
-/// accurate central differences of the sampled signals.
+/// Pitch about x_a (fraction of c) is converted to the quarter chord. Rates by second-order
+/// central differences on the (possibly non-uniform) time grid, one-sided second order at the ends.
 struct GeneralizedMotions {
   std::vector<double> U;          // m/s per sample
   std::vector<Motion> motions;    // which are present (W0, W1 always; D0/D1 per control surface)
   std::vector<std::vector<double>> h;  // h[i] = samples of motions[i]
 };
 GeneralizedMotions generalized_motions(const TimeHistory& th, const Case& c, double pitch_axis_c);
+
+/// d f / d t, second order on a non-uniform grid (central inside, one-sided at both ends).
+/// Needs at least 3 samples and strictly increasing t.
+std::vector<double> time_derivative(const std::vector<double>& t, const std::vector<double>& f);
 
 }  // namespace aerorom

@@ -1,0 +1,75 @@
+// Exports of a model table to downstream polar formats (design §1 job 3, §9 `aerorom export`):
+//  - C81 (rotorcraft comprehensive codes): static cl, cd, cm over alpha x Mach;
+//  - OpenFAST AeroDyn v15 airfoil file (AirfoilInfo): static polar at one Mach over -180..180 deg
+//    plus the unsteady-aero (Beddoes-Leishman) block filled from the fit where it maps.
+// Layouts, mappings and defaults are documented at the functions below (lib/src/report/export.cpp).
+#pragma once
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "aerorom/model.hpp"
+#include "aerorom/types.hpp"
+
+namespace aerorom {
+
+/// Result of an export: what was written.
+struct ExportSummary {
+  Status status = Status::ok;
+  std::string message;
+  std::string file;
+  std::string format;         // "c81" | "openfast"
+  std::size_t n_mach = 0, n_alpha = 0;
+  nlohmann::json details;     // format-specific (OpenFAST: the UA block values and their sources)
+  nlohmann::json json() const;
+};
+
+struct C81Options {
+  std::string airfoil_name;   // A30 name; empty = the model's airfoil (or case name)
+  double delta = 0;           // control deflection to export at; must be a node of the static polars' delta axis
+  void validate() const;      // throws InputError
+};
+
+/// The C81 text for the static polars of `m` (exposed for tests).
+std::string format_c81(const ModelData& m, const C81Options& o);
+/// Write FILE.c81 atomically (temp + rename).
+ExportSummary export_c81(const ModelData& m, const std::string& path, const C81Options& o);
+
+/// Beddoes-Leishman unsteady-aero parameters of an AeroDyn airfoil table, with where each came from.
+struct UaParameters {
+  double alpha0 = 0, alpha1 = 0, alpha2 = 0;  // deg
+  double eta_e = 1.0, C_nalpha = 0;           // C_nalpha per rad
+  double T_f0 = 3.0, T_V0 = 6.0, T_p = 1.7, T_VL = 11.0;
+  double b1 = 0.14, b2 = 0.53, b5 = 5.0, A1 = 0.3, A2 = 0.7, A5 = 1.0;
+  double S1 = 0, S2 = 0, S3 = 0, S4 = 0;
+  double Cn1 = 0, Cn2 = 0, St_sh = 0.19, Cd0 = 0, Cm0 = 0;
+  double k0 = 0, k1 = 0, k2 = 0, k3 = 0, k1_hat = 0, x_cp_bar = 0.2;
+  double UACutout = 45.0, filtCutOff = 0.5;
+  std::vector<std::pair<std::string, std::string>> sources;  // (name, "fit: ..." | "static polar: ..." | "default")
+};
+
+struct OpenFastOptions {
+  double mach = -1;             // required: Mach of the exported table (PCHIP-interpolated between grid Machs)
+  double delta = 0;             // control deflection to export at (a node of the delta axis)
+  double reynolds_millions = 0; // 0 = computed from chord, Mach, speed of sound and sea-level kinematic viscosity
+  double cd_max = 2.0;          // flat-plate drag at 90 deg used by the Viterna extrapolation (2-D plate: ~1.98-2.0)
+  double step_deg = 5.0;        // alpha spacing of the extrapolated part outside the table's range
+  void validate() const;        // throws InputError
+};
+
+/// Static (alpha_deg, cl, cd, cm) at one Mach over -180..180 deg: the table's own alpha nodes
+/// inside its range, Viterna-Corrigan / flat-plate extrapolation outside (see export.cpp).
+struct PolarTable {
+  std::vector<double> alpha_deg, cl, cd, cm;
+};
+PolarTable full_range_polar(const ModelData& m, const OpenFastOptions& o);
+/// UA block from the fit (poles and residues of cl/W0) and the static polar at o.mach.
+UaParameters ua_parameters(const ModelData& m, const OpenFastOptions& o);
+std::string format_openfast(const ModelData& m, const OpenFastOptions& o);
+ExportSummary export_openfast(const ModelData& m, const std::string& path, const OpenFastOptions& o);
+
+/// Write text to `path` atomically (temp file in the same directory + rename). Throws Error.
+void write_text_atomic(const std::string& path, const std::string& text);
+
+}  // namespace aerorom

@@ -1,0 +1,111 @@
+// `aerorom validate` (design §9, issue 4 item 4): the ROM against the CFD time histories of a case,
+// per run and load: mean, amplitude and phase error at the fundamental, NRMSE and max error;
+// report/metrics.json, gnuplot plots (SVG + PNG) and report/index.html.
+#pragma once
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "aerorom/case.hpp"
+#include "aerorom/model.hpp"
+#include "aerorom/progress.hpp"
+#include "aerorom/rom.hpp"
+#include "aerorom/types.hpp"
+
+namespace aerorom {
+
+// ------------------------------------------------------------------ metrics on plain vectors
+
+/// Least-squares fit of mean + sum_{n=1..nh} (a_n cos n w t + b_n sin n w t); X_n = a_n - i b_n
+/// (signal = mean + Re sum X_n e^{i n w t}), the convention of the spectral module.
+struct HarmonicFitResult {
+  double mean = 0;
+  std::vector<cplx> X;  // X[0] = fundamental
+  double residual_rms = 0;
+};
+HarmonicFitResult harmonic_fit(std::span<const double> t, std::span<const double> y, double omega, int nh);
+
+/// ROM vs CFD metrics of one load over a comparison window. Percentages are of the CFD
+/// peak-to-peak over the window; errors are ROM - CFD. Amplitude / phase are those of the
+/// fundamental (harmonic fit with 5 harmonics); absent (nullopt) without a frequency.
+struct LoadMetrics {
+  double mean_error = 0;                      // mean(ROM) - mean(CFD)
+  std::optional<double> amplitude_error_pct;  // 100 (|X_rom| - |X_cfd|) / p2p_cfd
+  std::optional<double> phase_error_deg;      // arg X_rom - arg X_cfd, in (-180, 180]
+  std::optional<double> nrmse_pct;            // 100 rms(ROM - CFD) / p2p_cfd (absent when p2p_cfd ~ 0)
+  double max_error = 0;                       // max |ROM - CFD|
+  double cfd_mean = 0, rom_mean = 0, cfd_p2p = 0;
+  std::optional<double> cfd_amplitude, rom_amplitude;  // |X| of the fundamental
+  nlohmann::json json() const;
+};
+/// omega = 0: no fundamental (steady or aperiodic runs). `min_p2p`: below this CFD peak-to-peak
+/// the percentages are not formed (steady runs: they would divide noise by noise).
+LoadMetrics compare_signals(std::span<const double> t, std::span<const double> cfd, std::span<const double> rom,
+                            double omega, double min_p2p = 1e-9);
+
+/// Sample range [begin, end) holding the last `cycles` whole periods of t (all whole periods when
+/// fewer); with period <= 0 the last (1 - skip_fraction) of the record.
+struct Window {
+  std::size_t begin = 0, end = 0;
+  int cycles = 0;
+};
+Window last_cycles(std::span<const double> t, double period, int cycles, double skip_fraction = 0.25);
+
+// --------------------------------------------------------------------------------- gnuplot
+
+/// Path of the gnuplot executable: `name` if it contains '/', else searched on PATH.
+/// Throws Error("gnuplot not found: apt-get install gnuplot-nox") when absent.
+std::string find_gnuplot(const std::string& name = "gnuplot");
+/// Run gnuplot on a script with `dir` as working directory; stdout/stderr go to `log_path`.
+/// Throws Error quoting the end of the log on failure.
+void run_gnuplot(const std::string& gnuplot, const std::string& dir, const std::string& script,
+                 const std::string& log_path);
+
+// -------------------------------------------------------------------------------- validate
+
+struct ValidateOptions {
+  std::string output_dir = "report";  // created if missing; metrics.json, plots/, data/, index.html
+  int cycles = 2;                 // compare over the last N whole cycles of each oscillatory run
+  double skip_fraction = 0.25;    // runs without k: skip this leading fraction (ROM start-up)
+  int bode_points = 4;            // grid points with Bode plots (worst-fit point first, then spread)
+  int bode_samples = 200;         // k samples of Q~ per Bode curve (log-spaced over the data band)
+  bool plots = true;              // false: metrics.json + index.html (table only), no gnuplot needed
+  std::string gnuplot = "gnuplot";
+  double warn_nrmse_pct = 5.0;    // status warning when any load's NRMSE exceeds this
+  SectionRom::Options rom;        // runtime options (static form, out-of-grid policy, ...)
+  void validate() const;          // throws InputError naming the option
+};
+
+struct RunReport {
+  std::string file, motion;
+  double mach = 0, alpha_deg = 0;
+  std::optional<double> k;
+  int cycles_compared = 0;
+  std::size_t samples = 0, out_of_grid_samples = 0;
+  std::vector<std::string> loads;
+  std::vector<LoadMetrics> metrics;   // per loads[i]
+  std::vector<std::string> plots;     // relative paths (without extension) of this run's plots
+};
+
+struct ValidateReport {
+  Status status = Status::ok;
+  std::string message;
+  std::string output_dir;
+  std::vector<RunReport> runs;
+  std::vector<std::string> plots;     // every plot, relative to output_dir, without extension
+  double worst_nrmse_pct = 0;
+  std::string worst_run, worst_load;
+  nlohmann::json json() const;        // the content of metrics.json
+};
+
+/// Simulate the ROM through every run of `c` and compare it with the CFD loads; write the report.
+ValidateReport validate(const ModelData& model, const Case& c, const ValidateOptions& o,
+                        const ProgressFn& progress = {});
+/// Same from files (read_model + load_case).
+ValidateReport validate_files(const std::string& model_path, const std::string& case_path,
+                              const ValidateOptions& o, const ProgressFn& progress = {});
+
+}  // namespace aerorom

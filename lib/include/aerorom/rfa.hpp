@@ -1,0 +1,123 @@
+// Roger rational-function fit (design §4, R3.2-3.11): Bode-style initial poles, constrained
+// weighted linear least squares per (load, motion) entry, Ceres pole refinement by variable
+// projection. Spectra in, ModelData out, FitSummary as the report (Options in, Summary out).
+#pragma once
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "aerorom/model.hpp"
+#include "aerorom/progress.hpp"
+#include "aerorom/spectra.hpp"
+#include "aerorom/types.hpp"
+
+namespace aerorom {
+
+/// Roger basis at sbar = ik: b[0] = 1 (C0), b[1] = ik (C1), b[2+n] = ik / (ik + gamma_n).
+std::vector<cplx> roger_basis(double k, std::span<const double> poles);
+/// Q~(ik) = sum_t coeffs[t] b[t]; coeffs has poles.size() + 2 terms (C0, C1, C2, ...).
+cplx roger_eval(double k, std::span<const double> poles, std::span<const double> coeffs);
+
+/// Bode-style initial poles for n poles on the data band [kmin, kmax] (0 < kmin < kmax):
+///   n = 1: the band's geometric centre sqrt(kmin kmax);
+///   n = 2: 0.75 kmin (below the band) and 1.75 kmax (above it);
+///   n >= 3: 0.75 kmin, 1.75 kmax and n - 2 poles evenly spaced inside the band,
+///           kmin + j (kmax - kmin) / (n - 1), j = 1..n-2.
+/// For data on 0.02..0.2 this gives the reference's edge poles 0.015 and 0.35 (R3.2.2, Table
+/// 3.1 set 1); its extra pole at 0.01 is left to the refinement. Ascending order.
+std::vector<double> bode_poles(int n, double kmin, double kmax);
+
+struct FitOptions {
+  // Number of lag poles (ignored when pole_list is given or target_error > 0).
+  int n_poles = 6;
+  // Explicit initial poles (reduced-frequency units), e.g. from --pole-list; empty = Bode start.
+  std::vector<double> pole_list;
+  // grid: one pole set for the whole (M, alpha) grid (one state layout, smooth schedule);
+  // point: one pole set per grid point, shared by its (load, motion) entries.
+  PoleSharing sharing = PoleSharing::grid;
+  // > 0: automatic order, the smallest n in 1..max_auto_poles whose max relative error
+  // (|Q~ - Q| / max_k |Q_ij| over data k) is <= target_error everywhere.
+  double target_error = 0;
+  int max_auto_poles = 10;
+  // Pole bounds. gamma_min > 0 keeps every lag state damped; gamma_max = 10 is 50x above the
+  // usual band top (0.2) — poles pushed there act as a second C1-like term.
+  double gamma_min = 1e-3;
+  double gamma_max = 10.0;
+  // Poles are kept distinct: consecutive (sorted) poles must differ by at least this ratio;
+  // the refinement adds a hinge penalty when they come closer (coalescing poles make the
+  // least-squares matrix singular).
+  double min_pole_ratio = 1.05;
+  // Refine poles with Ceres (false: fixed Bode / pole_list poles).
+  bool refine = true;
+  // Weights: every entry is scaled by 1 / max_k |Q_ij| (so cd and cm count like cl). With
+  // use_uncertainty, each data value is further weighted by scale / max(sigma, 1e-3 scale).
+  bool use_uncertainty = false;
+  // Extra equality constraints: Q~(ik) = Q(ik) exactly at these data frequencies (k > 0, each
+  // must be one of the spectra's k within 1e-9). Q~(0) = Q(0) (C0) is always imposed.
+  std::vector<double> constrain_k;
+  // More poles than the data determine: error (false) or reduce to the maximum and warn (true).
+  bool reduce_poles = false;
+  // Ceres settings.
+  int max_iterations = 200;
+  double function_tolerance = 1e-15;
+  double parameter_tolerance = 1e-13;
+  double gradient_tolerance = 1e-20;
+  int threads = 2;
+  // Keep the spectra in ModelData::spectra (written into the model table).
+  bool keep_spectra = true;
+  ProgressFn progress;  // may be empty
+  void validate() const;  // throws Error naming the bad setting
+  nlohmann::json json() const;
+};
+
+/// Where the fit is worst.
+struct FitWorst {
+  double mach = 0, alpha_deg = 0, k = 0;
+  Load load = Load::cl;
+  Motion motion = Motion::W0;
+  double error = 0;  // relative, |Q~ - Q| / max_k |Q_ij|
+};
+
+struct FitSummary {
+  Status status = Status::ok;
+  std::string message;
+  std::string termination;     // Ceres termination type (or "fixed poles")
+  int iterations = 0;          // Ceres iterations (summed over pole sets)
+  int n_poles = 0;
+  bool auto_order = false;
+  std::vector<std::pair<int, double>> order_trials;  // (n_poles, max relative error) tried
+  double initial_cost = 0;     // 0.5 sum (weighted residual)^2 with the initial (Bode) poles
+  double final_cost = 0;       // same with the final poles (never above initial_cost)
+  double initial_max_rel_error = 0;  // with the initial poles
+  double final_max_rel_error = 0;
+  std::vector<std::vector<double>> initial_poles;  // per pole set (grid sharing: one set)
+  std::vector<std::vector<double>> final_poles;
+  NdArray<double> max_rel_error;  // [mach][alpha][load][motion]
+  NdArray<double> rms_rel_error;
+  NdArray<double> point_max_rel_error;  // [mach][alpha]
+  FitWorst worst;
+  std::vector<std::string> warnings;
+  double seconds = 0;
+  nlohmann::json json(const Spectra& s) const;
+  std::string text(const Spectra& s) const;
+};
+
+/// Fit Roger's form to the spectra. Throws InputError / NumericError (e.g. more poles than the
+/// data frequencies determine), fills *summary when given.
+ModelData fit(const Spectra& spectra, const FitOptions& options, FitSummary* summary);
+
+/// Fitted Q~(ik) of a model at any (M, alpha): coefficients (and poles) scheduled by tensor
+/// PCHIP over the grid (clamped outside it, reported in `clamped`).
+struct FrequencyResponse {
+  std::vector<double> k;
+  std::vector<Load> loads;
+  std::vector<Motion> motions;
+  std::vector<double> poles;
+  NdArray<cplx> Q;  // [k][load][motion]
+  bool clamped = false;
+};
+FrequencyResponse frequency_response(const ModelData& m, double mach, double alpha_deg,
+                                     std::span<const double> k);
+
+}  // namespace aerorom

@@ -1,0 +1,223 @@
+// Runtime ROM (design §4, §8; R3.18-3.19, R3.23): the scheduled Roger state space of one blade
+// section in time, with time-varying freestream (reduced-time formulation), and `eval`
+// (ROM response to a recorded motion file).
+//
+// State space. Per pole n, a lag-state vector x_n (one entry per load):
+//   x_n' = -(U/b) gamma_n x_n + C_{n+1} hdot,
+//   U f  = C0 h + C1 (b/U) hdot + sum_n x_n,
+// with h = (W0, W1[, D0[, D1]]) (design §3) and every coefficient (and pole) scheduled by PCHIP at
+// the instantaneous (M = U/a, alpha). In the default nonlinear static form the C0 columns of the
+// static motions W0 and D0 are replaced by U f_s(M, W0/U, D0/U) (static polars, PCHIP), so
+// constant inputs give exactly the static polar values and the linearisation about a grid point
+// is the fitted Q~ (when the fit imposed C0 = Q(0) from the polar slopes, as aerorom's fit does).
+//
+// Discretisation of step(dt): h is taken linear in reduced time over the step (hdot constant),
+// for which the diagonal lag states have the exact exponential solution
+//   x_n(s+ds) = e^{-gamma_n ds} x_n(s) + (1 - e^{-gamma_n ds}) / (gamma_n ds) * Cbar_{n+1} dh,
+// ds = (U_prev + U) dt / (2b) (trapezoid of the reduced-time integral), Cbar = mean of the
+// coefficients at both ends of the step. Constant U and coefficients: exact for that hold.
+//
+// Out-of-grid policy (Options::out_of_grid): `clamp` (default) evaluates the schedule at the
+// nearest grid edge and sets SectionLoads::out_of_grid bits; `error` throws OutOfGridError.
+// Non-finite or non-positive-speed inputs throw InputError. Outputs are never NaN.
+//
+// No allocation in reset(), step(), derivatives() or loads(): every buffer is sized in the
+// constructor.
+#pragma once
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "aerorom/error.hpp"
+#include "aerorom/model.hpp"
+#include "aerorom/schedule.hpp"
+#include "aerorom/types.hpp"
+
+namespace aerorom {
+
+/// Thrown by the runtime when a query leaves the table's grid and the policy is `error`.
+class OutOfGridError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// Bits of SectionLoads::out_of_grid (which schedule axis was clamped).
+inline constexpr unsigned kOutOfGridMach = 1u;        // coefficient schedule, Mach
+inline constexpr unsigned kOutOfGridAlpha = 2u;       // coefficient schedule, alpha
+inline constexpr unsigned kOutOfGridPolarMach = 4u;   // static polar, Mach
+inline constexpr unsigned kOutOfGridPolarAlpha = 8u;  // static polar, effective alpha W0/U
+inline constexpr unsigned kOutOfGridPolarDelta = 16u; // static polar, delta D0/U
+
+enum class OutOfGridPolicy { clamp, error };
+enum class StaticForm { nonlinear, linear };
+
+/// A model table prepared for the runtime: the ModelData plus allocation-free PCHIP schedules of
+/// the Roger coefficients + poles (over mach x alpha) and of the static polars (mach x alpha
+/// [x delta]). Immutable; share one between all sections (std::shared_ptr<const RomModel>).
+class RomModel {
+ public:
+  /// Validates the layout (shapes, finite values, poles > 0, static polars for every load).
+  explicit RomModel(ModelData m);
+  /// Read an `aerorom-model/1` file (read_model) and prepare it.
+  static std::shared_ptr<const RomModel> load(const std::string& path);
+
+  const ModelData& data() const { return data_; }
+  std::size_t n_poles() const { return static_cast<std::size_t>(data_.n_poles); }
+  std::size_t n_loads() const { return data_.loads.size(); }
+  std::size_t n_motions() const { return data_.motions.size(); }
+  std::size_t n_terms() const { return n_poles() + 2; }
+  /// Width of a coefficient vector: [term][load][motion] followed by [pole].
+  std::size_t coefficient_width() const { return n_terms() * n_loads() * n_motions() + n_poles(); }
+  /// Static polar delta per unit of D0/U: 180/pi for a plain flap (polar axis in deg), 1 otherwise.
+  double delta_scale() const { return delta_scale_; }
+  bool has_delta_axis() const { return statics_has_delta_; }
+
+  /// Coefficients and poles at (mach, alpha_deg) into out (size >= coefficient_width()).
+  /// Returns out-of-grid bits (kOutOfGridMach | kOutOfGridAlpha). Allocation-free.
+  unsigned coefficients(double mach, double alpha_deg, std::span<double> out) const;
+  /// Static polar values f_s for the model's loads (model order) into out (size >= n_loads()).
+  /// Returns kOutOfGridPolar* bits. Allocation-free.
+  unsigned static_loads(double mach, double alpha_deg, double delta, std::span<double> out) const;
+
+ private:
+  ModelData data_;
+  PchipGrid coef_grid_, static_grid_;
+  bool statics_has_delta_ = false;
+  double delta_scale_ = 1;
+};
+
+/// Instantaneous motion inputs of a section (SI, design §3 signs).
+struct SectionInputs {
+  double U = 0;         // freestream speed, m/s (> 0); Mach = U / speed of sound
+  double alpha = 0;     // pitch angle, rad, nose up +
+  double alphadot = 0;  // rad/s
+  double hdot = 0;      // velocity of the quarter chord, m/s, DOWNWARD positive
+  double delta = 0;     // plain flap: rad, TE down +; microflap: height / chord (0 when none)
+  double deltadot = 0;  // per second
+};
+
+/// Optional rates of the inputs, for the C1 term (and the derivative interface). When step() is
+/// given none, hdot is the step difference (h - h_prev) / dt.
+struct SectionAccelerations {
+  double Udot = 0;       // m/s^2
+  double alphaddot = 0;  // rad/s^2
+  double hddot = 0;      // m/s^2, downward +
+  double deltaddot = 0;  // per s^2
+};
+
+/// Loads of a section, indexed by aerorom::Load (cl, cm, cd, chm; 0 for loads the model lacks).
+struct SectionLoads {
+  std::array<double, 4> f{};
+  unsigned out_of_grid = 0;  // kOutOfGrid* bits; 0 = inside every grid
+  double operator[](Load l) const { return f[static_cast<std::size_t>(l)]; }
+};
+
+class SectionRom {
+ public:
+  struct Options {
+    // Static form: nonlinear (default; steady loads = static polars) or the reference's linear C0 h.
+    StaticForm static_form = StaticForm::nonlinear;
+    // Out-of-grid: clamp + flag (default) or throw OutOfGridError.
+    OutOfGridPolicy out_of_grid = OutOfGridPolicy::clamp;
+    // Semichord b in m; 0 = half the model's chord_m.
+    double semichord_m = 0;
+    // Speed of sound in m/s (Mach = U / a); 0 = the model's speed_of_sound_mps.
+    double speed_of_sound_mps = 0;
+    // Schedule the coefficients at the effective angle W0/U instead of the pitch angle alpha
+    // (default false: pitch angle, as R3.23).
+    bool schedule_on_effective_alpha = false;
+    void validate() const;  // throws Error naming the bad setting
+  };
+
+  explicit SectionRom(std::shared_ptr<const RomModel> model);
+  SectionRom(std::shared_ptr<const RomModel> model, Options options);
+
+  const RomModel& model() const { return *model_; }
+  const Options& options() const { return opt_; }
+  double semichord() const { return b_; }
+  double speed_of_sound() const { return a_; }
+
+  /// Rest at the given inputs: lag states zero (the steady state for constant inputs).
+  /// Also the starting point of the next step(). Allocation-free.
+  void reset(const SectionInputs& in);
+  /// Advance from the previous inputs (reset() or last step()) to `in` over dt > 0 seconds and
+  /// return the loads at the end of the step. The first step() without reset() resets at `in`.
+  void step(double dt, const SectionInputs& in, SectionLoads& out, const SectionAccelerations* acc = nullptr);
+
+  // Derivative interface (the solver integrates the states itself). State vector layout:
+  // x[n * n_loads + l], pole n, load l (model load order).
+  std::size_t n_states() const { return model_->n_poles() * model_->n_loads(); }
+  std::span<const double> states() const { return x_; }
+  void set_states(std::span<const double> x);
+  /// xdot = -(U/b) gamma x + E hdot at the inputs. Allocation-free.
+  void derivatives(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc,
+                   std::span<double> xdot);
+  /// Loads for states x at the inputs (U f = C0 h + C1 (b/U) hdot + sum x). Allocation-free.
+  void loads(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc,
+             SectionLoads& out);
+
+ private:
+  void check_inputs(const SectionInputs& in) const;
+  unsigned schedule(const SectionInputs& in, std::span<double> coef);
+  void motions(const SectionInputs& in, std::span<double> h) const;
+  void motion_rates(const SectionInputs& in, const SectionAccelerations& acc, std::span<double> hdot) const;
+  void output(std::span<const double> x, const SectionInputs& in, std::span<const double> coef,
+              std::span<const double> h, std::span<const double> hdot, unsigned flags, SectionLoads& out);
+
+  std::shared_ptr<const RomModel> model_;
+  Options opt_;
+  double b_ = 0, a_ = 0;
+  bool started_ = false;
+  std::vector<int> motion_kind_;   // Motion enum value of each model motion
+  std::vector<int> load_kind_;     // Load enum value of each model load
+  int iW0_ = -1, iD0_ = -1;        // model motion index of W0 / D0 (-1 absent)
+  std::vector<double> x_;          // lag states
+  std::vector<double> coef_prev_, coef_, coef_tmp_;
+  std::vector<double> h_prev_, h_, dh_, hdot_, fs_;
+  std::vector<double> decay_, phi_, gamma_;
+  double U_prev_ = 0;
+  unsigned flags_prev_ = 0;
+};
+
+/// `aerorom eval`: ROM response to a recorded motion.
+struct EvalOptions {
+  std::string model_path;   // aerorom-model/1 table
+  std::string motion_path;  // CSV: time_s, alpha_deg, plunge_c, [flap_deg | microflap_c], [mach]
+  std::string output_path;  // CSV: time_s, cl, cm, cd[, chm], out_of_grid (written atomically)
+  // Mach used when the motion file has no mach column (0 = none given: then the column is required).
+  double mach = 0;
+  // Pitch axis of the recorded alpha / plunge, fraction of chord from the leading edge.
+  double pitch_axis_c = 0.25;
+  SectionRom::Options rom;
+  void validate() const;  // throws Error naming the bad setting
+};
+
+struct EvalSummary {
+  Status status = Status::ok;
+  std::string message;
+  std::size_t samples = 0;
+  std::size_t out_of_grid_samples = 0;  // samples where the schedule clamped
+  std::vector<Load> loads;
+  std::vector<double> min, max;         // per load, over the record
+  nlohmann::json json() const;
+};
+
+/// Read the motion, step a SectionRom through it (rates by second-order differences of the
+/// samples; accelerations given to the C1 term), write the loads CSV atomically.
+EvalSummary eval_motion(const EvalOptions& o);
+
+/// A motion record (our CSV columns; load columns, if any, are ignored).
+struct MotionRecord {
+  std::string file;
+  std::vector<double> time_s, alpha_deg, plunge_c, delta, mach;  // delta: flap deg | microflap c
+  bool has_mach = false;
+};
+/// Read a motion CSV. control_surface = none | plain_flap | microflap decides which delta column
+/// is required (flap_deg / microflap_c). Errors name the file, line and column.
+MotionRecord read_motion_csv(const std::string& path, const std::string& control_surface);
+
+}  // namespace aerorom

@@ -1,0 +1,372 @@
+// Case manifest `aerorom-case/1` reader. The rules here are the rules of
+// schemas/case.schema.json (tests/test_schema.py checks the schema side); in addition this
+// reader checks what a schema cannot: files exist, runs are not duplicated.
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "aerorom/case.hpp"
+#include "aerorom/error.hpp"
+#include "aerorom/types.hpp"
+
+namespace aerorom {
+
+namespace {
+
+constexpr std::array<std::string_view, 5> kFormatNames{"csv", "openfoam", "openfoam_foundation", "su2",
+                                                       "polar"};
+constexpr std::array<std::string_view, 10> kMotionKindNames{
+    "steady", "pitch", "plunge", "flap", "microflap", "W0", "W1", "D0", "D1", "general"};
+
+template <std::size_t N>
+std::string join(const std::array<std::string_view, N>& a) {
+  std::string s;
+  for (auto v : a) s += (s.empty() ? "" : ", ") + std::string(v);
+  return s;
+}
+
+// --- SHA-256 (FIPS 180-4), compact; tested against the standard "abc" / empty vectors. ---
+struct Sha256 {
+  std::uint32_t h[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
+                        0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+  static std::uint32_t rotr(std::uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
+  void block(const unsigned char* p) {
+    static constexpr std::uint32_t K[64] = {
+        0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
+        0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
+        0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
+        0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
+        0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
+        0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
+        0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
+        0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
+    std::uint32_t w[64];
+    for (int i = 0; i < 16; ++i)
+      w[i] = (std::uint32_t(p[4 * i]) << 24) | (std::uint32_t(p[4 * i + 1]) << 16) |
+             (std::uint32_t(p[4 * i + 2]) << 8) | std::uint32_t(p[4 * i + 3]);
+    for (int i = 16; i < 64; ++i) {
+      std::uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
+      std::uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);
+      w[i] = w[i - 16] + s0 + w[i - 7] + s1;
+    }
+    std::uint32_t a = h[0], b = h[1], c = h[2], d = h[3], e = h[4], f = h[5], g = h[6], hh = h[7];
+    for (int i = 0; i < 64; ++i) {
+      std::uint32_t S1 = rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25);
+      std::uint32_t ch = (e & f) ^ (~e & g);
+      std::uint32_t t1 = hh + S1 + ch + K[i] + w[i];
+      std::uint32_t S0 = rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22);
+      std::uint32_t mj = (a & b) ^ (a & c) ^ (b & c);
+      std::uint32_t t2 = S0 + mj;
+      hh = g; g = f; f = e; e = d + t1; d = c; c = b; b = a; a = t1 + t2;
+    }
+    h[0] += a; h[1] += b; h[2] += c; h[3] += d; h[4] += e; h[5] += f; h[6] += g; h[7] += hh;
+  }
+};
+
+}  // namespace
+
+std::string sha256_hex(std::string_view bytes) {
+  Sha256 s;
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  std::size_t n = bytes.size(), i = 0;
+  for (; i + 64 <= n; i += 64) s.block(p + i);
+  unsigned char tail[128] = {};
+  std::size_t r = n - i;
+  for (std::size_t j = 0; j < r; ++j) tail[j] = p[i + j];
+  tail[r] = 0x80;
+  std::size_t tl = (r + 9 <= 64) ? 64 : 128;
+  std::uint64_t bits = std::uint64_t(n) * 8;
+  for (int j = 0; j < 8; ++j) tail[tl - 1 - j] = static_cast<unsigned char>(bits >> (8 * j));
+  s.block(tail);
+  if (tl == 128) s.block(tail + 64);
+  std::string out;
+  for (auto v : s.h) out += fmt::format("{:08x}", v);
+  return out;
+}
+
+std::string_view name(RunFormat f) { return kFormatNames.at(static_cast<std::size_t>(f)); }
+std::string_view name(MotionKind m) { return kMotionKindNames.at(static_cast<std::size_t>(m)); }
+
+std::optional<RunFormat> parse_run_format(std::string_view s) {
+  for (std::size_t i = 0; i < kFormatNames.size(); ++i)
+    if (kFormatNames[i] == s) return static_cast<RunFormat>(i);
+  return std::nullopt;
+}
+std::optional<MotionKind> parse_motion_kind(std::string_view s) {
+  for (std::size_t i = 0; i < kMotionKindNames.size(); ++i)
+    if (kMotionKindNames[i] == s) return static_cast<MotionKind>(i);
+  return std::nullopt;
+}
+
+bool is_oscillatory(MotionKind m) { return m != MotionKind::steady && m != MotionKind::general; }
+
+namespace {
+
+using nlohmann::json;
+
+struct Ctx {
+  const std::string& file;
+  [[noreturn]] void fail(const std::string& where, const std::string& problem) const {
+    throw InputError(file, where, problem);
+  }
+  void check_keys(const json& obj, const std::string& where, std::initializer_list<std::string_view> allowed,
+                  std::initializer_list<std::string_view> required) const {
+    std::string list;
+    for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      bool ok = false;
+      for (auto a : allowed) ok = ok || it.key() == a;
+      if (!ok)
+        fail(where.empty() ? it.key() : where + "." + it.key(),
+             fmt::format("unknown field '{}'; expected one of: {}", it.key(), list));
+    }
+    for (auto r : required)
+      if (!obj.contains(r))
+        fail(where.empty() ? std::string(r) : where + "." + std::string(r),
+             fmt::format("missing required field '{}'", r));
+  }
+  double number(const json& obj, const std::string& where, const char* key) const {
+    const json& v = obj.at(key);
+    if (!v.is_number()) fail(where, fmt::format("expected a number, found {}", v.dump()));
+    return v.get<double>();
+  }
+  std::string string(const json& obj, const std::string& where, const char* key) const {
+    const json& v = obj.at(key);
+    if (!v.is_string()) fail(where, fmt::format("expected a string, found {}", v.dump()));
+    return v.get<std::string>();
+  }
+};
+
+std::string field(const std::string& parent, const char* key) {
+  return parent.empty() ? std::string(key) : parent + "." + key;
+}
+
+std::string fmt_opt(const std::optional<double>& v) { return v ? fmt::format("{}", *v) : "none"; }
+
+}  // namespace
+
+Case parse_case(const std::string& json_text, const std::string& manifest_path) {
+  const Ctx cx{manifest_path};
+  json j;
+  try {
+    j = json::parse(json_text);
+  } catch (const json::parse_error& e) {
+    std::size_t line = 1;
+    for (std::size_t i = 0; i < std::min<std::size_t>(e.byte, json_text.size()); ++i) line += json_text[i] == '\n';
+    cx.fail(fmt::format("line {}", line), fmt::format("not valid JSON ({})", e.what()));
+  }
+  if (!j.is_object()) cx.fail("", "the manifest must be a JSON object with \"format\": \"aerorom-case/1\"");
+
+  Case c;
+  c.manifest_path = manifest_path;
+  c.manifest_sha256 = sha256_hex(json_text);
+
+  // The format first, so that a manifest of another version gets the version message.
+  if (!j.contains("format")) cx.fail("format", "missing required field 'format'; expected \"aerorom-case/1\"");
+  if (!j["format"].is_string() || j["format"].get<std::string>() != "aerorom-case/1")
+    cx.fail("format", fmt::format("unsupported format {}; expected \"aerorom-case/1\"", j["format"].dump()));
+  cx.check_keys(j, "",
+                {"format", "name", "airfoil", "description", "chord_m", "speed_of_sound_mps", "control_surface",
+                 "loads", "runs"},
+                {"name", "chord_m", "speed_of_sound_mps", "runs"});
+
+  c.name = cx.string(j, "name", "name");
+  if (j.contains("airfoil")) c.airfoil = cx.string(j, "airfoil", "airfoil");
+  if (j.contains("description")) (void)cx.string(j, "description", "description");
+  c.chord_m = cx.number(j, "chord_m", "chord_m");
+  if (!(c.chord_m > 0)) cx.fail("chord_m", fmt::format("chord {} m; expected a length > 0", c.chord_m));
+  c.speed_of_sound_mps = cx.number(j, "speed_of_sound_mps", "speed_of_sound_mps");
+  if (!(c.speed_of_sound_mps > 0))
+    cx.fail("speed_of_sound_mps", fmt::format("speed of sound {} m/s; expected > 0", c.speed_of_sound_mps));
+
+  if (j.contains("control_surface")) {
+    const json& cs = j["control_surface"];
+    if (!cs.is_object())
+      cx.fail("control_surface", "expected an object {\"type\": none | plain_flap | microflap, \"x_c\": ...}");
+    cx.check_keys(cs, "control_surface", {"type", "x_c"}, {"type"});
+    c.control_surface = cx.string(cs, "control_surface.type", "type");
+    if (c.control_surface != "none" && c.control_surface != "plain_flap" && c.control_surface != "microflap")
+      cx.fail("control_surface.type",
+              fmt::format("unknown control surface '{}'; expected none, plain_flap or microflap", c.control_surface));
+    if (c.control_surface != "none") {
+      if (!cs.contains("x_c"))
+        cx.fail("control_surface.x_c",
+                fmt::format("missing required field 'x_c' (chordwise {} position, fraction of c)",
+                            c.control_surface == "plain_flap" ? "hinge" : "microflap"));
+      c.control_x_c = cx.number(cs, "control_surface.x_c", "x_c");
+      if (!(c.control_x_c > 0 && c.control_x_c < 1))
+        cx.fail("control_surface.x_c", fmt::format("x_c = {}; expected a chord fraction in (0, 1)", c.control_x_c));
+    } else if (cs.contains("x_c")) {
+      cx.fail("control_surface.x_c", "x_c given but the control surface type is none");
+    }
+  }
+  const bool has_cs = c.control_surface != "none";
+
+  if (j.contains("loads")) {
+    const json& l = j["loads"];
+    if (!l.is_array() || l.empty()) cx.fail("loads", "expected a non-empty array of cl, cm, cd, chm");
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      std::string w = fmt::format("loads[{}]", i);
+      if (!l[i].is_string()) cx.fail(w, fmt::format("expected one of cl, cm, cd, chm, found {}", l[i].dump()));
+      auto s = l[i].get<std::string>();
+      if (!parse_load(s)) cx.fail(w, fmt::format("unknown load '{}'; expected one of cl, cm, cd, chm", s));
+      for (const auto& prev : c.loads)
+        if (prev == s) cx.fail(w, fmt::format("load '{}' listed twice", s));
+      if (s == "chm" && !has_cs) cx.fail(w, "hinge moment 'chm' needs a control_surface (plain_flap or microflap)");
+      c.loads.push_back(s);
+    }
+  } else {
+    c.loads = {"cl", "cm", "cd"};
+  }
+
+  const json& runs = j["runs"];
+  if (!runs.is_array() || runs.empty()) cx.fail("runs", "expected a non-empty array of runs");
+  const std::filesystem::path dir = std::filesystem::path(manifest_path).parent_path();
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string w = fmt::format("runs[{}]", i);
+    const json& rj = runs[i];
+    if (!rj.is_object()) cx.fail(w, "expected a run object {\"file\": ..., \"mach\": ..., ...}");
+    cx.check_keys(rj, w,
+                  {"file", "format", "mach", "alpha_deg", "k", "motion", "pitch_axis_c", "amplitude_deg",
+                   "amplitude_c", "phase_deg", "delta_mean", "moment_ref_c", "t0_s", "time_step_s"},
+                  {"file", "mach"});
+    CaseRun r;
+    r.index = i;
+    r.file = cx.string(rj, field(w, "file"), "file");
+    if (r.file.empty()) cx.fail(field(w, "file"), "empty file name");
+    if (rj.contains("format")) {
+      auto s = cx.string(rj, field(w, "format"), "format");
+      auto f = parse_run_format(s);
+      if (!f) cx.fail(field(w, "format"), fmt::format("unknown format '{}'; expected one of {}", s, join(kFormatNames)));
+      r.format = *f;
+    }
+    const bool polar = r.format == RunFormat::polar;
+    const bool foreign = r.format == RunFormat::openfoam || r.format == RunFormat::openfoam_foundation ||
+                         r.format == RunFormat::su2;
+    r.mach = cx.number(rj, field(w, "mach"), "mach");
+    if (!(r.mach > 0 && r.mach < 1))
+      cx.fail(field(w, "mach"), fmt::format("Mach {} is outside (0, 1); expected a subsonic freestream Mach number", r.mach));
+    if (rj.contains("alpha_deg")) {
+      r.alpha_deg = cx.number(rj, field(w, "alpha_deg"), "alpha_deg");
+    } else if (!polar) {
+      cx.fail(field(w, "alpha_deg"), "missing required field 'alpha_deg' (mean angle of attack, deg)");
+    }
+    if (rj.contains("motion")) {
+      auto s = cx.string(rj, field(w, "motion"), "motion");
+      auto m = parse_motion_kind(s);
+      if (!m)
+        cx.fail(field(w, "motion"), fmt::format("unknown motion '{}'; expected one of {}", s, join(kMotionKindNames)));
+      r.motion = *m;
+    } else if (!polar) {
+      cx.fail(field(w, "motion"), fmt::format("missing required field 'motion'; expected one of {}", join(kMotionKindNames)));
+    }
+    if (polar && r.motion != MotionKind::steady)
+      cx.fail(field(w, "motion"), "a polar file holds static data: motion must be \"steady\"");
+    if (rj.contains("k")) {
+      r.k = cx.number(rj, field(w, "k"), "k");
+      if (!(*r.k > 0)) cx.fail(field(w, "k"), fmt::format("reduced frequency {}; expected k > 0", *r.k));
+      if (r.motion == MotionKind::steady)
+        cx.fail(field(w, "k"), "k given for a steady run; remove it or give an oscillatory motion");
+    } else if (is_oscillatory(r.motion)) {
+      cx.fail(field(w, "k"), fmt::format("missing reduced frequency k (> 0), required for motion '{}'", name(r.motion)));
+    }
+    auto opt = [&](const char* key, std::optional<double>& dst) {
+      if (rj.contains(key)) dst = cx.number(rj, field(w, key), key);
+    };
+    auto num = [&](const char* key, double& dst) {
+      if (rj.contains(key)) dst = cx.number(rj, field(w, key), key);
+    };
+    num("pitch_axis_c", r.pitch_axis_c);
+    opt("amplitude_deg", r.amplitude_deg);
+    opt("amplitude_c", r.amplitude_c);
+    opt("phase_deg", r.phase_deg);
+    num("delta_mean", r.delta_mean);
+    if (rj.contains("moment_ref_c")) {
+      r.moment_ref_c = cx.number(rj, field(w, "moment_ref_c"), "moment_ref_c");
+      r.moment_ref_c_given = true;
+    }
+    num("t0_s", r.t0_s);
+    opt("time_step_s", r.time_step_s);
+    if (r.amplitude_deg && !(*r.amplitude_deg > 0))
+      cx.fail(field(w, "amplitude_deg"), fmt::format("amplitude {} deg; expected > 0 (use phase_deg for sign)", *r.amplitude_deg));
+    if (r.amplitude_c && !(*r.amplitude_c > 0))
+      cx.fail(field(w, "amplitude_c"), fmt::format("amplitude {} c; expected > 0 (use phase_deg for sign)", *r.amplitude_c));
+    if (r.time_step_s && !(*r.time_step_s > 0))
+      cx.fail(field(w, "time_step_s"), fmt::format("time step {} s; expected > 0", *r.time_step_s));
+    if (r.time_step_s && r.format != RunFormat::su2)
+      cx.fail(field(w, "time_step_s"), "time_step_s is only used for format \"su2\" (history without Cur_Time)");
+
+    // Control surface consistency.
+    const auto& cs = c.control_surface;
+    if (r.motion == MotionKind::flap && cs != "plain_flap")
+      cx.fail(field(w, "motion"), fmt::format("motion 'flap' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
+    if (r.motion == MotionKind::microflap && cs != "microflap")
+      cx.fail(field(w, "motion"), fmt::format("motion 'microflap' needs control_surface.type \"microflap\" (case has '{}')", cs));
+    if (r.motion == MotionKind::D0 && !has_cs)
+      cx.fail(field(w, "motion"), "motion 'D0' needs a control_surface (plain_flap or microflap)");
+    if (r.motion == MotionKind::D1 && cs != "plain_flap")
+      cx.fail(field(w, "motion"), fmt::format("motion 'D1' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
+    if (r.delta_mean != 0 && !has_cs)
+      cx.fail(field(w, "delta_mean"), "delta_mean given but the case has no control_surface");
+
+    // Foreign formats carry no motion columns: the motion must be described analytically.
+    if (foreign) {
+      switch (r.motion) {
+        case MotionKind::pitch:
+        case MotionKind::flap:
+          if (!r.amplitude_deg)
+            cx.fail(field(w, "amplitude_deg"),
+                    fmt::format("missing amplitude_deg: format '{}' has no motion columns, so a {} run must give its "
+                                "amplitude (deg)", name(r.format), name(r.motion)));
+          break;
+        case MotionKind::plunge:
+        case MotionKind::microflap:
+          if (!r.amplitude_c)
+            cx.fail(field(w, "amplitude_c"),
+                    fmt::format("missing amplitude_c: format '{}' has no motion columns, so a {} run must give its "
+                                "amplitude (fraction of chord)", name(r.format), name(r.motion)));
+          break;
+        case MotionKind::steady: break;
+        default:
+          cx.fail(field(w, "motion"),
+                  fmt::format("motion '{}' needs recorded motion columns; format '{}' has none (use pitch, plunge, flap, "
+                              "microflap or steady, or convert the run to our csv format)", name(r.motion), name(r.format)));
+      }
+    }
+
+    std::filesystem::path p(r.file);
+    r.path = (p.is_absolute() ? p : dir / p).lexically_normal().string();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(r.path, ec))
+      cx.fail(field(w, "file"), fmt::format("file '{}' not found (looked for {}; paths are relative to the manifest)",
+                                            r.file, r.path));
+
+    for (const auto& q : c.runs) {
+      if (q.mach == r.mach && q.alpha_deg == r.alpha_deg && q.k == r.k && q.motion == r.motion &&
+          q.delta_mean == r.delta_mean && (q.format == RunFormat::polar) == polar)
+        cx.fail(w, fmt::format("duplicate of runs[{}] (same mach {}, alpha_deg {}, k {}, motion {}, delta_mean {}); "
+                               "expected one run per condition",
+                               q.index, r.mach, r.alpha_deg, fmt_opt(r.k), name(r.motion), r.delta_mean));
+    }
+    c.runs.push_back(std::move(r));
+  }
+  return c;
+}
+
+Case load_case(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the case manifest (file missing or unreadable)");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_case(ss.str(), path);
+}
+
+}  // namespace aerorom

@@ -1,0 +1,684 @@
+// Roger fit engine (design §4): constrained weighted linear least squares per (load, motion)
+// entry for fixed poles (R3.4-3.11), Ceres refinement of the poles by variable projection.
+//
+// Variable projection: for given poles gamma the linear coefficients c(gamma) are the
+// (constrained) least-squares solution, and Ceres minimises r(gamma) = W (y - A(gamma) c(gamma)).
+// The Jacobian is exact: Ceres autodiff (Jets) through the small dense Householder solves.
+// Poles are log-parameterised, gamma = exp(p), with Ceres bounds log(gamma_min) <= p <= log(gamma_max).
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fmt/format.h>
+#include <mutex>
+#include <thread>
+
+#include "aerorom/error.hpp"
+#include "aerorom/rfa.hpp"
+
+namespace aerorom {
+namespace {
+
+constexpr double kKMatchTol = 1e-9;         // constrain_k must equal a data k to this (absolute)
+constexpr double kUncertaintyFloor = 1e-3;  // sigma floor, fraction of the entry scale
+constexpr double kZeroScale = 1e-12;        // entry scale below this x the point's largest: "zero entry"
+constexpr double kRankTol = 1e-11;          // relative column-pivoted-QR rank threshold (scaled columns)
+constexpr double kPenaltyGain = 10.0;       // pole-distinctness penalty, x sqrt(2 initial cost)
+constexpr int kStride = 6;                  // Jet width of the dynamic autodiff
+
+template <class T>
+using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+
+/// One grid point, prepared for the least-squares fits.
+struct Point {
+  std::size_t iM = 0, iA = 0;
+  Eigen::MatrixXd Y;      // 2K x E targets: rows 0..K-1 Re Q - C0, rows K..2K-1 Im Q
+  Eigen::MatrixXd W;      // 2K x E weights of the residual rows
+  Eigen::VectorXd C0;     // E
+  Eigen::VectorXd scale;  // E  max_k |Q_ij|
+  bool uniform = true;    // W(:, e) constant per column: one factorisation serves every entry
+};
+
+struct Setup {
+  std::vector<double> k;   // data k > 0
+  std::vector<int> cons;   // indices into k of the equality constraints
+  std::size_t E = 0;       // entries = loads x motions
+  std::vector<Point> points;
+};
+
+/// Solve the (constrained) weighted LS of one point for poles g[0..n). C: (n+1) x E, R: 2K x E
+/// weighted residuals. Works for double and Jets.
+template <class T>
+void solve_point(const Setup& S, const Point& P, const T* g, int n, Mat<T>* Cout, Mat<T>* R) {
+  const int K = static_cast<int>(S.k.size());
+  const int m = 2 * K, p = n + 1;
+  const int E = static_cast<int>(S.E);
+  Mat<T> A(m, p);
+  for (int i = 0; i < K; ++i) {
+    const double k = S.k[static_cast<std::size_t>(i)];
+    A(i, 0) = T(0.0);
+    A(K + i, 0) = T(k);
+    for (int j = 0; j < n; ++j) {
+      T den = k * k + g[j] * g[j];
+      A(i, 1 + j) = T(k * k) / den;
+      A(K + i, 1 + j) = (k * g[j]) / den;
+    }
+  }
+  const int q = 2 * static_cast<int>(S.cons.size());
+  Mat<T> Y = P.Y.cast<T>();
+  Mat<T> C(p, E);
+  // Nullspace of the constraint rows B c = d: B^T = Q [Rb; 0], c = Q1 Rb^-T d + N z.
+  Mat<T> Q1, N, Rb;
+  if (q > 0) {
+    Mat<T> Bt(p, q);
+    for (int c = 0; c < static_cast<int>(S.cons.size()); ++c) {
+      Bt.col(2 * c) = A.row(S.cons[static_cast<std::size_t>(c)]).transpose();
+      Bt.col(2 * c + 1) = A.row(K + S.cons[static_cast<std::size_t>(c)]).transpose();
+    }
+    Eigen::HouseholderQR<Mat<T>> qb(Bt);
+    Mat<T> Qf = qb.householderQ();
+    Q1 = Qf.leftCols(q);
+    N = Qf.rightCols(p - q);
+    Rb = qb.matrixQR().topLeftCorner(q, q).template triangularView<Eigen::Upper>();
+  }
+  auto solve = [&](const Mat<T>& Aw, const Mat<T>& Yw, const Mat<T>& D) -> Mat<T> {
+    if (q == 0) return Eigen::HouseholderQR<Mat<T>>(Aw).solve(Yw);
+    Mat<T> cp = Q1 * Rb.transpose().template triangularView<Eigen::Lower>().solve(D);
+    Mat<T> AN = Aw * N;
+    Mat<T> z = Eigen::HouseholderQR<Mat<T>>(AN).solve(Yw - Aw * cp);
+    return cp + N * z;
+  };
+  auto dvals = [&](const Mat<T>& Ycols) {
+    Mat<T> D(q, Ycols.cols());
+    for (int c = 0; c < static_cast<int>(S.cons.size()); ++c) {
+      D.row(2 * c) = Ycols.row(S.cons[static_cast<std::size_t>(c)]);
+      D.row(2 * c + 1) = Ycols.row(K + S.cons[static_cast<std::size_t>(c)]);
+    }
+    return D;
+  };
+  if (P.uniform) {
+    C = solve(A, Y, dvals(Y));
+  } else {
+    for (int e = 0; e < E; ++e) {
+      Mat<T> w = P.W.col(e).cast<T>();
+      Mat<T> Aw = w.asDiagonal() * A;
+      Mat<T> Yw = w.cwiseProduct(Y.col(e));
+      C.col(e) = solve(Aw, Yw, dvals(Y.col(e)));
+    }
+  }
+  *R = (Y - A * C).cwiseProduct(P.W.cast<T>());
+  if (Cout) *Cout = std::move(C);
+}
+
+struct PointCost {
+  const Setup* S;
+  const Point* P;
+  int n;
+  template <class T>
+  bool operator()(T const* const* par, T* res) const {
+    std::vector<T> g(static_cast<std::size_t>(n));
+    for (int j = 0; j < n; ++j) g[static_cast<std::size_t>(j)] = exp(par[0][j]);
+    Mat<T> R;
+    solve_point<T>(*S, *P, g.data(), n, nullptr, &R);
+    Eigen::Map<Mat<T>>(res, R.rows(), R.cols()) = R;
+    return true;
+  }
+};
+
+/// Hinge penalty keeping consecutive poles at least min_ratio apart: w * max(0, log r - (p_{j+1} - p_j)).
+struct DistinctCost {
+  int n;
+  double log_ratio, w;
+  template <class T>
+  bool operator()(T const* const* par, T* res) const {
+    for (int j = 0; j + 1 < n; ++j) {
+      T v = T(log_ratio) - (par[0][j + 1] - par[0][j]);
+      res[j] = v > T(0.0) ? T(w / log_ratio) * v : T(0.0);
+    }
+    return true;
+  }
+};
+
+double data_cost(const Setup& S, const Point& P, const std::vector<double>& g) {
+  Mat<double> R;
+  solve_point<double>(S, P, g.data(), static_cast<int>(g.size()), nullptr, &R);
+  return 0.5 * R.squaredNorm();
+}
+
+std::string klist(const std::vector<double>& k) {
+  std::string s;
+  for (std::size_t i = 0; i < k.size(); ++i) s += (i ? ", " : "") + fmt::format("{:g}", k[i]);
+  return s;
+}
+
+/// Rank of the final LS matrix (columns scaled to unit norm).
+void check_rank(const Setup& S, const std::vector<double>& g, double mach, double alpha) {
+  const int K = static_cast<int>(S.k.size()), n = static_cast<int>(g.size());
+  Eigen::MatrixXd A(2 * K, n + 1);
+  for (int i = 0; i < K; ++i) {
+    const double k = S.k[static_cast<std::size_t>(i)];
+    A(i, 0) = 0;
+    A(K + i, 0) = k;
+    for (int j = 0; j < n; ++j) {
+      const double gj = g[static_cast<std::size_t>(j)], den = k * k + gj * gj;
+      A(i, 1 + j) = k * k / den;
+      A(K + i, 1 + j) = k * gj / den;
+    }
+  }
+  for (int j = 0; j <= n; ++j) A.col(j).normalize();
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+  qr.setThreshold(kRankTol);
+  if (qr.rank() < n + 1)
+    throw NumericError(fmt::format(
+        "the least-squares matrix for {} poles ({}) is rank deficient (rank {} of {}) at M = {:g}, "
+        "alpha = {:g} deg: the poles are too close together or the data frequencies ({}) cannot "
+        "separate them; use fewer poles or a --pole-list with well-separated poles",
+        n, klist(g), qr.rank(), n + 1, mach, alpha, klist(S.k)));
+}
+
+struct PoleSetResult {
+  std::vector<double> poles;
+  double initial_cost = 0, final_cost = 0;
+  int iterations = 0;
+  std::string termination;
+  bool kept_start = false;
+};
+
+/// Refine one pole set over the given points (grid sharing: all points; point sharing: one).
+PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::vector<double> g0,
+                     const FitOptions& o, int threads) {
+  PoleSetResult r;
+  std::sort(g0.begin(), g0.end());
+  for (auto* P : pts) r.initial_cost += data_cost(S, *P, g0);
+  r.poles = g0;
+  r.final_cost = r.initial_cost;
+  if (!o.refine) {
+    r.termination = "fixed poles";
+    return r;
+  }
+  const int n = static_cast<int>(g0.size());
+  std::vector<double> p(g0.size());
+  for (std::size_t j = 0; j < g0.size(); ++j) p[j] = std::log(g0[j]);
+  ceres::Problem problem;
+  const int nres = static_cast<int>(2 * S.k.size() * S.E);
+  for (auto* P : pts) {
+    auto* cf = new ceres::DynamicAutoDiffCostFunction<PointCost, kStride>(new PointCost{&S, P, n});
+    cf->AddParameterBlock(n);
+    cf->SetNumResiduals(nres);
+    problem.AddResidualBlock(cf, nullptr, p.data());
+  }
+  if (n > 1) {
+    const double w = kPenaltyGain * std::sqrt(2 * r.initial_cost) + 1e-12;
+    auto* cf = new ceres::DynamicAutoDiffCostFunction<DistinctCost, kStride>(
+        new DistinctCost{n, std::log(o.min_pole_ratio), w});
+    cf->AddParameterBlock(n);
+    cf->SetNumResiduals(n - 1);
+    problem.AddResidualBlock(cf, nullptr, p.data());
+  }
+  for (int j = 0; j < n; ++j) {
+    problem.SetParameterLowerBound(p.data(), j, std::log(o.gamma_min));
+    problem.SetParameterUpperBound(p.data(), j, std::log(o.gamma_max));
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.max_iterations;
+  so.function_tolerance = o.function_tolerance;
+  so.parameter_tolerance = o.parameter_tolerance;
+  so.gradient_tolerance = o.gradient_tolerance;
+  so.num_threads = threads;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary sum;
+  ceres::Solve(so, &problem, &sum);
+  r.iterations = static_cast<int>(sum.iterations.size()) - 1;
+  r.termination = ceres::TerminationTypeToString(sum.termination_type);
+  std::vector<double> g(g0.size());
+  for (std::size_t j = 0; j < g.size(); ++j) g[j] = std::exp(p[j]);
+  std::sort(g.begin(), g.end());
+  double c = 0;
+  bool finite = true;
+  for (auto* P : pts) c += data_cost(S, *P, g);
+  for (double v : g) finite = finite && std::isfinite(v);
+  if (finite && std::isfinite(c) && c <= r.initial_cost) {
+    r.poles = g;
+    r.final_cost = c;
+  } else {
+    r.kept_start = true;  // never end above the start
+  }
+  return r;
+}
+
+/// Validate the spectra and prepare the points (weights, targets).
+Setup prepare(const Spectra& s, const FitOptions& o) {
+  const std::string src = s.source_manifest.empty() ? "spectra of case '" + s.case_name + "'" : s.source_manifest;
+  const std::size_t nm = s.mach.size(), na = s.alpha_deg.size(), nk = s.k.size();
+  const std::size_t nl = s.loads.size(), nh = s.motions.size();
+  if (nm == 0 || na == 0 || nl == 0 || nh == 0)
+    throw InputError(src, "spectra grid", "empty Mach, alpha, load or motion axis");
+  if (nk < 2 || s.k[0] != 0.0)
+    throw InputError(src, "spectra k axis", "need k[0] = 0 (Q(0)) and at least one k > 0, got k = " + klist(s.k));
+  for (std::size_t i = 1; i < nk; ++i)
+    if (!(s.k[i] > s.k[i - 1])) throw InputError(src, "spectra k axis", "k must be strictly ascending, got k = " + klist(s.k));
+  if (s.Q.shape != std::vector<std::size_t>{nm, na, nk, nl, nh})
+    throw InputError(src, "Q", "shape does not match [mach][alpha][k][load][motion]");
+  if (o.use_uncertainty && s.uncertainty.shape != s.Q.shape)
+    throw InputError(src, "uncertainty", "shape does not match Q (needed by use_uncertainty)");
+  Setup S;
+  S.k.assign(s.k.begin() + 1, s.k.end());
+  S.E = nl * nh;
+  for (double kc : o.constrain_k) {
+    auto it = std::find_if(S.k.begin(), S.k.end(), [&](double v) { return std::abs(v - kc) <= kKMatchTol; });
+    if (it == S.k.end())
+      throw InputError("fit options", "constrain_k",
+                       fmt::format("k = {:g} is not a data frequency (k > 0) of the spectra: {}", kc, klist(S.k)));
+    int idx = static_cast<int>(it - S.k.begin());
+    if (std::find(S.cons.begin(), S.cons.end(), idx) == S.cons.end()) S.cons.push_back(idx);
+  }
+  const std::size_t K = S.k.size();
+  for (std::size_t i = 0; i < nm; ++i)
+    for (std::size_t j = 0; j < na; ++j) {
+      Point P;
+      P.iM = i;
+      P.iA = j;
+      P.Y.resize(static_cast<Eigen::Index>(2 * K), static_cast<Eigen::Index>(S.E));
+      P.W.resize(P.Y.rows(), P.Y.cols());
+      P.C0.resize(static_cast<Eigen::Index>(S.E));
+      P.scale.resize(static_cast<Eigen::Index>(S.E));
+      for (std::size_t l = 0; l < nl; ++l)
+        for (std::size_t h = 0; h < nh; ++h) {
+          const auto e = static_cast<Eigen::Index>(l * nh + h);
+          double mx = 0;
+          for (std::size_t q = 0; q < nk; ++q) {
+            const cplx v = s.Q(i, j, q, l, h);
+            if (!std::isfinite(v.real()) || !std::isfinite(v.imag()))
+              throw InputError(src, fmt::format("Q at M = {:g}, alpha = {:g} deg, k = {:g}, {}/{}", s.mach[i],
+                                                s.alpha_deg[j], s.k[q], name(s.loads[l]), name(s.motions[h])),
+                               "value is NaN or Inf");
+            mx = std::max(mx, std::abs(v));
+          }
+          P.scale(e) = mx;
+          P.C0(e) = s.Q(i, j, 0, l, h).real();
+          for (std::size_t q = 0; q < K; ++q) {
+            const cplx v = s.Q(i, j, q + 1, l, h);
+            P.Y(static_cast<Eigen::Index>(q), e) = v.real() - P.C0(e);
+            P.Y(static_cast<Eigen::Index>(K + q), e) = v.imag();
+          }
+        }
+      const double big = P.scale.maxCoeff();
+      for (Eigen::Index e = 0; e < P.scale.size(); ++e)
+        if (P.scale(e) <= kZeroScale * big) P.scale(e) = big > 0 ? big : 1.0;
+      for (std::size_t l = 0; l < nl; ++l)
+        for (std::size_t h = 0; h < nh; ++h) {
+          const auto e = static_cast<Eigen::Index>(l * nh + h);
+          for (std::size_t q = 0; q < K; ++q) {
+            double w = 1.0 / P.scale(e);
+            if (o.use_uncertainty) {
+              const double sig = s.uncertainty(i, j, q + 1, l, h);
+              w = 1.0 / std::max(std::isfinite(sig) ? sig : 0.0, kUncertaintyFloor * P.scale(e));
+            }
+            P.W(static_cast<Eigen::Index>(q), e) = w;
+            P.W(static_cast<Eigen::Index>(K + q), e) = w;
+          }
+        }
+      P.uniform = !o.use_uncertainty;
+      S.points.push_back(std::move(P));
+    }
+  return S;
+}
+
+/// Largest number of poles the data determine: unknowns per entry C1 + n <= 2 K rows.
+int max_poles(const Setup& S) { return 2 * static_cast<int>(S.k.size()) - 1; }
+
+std::string too_many(int n, const Setup& S) {
+  const int need = (n + 2) / 2;  // ceil((n + 1) / 2)
+  return fmt::format("{} poles need at least {} data frequencies (k > 0); the spectra have {} (k = {}): use --poles <= {}",
+                     n, need, S.k.size(), klist(S.k), max_poles(S));
+}
+
+struct Trial {
+  int n = 0;
+  std::vector<std::vector<double>> initial_poles, final_poles;  // per pole set
+  std::vector<std::vector<double>> point_poles;                 // per point (final)
+  double initial_cost = 0, final_cost = 0;
+  int iterations = 0;
+  std::string termination;
+  std::vector<std::string> warnings;
+  double initial_max_error = 0;
+};
+
+double point_max_error(const Setup& S, const Point& P, const std::vector<double>& g) {
+  Mat<double> R;
+  solve_point<double>(S, P, g.data(), static_cast<int>(g.size()), nullptr, &R);
+  // relative error |Q~ - Q| / scale: undo the row weights of the residual
+  const int K = static_cast<int>(S.k.size());
+  double mx = 0;
+  for (int e = 0; e < static_cast<int>(S.E); ++e)
+    for (int q = 0; q < K; ++q) {
+      const double re = R(q, e) / P.W(q, e), im = R(K + q, e) / P.W(K + q, e);
+      mx = std::max(mx, std::hypot(re, im) / P.scale(e));
+    }
+  return mx;
+}
+
+Trial run_order(const Setup& S, int n, const std::vector<double>& start, const FitOptions& o) {
+  Trial t;
+  t.n = n;
+  const double kmin = S.k.front(), kmax = S.k.back();
+  std::vector<double> g0 = start.empty() ? bode_poles(n, kmin, kmax) : start;
+  for (double& v : g0) v = std::clamp(v, o.gamma_min, o.gamma_max);
+  std::sort(g0.begin(), g0.end());
+  for (std::size_t j = 1; j < g0.size(); ++j)
+    if (g0[j] < g0[j - 1] * o.min_pole_ratio) {
+      if (!start.empty())
+        throw Error(fmt::format("fit options: initial poles {} are closer than the minimum ratio {:g} (min_pole_ratio)",
+                                klist(g0), o.min_pole_ratio));
+      g0[j] = g0[j - 1] * o.min_pole_ratio;  // after clamping to a bound
+    }
+  const std::size_t np = S.points.size();
+  for (const auto& P : S.points) t.initial_max_error = std::max(t.initial_max_error, point_max_error(S, P, g0));
+  if (o.sharing == PoleSharing::grid) {
+    std::vector<const Point*> pts;
+    for (const auto& P : S.points) pts.push_back(&P);
+    if (o.progress) o.progress(0, 1, fmt::format("refining {} poles", n));
+    PoleSetResult r = refine(S, pts, g0, o, std::max(1, o.threads));
+    t.initial_poles = {g0};
+    t.final_poles = {r.poles};
+    t.point_poles.assign(np, r.poles);
+    t.initial_cost = r.initial_cost;
+    t.final_cost = r.final_cost;
+    t.iterations = r.iterations;
+    t.termination = r.termination;
+    if (r.kept_start) t.warnings.push_back("the refinement ended above the initial cost; the initial poles were kept");
+    if (o.progress) o.progress(1, 1, fmt::format("refining {} poles", n));
+  } else {
+    std::vector<PoleSetResult> res(np);
+    std::atomic<std::size_t> next{0}, done{0};
+    std::mutex err_mu;
+    std::exception_ptr err;
+    auto worker = [&] {
+      for (std::size_t i = next++; i < np; i = next++) {
+        try {
+          res[i] = refine(S, {&S.points[i]}, g0, o, 1);
+        } catch (...) {
+          std::lock_guard lk(err_mu);
+          if (!err) err = std::current_exception();
+        }
+        const std::size_t d = ++done;
+        if (o.progress) o.progress(d, np, fmt::format("refining {} poles per point", n));
+      }
+    };
+    const int nt = std::max(1, std::min<int>(o.threads, static_cast<int>(np)));
+    std::vector<std::thread> th;
+    for (int i = 1; i < nt; ++i) th.emplace_back(worker);
+    worker();
+    for (auto& x : th) x.join();
+    if (err) std::rethrow_exception(err);
+    std::vector<std::string> terms;
+    int kept = 0;
+    for (auto& r : res) {
+      t.initial_poles.push_back(g0);
+      t.final_poles.push_back(r.poles);
+      t.point_poles.push_back(r.poles);
+      t.initial_cost += r.initial_cost;
+      t.final_cost += r.final_cost;
+      t.iterations += r.iterations;
+      kept += r.kept_start;
+      if (std::find(terms.begin(), terms.end(), r.termination) == terms.end()) terms.push_back(r.termination);
+    }
+    for (std::size_t i = 0; i < terms.size(); ++i) t.termination += (i ? "," : "") + terms[i];
+    if (kept)
+      t.warnings.push_back(fmt::format("at {} grid point(s) the refinement ended above the initial cost; the initial poles were kept", kept));
+  }
+  return t;
+}
+
+std::string utc_now() {
+  std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char b[32];
+  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return b;
+}
+
+}  // namespace
+
+void FitOptions::validate() const {
+  auto bad = [](const std::string& field, const std::string& problem) { throw Error("fit options: " + field + ": " + problem); };
+  if (pole_list.empty() && target_error <= 0 && (n_poles < 1 || n_poles > 30)) bad("n_poles", fmt::format("must be in 1..30 (got {})", n_poles));
+  if (!pole_list.empty() && target_error > 0) bad("pole_list", "cannot be combined with target_error (automatic order)");
+  if (!(target_error >= 0) || !std::isfinite(target_error)) bad("target_error", "must be a finite number >= 0");
+  if (max_auto_poles < 1 || max_auto_poles > 30) bad("max_auto_poles", "must be in 1..30");
+  if (!(gamma_min > 0) || !(gamma_max > gamma_min) || !std::isfinite(gamma_max))
+    bad("gamma_min/gamma_max", fmt::format("need 0 < gamma_min < gamma_max (got {:g}, {:g})", gamma_min, gamma_max));
+  if (!(min_pole_ratio > 1)) bad("min_pole_ratio", "must be > 1");
+  for (double g : pole_list)
+    if (!(g >= gamma_min && g <= gamma_max))
+      bad("pole_list", fmt::format("pole {:g} is outside [gamma_min, gamma_max] = [{:g}, {:g}]", g, gamma_min, gamma_max));
+  for (double k : constrain_k)
+    if (!(k > 0)) bad("constrain_k", fmt::format("constraint frequencies must be > 0 (k = 0 is always imposed); got {:g}", k));
+  if (max_iterations < 0) bad("max_iterations", "must be >= 0");
+  if (threads < 1) bad("threads", "must be >= 1");
+}
+
+nlohmann::json FitOptions::json() const {
+  return {{"n_poles", n_poles}, {"pole_list", pole_list},
+          {"pole_sharing", sharing == PoleSharing::grid ? "grid" : "point"},
+          {"target_error", target_error}, {"max_auto_poles", max_auto_poles},
+          {"gamma_min", gamma_min}, {"gamma_max", gamma_max}, {"min_pole_ratio", min_pole_ratio},
+          {"refine", refine}, {"use_uncertainty", use_uncertainty}, {"constrain_k", constrain_k},
+          {"reduce_poles", reduce_poles}, {"max_iterations", max_iterations}};
+}
+
+ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
+  const auto t0 = std::chrono::steady_clock::now();
+  o.validate();
+  Setup S = prepare(s, o);
+  FitSummary sum;
+  const int nmax = max_poles(S);
+  const int ncons = 2 * static_cast<int>(S.cons.size());
+  auto check_n = [&](int n) {
+    if (n + 1 < ncons)
+      throw NumericError(fmt::format("{} equality constraints (constrain_k = {}) need at least {} poles; got {}",
+                                     S.cons.size(), klist(o.constrain_k), ncons - 1, n));
+  };
+  Trial best;
+  if (o.target_error > 0) {
+    sum.auto_order = true;
+    const int top = std::min(o.max_auto_poles, nmax);
+    bool met = false;
+    for (int n = std::max(1, ncons - 1); n <= top; ++n) {
+      Trial t = run_order(S, n, {}, o);
+      double mx = 0;
+      for (std::size_t i = 0; i < S.points.size(); ++i) mx = std::max(mx, point_max_error(S, S.points[i], t.point_poles[i]));
+      sum.order_trials.emplace_back(n, mx);
+      best = std::move(t);
+      if (mx <= o.target_error) {
+        met = true;
+        break;
+      }
+    }
+    if (sum.order_trials.empty()) throw NumericError(too_many(std::max(1, ncons - 1), S));
+    if (!met)
+      sum.warnings.push_back(fmt::format("target error {:g} not met with up to {} poles (best {:.3g} with {}); {}",
+                                         o.target_error, top, sum.order_trials.back().second, best.n,
+                                         top < o.max_auto_poles ? "the data frequencies allow no more poles" : "raise max_auto_poles"));
+  } else {
+    int n = o.pole_list.empty() ? o.n_poles : static_cast<int>(o.pole_list.size());
+    std::vector<double> start = o.pole_list;
+    if (n > nmax) {
+      if (!o.reduce_poles) throw NumericError(too_many(n, S));
+      sum.warnings.push_back(too_many(n, S) + "; reduced to " + std::to_string(nmax) + " poles");
+      n = nmax;
+      if (!start.empty()) start.clear();
+    }
+    check_n(n);
+    best = run_order(S, n, start, o);
+  }
+  for (std::size_t i = 0; i < S.points.size(); ++i)
+    check_rank(S, best.point_poles[i], s.mach[S.points[i].iM], s.alpha_deg[S.points[i].iA]);
+
+  // Coefficients and metrics.
+  const std::size_t nm = s.mach.size(), na = s.alpha_deg.size(), nl = s.loads.size(), nh = s.motions.size();
+  const std::size_t n = static_cast<std::size_t>(best.n), K = S.k.size();
+  ModelData m;
+  m.case_name = s.case_name;
+  m.airfoil = s.airfoil;
+  m.control_surface = s.control_surface;
+  m.control_x_c = s.control_x_c;
+  m.chord_m = s.chord_m;
+  m.speed_of_sound_mps = s.speed_of_sound_mps;
+  m.mach = s.mach;
+  m.alpha_deg = s.alpha_deg;
+  m.loads = s.loads;
+  m.motions = s.motions;
+  m.sharing = o.sharing;
+  m.n_poles = best.n;
+  m.poles = NdArray<double>({nm, na, n});
+  m.coefficients = NdArray<double>({nm, na, n + 2, nl, nh});
+  m.max_rel_error = NdArray<double>({nm, na, nl, nh});
+  m.rms_rel_error = NdArray<double>({nm, na, nl, nh});
+  sum.point_max_rel_error = NdArray<double>({nm, na});
+  for (std::size_t ip = 0; ip < S.points.size(); ++ip) {
+    const Point& P = S.points[ip];
+    const auto& g = best.point_poles[ip];
+    Mat<double> C, R;
+    solve_point<double>(S, P, g.data(), static_cast<int>(n), &C, &R);
+    for (std::size_t j = 0; j < n; ++j) m.poles(P.iM, P.iA, j) = g[j];
+    for (std::size_t l = 0; l < nl; ++l)
+      for (std::size_t h = 0; h < nh; ++h) {
+        const auto e = static_cast<Eigen::Index>(l * nh + h);
+        m.coefficients(P.iM, P.iA, 0, l, h) = P.C0(e);
+        for (std::size_t t = 0; t <= n; ++t) m.coefficients(P.iM, P.iA, t + 1, l, h) = C(static_cast<Eigen::Index>(t), e);
+        // errors over every k of the spectra (k = 0 included: C0 = Re Q(0), so it is |Im Q(0)|)
+        std::vector<double> coef(n + 2);
+        for (std::size_t t = 0; t < n + 2; ++t) coef[t] = m.coefficients(P.iM, P.iA, t, l, h);
+        double mx = 0, ss = 0;
+        for (std::size_t q = 0; q <= K; ++q) {
+          const double kq = q == 0 ? 0.0 : S.k[q - 1];
+          const double err = std::abs(roger_eval(kq, g, coef) - s.Q(P.iM, P.iA, q, l, h)) / P.scale(e);
+          ss += err * err;
+          if (err > mx) mx = err;
+          if (err > sum.worst.error) sum.worst = {s.mach[P.iM], s.alpha_deg[P.iA], kq, s.loads[l], s.motions[h], err};
+        }
+        m.max_rel_error(P.iM, P.iA, l, h) = mx;
+        m.rms_rel_error(P.iM, P.iA, l, h) = std::sqrt(ss / static_cast<double>(K + 1));
+        sum.point_max_rel_error(P.iM, P.iA) = std::max(sum.point_max_rel_error(P.iM, P.iA), mx);
+      }
+  }
+  m.statics = s.statics;
+  if (o.keep_spectra) m.spectra = s;
+
+  sum.n_poles = best.n;
+  sum.termination = best.termination;
+  sum.iterations = best.iterations;
+  sum.initial_cost = best.initial_cost;
+  sum.final_cost = best.final_cost;
+  sum.initial_poles = best.initial_poles;
+  sum.final_poles = best.final_poles;
+  sum.initial_max_rel_error = best.initial_max_error;
+  sum.final_max_rel_error = sum.worst.error;
+  sum.max_rel_error = m.max_rel_error;
+  sum.rms_rel_error = m.rms_rel_error;
+  for (auto& w : best.warnings) sum.warnings.push_back(w);
+  sum.status = sum.warnings.empty() ? Status::ok : Status::warning;
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  sum.message = fmt::format("{} poles ({} sharing), cost {:.4g} -> {:.4g}, max relative error {:.3g} -> {:.3g} "
+                            "(worst {}/{} at M = {:g}, alpha = {:g} deg, k = {:g})",
+                            best.n, o.sharing == PoleSharing::grid ? "grid" : "point", sum.initial_cost, sum.final_cost,
+                            sum.initial_max_rel_error, sum.final_max_rel_error, name(sum.worst.load),
+                            name(sum.worst.motion), sum.worst.mach, sum.worst.alpha_deg, sum.worst.k);
+
+  m.provenance["software"] = std::string("aerorom ") + AEROROM_VERSION;
+  m.provenance["created"] = utc_now();
+  m.provenance["source_manifest"] = s.source_manifest;
+  m.provenance["source_manifest_sha256"] = s.source_manifest_sha256;
+  m.provenance["fit_options"] = o.json().dump();
+  m.provenance["fit_summary"] = nlohmann::json{{"status", std::string(name(sum.status))}, {"message", sum.message},
+                                               {"termination", sum.termination}, {"iterations", sum.iterations},
+                                               {"initial_cost", sum.initial_cost}, {"final_cost", sum.final_cost}}
+                                    .dump();
+  if (summary) *summary = std::move(sum);
+  return m;
+}
+
+nlohmann::json FitSummary::json(const Spectra& s) const {
+  nlohmann::json j;
+  j["status"] = std::string(name(status));
+  j["message"] = message;
+  j["termination"] = termination;
+  j["iterations"] = iterations;
+  j["n_poles"] = n_poles;
+  j["auto_order"] = auto_order;
+  auto trials = nlohmann::json::array();
+  for (auto& [n, e] : order_trials) trials.push_back({{"n_poles", n}, {"max_rel_error", e}});
+  j["order_trials"] = trials;
+  j["initial_cost"] = initial_cost;
+  j["final_cost"] = final_cost;
+  j["initial_max_rel_error"] = initial_max_rel_error;
+  j["final_max_rel_error"] = final_max_rel_error;
+  j["initial_poles"] = initial_poles;
+  j["final_poles"] = final_poles;
+  j["worst"] = {{"mach", worst.mach}, {"alpha_deg", worst.alpha_deg}, {"k", worst.k},
+                {"load", std::string(name(worst.load))}, {"motion", std::string(name(worst.motion))},
+                {"rel_error", worst.error}};
+  auto pts = nlohmann::json::array();
+  const std::size_t nm = s.mach.size(), na = s.alpha_deg.size();
+  if (max_rel_error.shape.size() == 4)
+    for (std::size_t i = 0; i < nm; ++i)
+      for (std::size_t a = 0; a < na; ++a) {
+        nlohmann::json p{{"mach", s.mach[i]}, {"alpha_deg", s.alpha_deg[a]}, {"max_rel_error", point_max_rel_error(i, a)}};
+        auto ent = nlohmann::json::array();
+        for (std::size_t l = 0; l < s.loads.size(); ++l)
+          for (std::size_t h = 0; h < s.motions.size(); ++h)
+            ent.push_back({{"load", std::string(name(s.loads[l]))}, {"motion", std::string(name(s.motions[h]))},
+                           {"max_rel_error", max_rel_error(i, a, l, h)}, {"rms_rel_error", rms_rel_error(i, a, l, h)}});
+        p["entries"] = ent;
+        pts.push_back(p);
+      }
+  j["points"] = pts;
+  j["warnings"] = warnings;
+  j["seconds"] = seconds;
+  return j;
+}
+
+std::string FitSummary::text(const Spectra& s) const {
+  auto poles = [](const std::vector<std::vector<double>>& p) {
+    if (p.empty()) return std::string("-");
+    std::string r = klist(p.front());
+    if (p.size() > 1) r += fmt::format(" (first of {} per-point sets)", p.size());
+    return r;
+  };
+  std::string t = fmt::format("fit: {}\n  {}\n", name(status), message);
+  t += fmt::format("  termination: {}, {} iterations, {:.3f} s\n", termination, iterations, seconds);
+  if (auto_order) {
+    t += "  automatic order:";
+    for (auto& [n, e] : order_trials) t += fmt::format(" {}:{:.3g}", n, e);
+    t += "\n";
+  }
+  t += fmt::format("  initial poles: {}\n  final poles:   {}\n", poles(initial_poles), poles(final_poles));
+  t += fmt::format("  cost: initial {:.6g}  final {:.6g}\n", initial_cost, final_cost);
+  t += fmt::format("  max relative error: initial {:.3g}  final {:.3g}\n", initial_max_rel_error, final_max_rel_error);
+  t += fmt::format("  worst entry: {}/{} at M = {:g}, alpha = {:g} deg, k = {:g}: {:.3g}\n", name(worst.load),
+                   name(worst.motion), worst.mach, worst.alpha_deg, worst.k, worst.error);
+  if (max_rel_error.shape.size() == 4) {
+    t += "  per-entry max relative error over the grid:\n";
+    for (std::size_t l = 0; l < s.loads.size(); ++l)
+      for (std::size_t h = 0; h < s.motions.size(); ++h) {
+        double mx = 0, rms = 0;
+        for (std::size_t i = 0; i < s.mach.size(); ++i)
+          for (std::size_t a = 0; a < s.alpha_deg.size(); ++a) {
+            mx = std::max(mx, max_rel_error(i, a, l, h));
+            rms = std::max(rms, rms_rel_error(i, a, l, h));
+          }
+        t += fmt::format("    {:>3}/{:<2}  max {:.3g}  rms(worst point) {:.3g}\n", name(s.loads[l]), name(s.motions[h]), mx, rms);
+      }
+  }
+  for (auto& w : warnings) t += "  warning: " + w + "\n";
+  return t;
+}
+
+}  // namespace aerorom

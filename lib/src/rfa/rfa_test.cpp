@@ -1,0 +1,346 @@
+// Acceptance tests of the Roger fit (issue 3): manufactured Roger data, exact Theodorsen data,
+// cost guarantee, data-limited order, equality constraints, Bode start, scheduled response.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "aerorom/error.hpp"
+#include "aerorom/rfa.hpp"
+
+namespace aerorom {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Poles of manufactured data recovered to this relative accuracy (issue 3 acceptance).
+constexpr double kPoleTol = 1e-6;
+// Coefficients of manufactured data recovered to this (relative to max(1, |C|); issue 3).
+constexpr double kCoefTol = 1e-8;
+// Exact Theodorsen data, 6 refined poles: max |Q~ - Q| / max|Q| over 0.02..0.2 (issue 3).
+constexpr double kTheodorsenTol = 6e-5;
+// Equality constraint met to round-off (relative to the entry scale).
+constexpr double kConstraintTol = 1e-12;
+
+std::vector<double> data_k() {
+  std::vector<double> k{0.0};
+  for (int i = 1; i <= 10; ++i) k.push_back(0.02 * i);
+  return k;
+}
+
+Spectra empty_spectra(std::vector<double> mach, std::vector<double> alpha, std::vector<double> k,
+                      std::vector<Load> loads, std::vector<Motion> motions) {
+  Spectra s;
+  s.case_name = "test";
+  s.mach = std::move(mach);
+  s.alpha_deg = std::move(alpha);
+  s.k = std::move(k);
+  s.loads = std::move(loads);
+  s.motions = std::move(motions);
+  s.Q = NdArray<cplx>({s.mach.size(), s.alpha_deg.size(), s.k.size(), s.loads.size(), s.motions.size()});
+  s.uncertainty = NdArray<double>(s.Q.shape, 1e-4);
+  return s;
+}
+
+// Theodorsen's function with Hankel functions of the 2nd kind (design §3).
+cplx theodorsen(double k) {
+  if (k == 0) return 1.0;
+  const cplx h0(std::cyl_bessel_j(0.0, k), -std::cyl_neumann(0.0, k));
+  const cplx h1(std::cyl_bessel_j(1.0, k), -std::cyl_neumann(1.0, k));
+  return h1 / (h1 + cplx(0, 1) * h0);
+}
+
+// Thin-airfoil Q (design §3): rows cl, cm; columns W0, W1.
+cplx thin_airfoil(double k, int load, int motion) {
+  const cplx ik(0, k), C = theodorsen(k);
+  if (load == 0) return motion == 0 ? 2 * kPi * C + kPi * ik : 2 * kPi * C + kPi / 2 * ik;
+  return motion == 0 ? -kPi / 4 * ik : -kPi / 4 - 3 * kPi / 16 * ik;
+}
+
+Spectra theodorsen_spectra(std::vector<double> k) {
+  Spectra s = empty_spectra({0.3}, {0.0}, std::move(k), {Load::cl, Load::cm}, {Motion::W0, Motion::W1});
+  for (std::size_t q = 0; q < s.k.size(); ++q)
+    for (int l = 0; l < 2; ++l)
+      for (int h = 0; h < 2; ++h) s.Q(0, 0, q, l, h) = thin_airfoil(s.k[q], l, h);
+  return s;
+}
+
+struct RogerTruth {
+  std::vector<double> poles;
+  std::vector<std::vector<double>> coef;  // [entry][term]
+};
+
+RogerTruth random_roger(std::mt19937& rng, int n, std::size_t entries) {
+  std::uniform_real_distribution<double> u(0, 1), c(-2, 2);
+  RogerTruth t;
+  double g = 0.02 * std::exp(u(rng) * std::log(1.25));
+  for (int j = 0; j < n; ++j) {
+    t.poles.push_back(g);
+    g *= 2.0 + 0.5 * u(rng);  // ratio >= 2, all inside 0.02..0.2 for n <= 3
+  }
+  for (std::size_t e = 0; e < entries; ++e) {
+    std::vector<double> cc(static_cast<std::size_t>(n) + 2);
+    for (auto& v : cc) v = c(rng);
+    t.coef.push_back(cc);
+  }
+  return t;
+}
+
+void fill_roger(Spectra& s, std::size_t iM, std::size_t iA, const RogerTruth& t) {
+  const std::size_t nh = s.motions.size();
+  for (std::size_t q = 0; q < s.k.size(); ++q)
+    for (std::size_t l = 0; l < s.loads.size(); ++l)
+      for (std::size_t h = 0; h < nh; ++h) s.Q(iM, iA, q, l, h) = roger_eval(s.k[q], t.poles, t.coef[l * nh + h]);
+}
+
+void expect_recovered(const ModelData& m, std::size_t iM, std::size_t iA, const RogerTruth& t) {
+  const std::size_t nh = m.motions.size();
+  for (std::size_t j = 0; j < t.poles.size(); ++j)
+    EXPECT_NEAR(m.poles(iM, iA, j), t.poles[j], kPoleTol * t.poles[j]) << "pole " << j;
+  for (std::size_t l = 0; l < m.loads.size(); ++l)
+    for (std::size_t h = 0; h < nh; ++h)
+      for (std::size_t term = 0; term < t.poles.size() + 2; ++term) {
+        const double want = t.coef[l * nh + h][term];
+        EXPECT_NEAR(m.coefficients(iM, iA, term, l, h), want, kCoefTol * std::max(1.0, std::abs(want)))
+            << "entry " << l << "," << h << " term " << term;
+      }
+}
+
+TEST(RfaBasis, RogerEvalMatchesBasis) {
+  const std::vector<double> g{0.05, 0.3};
+  const std::vector<double> c{1.0, -0.5, 2.0, 3.0};
+  const double k = 0.13;
+  auto b = roger_basis(k, g);
+  cplx sum = 0;
+  for (std::size_t t = 0; t < c.size(); ++t) sum += c[t] * b[t];
+  EXPECT_NEAR(std::abs(sum - roger_eval(k, g, c)), 0.0, 1e-15);
+  // ik/(ik + g) = (k^2 + i k g)/(g^2 + k^2) (R3.6)
+  EXPECT_NEAR(b[2].real(), k * k / (k * k + 0.05 * 0.05), 1e-15);
+  EXPECT_NEAR(b[2].imag(), k * 0.05 / (k * k + 0.05 * 0.05), 1e-15);
+  EXPECT_EQ(roger_eval(0.0, g, c), cplx(1.0, 0.0));
+}
+
+TEST(RfaBode, InitialPoleRule) {
+  EXPECT_NEAR(bode_poles(1, 0.02, 0.2)[0], std::sqrt(0.004), 1e-15);
+  auto p2 = bode_poles(2, 0.02, 0.2);
+  ASSERT_EQ(p2.size(), 2u);
+  EXPECT_NEAR(p2[0], 0.015, 1e-15);
+  EXPECT_NEAR(p2[1], 0.35, 1e-15);
+  auto p3 = bode_poles(3, 0.02, 0.2);
+  ASSERT_EQ(p3.size(), 3u);
+  EXPECT_NEAR(p3[1], 0.11, 1e-15);
+  auto p7 = bode_poles(7, 0.02, 0.2);
+  const std::vector<double> want{0.015, 0.05, 0.08, 0.11, 0.14, 0.17, 0.35};
+  ASSERT_EQ(p7.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(p7[i], want[i], 1e-14) << i;
+  EXPECT_THROW(bode_poles(0, 0.02, 0.2), Error);
+  EXPECT_THROW(bode_poles(3, 0.2, 0.02), Error);
+}
+
+TEST(RfaFit, ManufacturedRogerRecoveredFromBodeStart) {
+  for (unsigned seed : {1u, 2u, 3u, 4u, 5u}) {
+    std::mt19937 rng(seed);
+    const int n = seed % 2 ? 3 : 2;
+    Spectra s = empty_spectra({0.3}, {2.0}, data_k(), {Load::cl, Load::cm, Load::cd}, {Motion::W0, Motion::W1});
+    RogerTruth t = random_roger(rng, n, 6);
+    fill_roger(s, 0, 0, t);
+    FitOptions o;
+    o.n_poles = n;
+    FitSummary sum;
+    ModelData m = fit(s, o, &sum);
+    SCOPED_TRACE(::testing::Message() << "seed " << seed << ": " << sum.message);
+    EXPECT_EQ(m.n_poles, n);
+    expect_recovered(m, 0, 0, t);
+    EXPECT_LE(sum.final_cost, sum.initial_cost);
+    EXPECT_LT(sum.final_max_rel_error, 1e-9);
+  }
+}
+
+TEST(RfaFit, ManufacturedPointSharingAndUncertaintyWeights) {
+  // Two grid points with different poles: point sharing recovers each set; uncertainty weights
+  // (per-row weights, per-entry factorisations) do not change an exact fit.
+  Spectra s = empty_spectra({0.3, 0.5}, {0.0}, data_k(), {Load::cl, Load::cm}, {Motion::W0, Motion::W1});
+  std::mt19937 rng(11);
+  RogerTruth a = random_roger(rng, 2, 4), b = random_roger(rng, 2, 4);
+  fill_roger(s, 0, 0, a);
+  fill_roger(s, 1, 0, b);
+  std::uniform_real_distribution<double> u(1e-5, 1e-3);
+  for (auto& v : s.uncertainty.data) v = u(rng);
+  FitOptions o;
+  o.n_poles = 2;
+  o.sharing = PoleSharing::point;
+  o.use_uncertainty = true;
+  FitSummary sum;
+  ModelData m = fit(s, o, &sum);
+  EXPECT_EQ(m.sharing, PoleSharing::point);
+  EXPECT_EQ(sum.final_poles.size(), 2u);
+  expect_recovered(m, 0, 0, a);
+  expect_recovered(m, 1, 0, b);
+}
+
+TEST(RfaFit, TheodorsenSixPoles) {
+  Spectra s = theodorsen_spectra(data_k());
+  FitOptions fixed;
+  fixed.refine = false;
+  FitSummary sb, sr;
+  ModelData mb = fit(s, fixed, &sb);
+  ModelData mr = fit(s, FitOptions{}, &sr);
+  // dense check between the data points
+  auto dense_error = [&](const ModelData& m) {
+    double worst = 0;
+    std::vector<double> g(6);
+    for (int j = 0; j < 6; ++j) g[static_cast<std::size_t>(j)] = m.poles(0, 0, j);
+    for (int l = 0; l < 2; ++l)
+      for (int h = 0; h < 2; ++h) {
+        double scale = 0;
+        for (double k : s.k) scale = std::max(scale, std::abs(thin_airfoil(k, l, h)));
+        std::vector<double> c(8);
+        for (std::size_t t = 0; t < 8; ++t) c[t] = m.coefficients(0, 0, t, l, h);
+        for (int i = 0; i <= 1800; ++i) {
+          const double k = 0.02 + 0.0001 * i;
+          worst = std::max(worst, std::abs(roger_eval(k, g, c) - thin_airfoil(k, l, h)) / scale);
+        }
+      }
+    return worst;
+  };
+  const double eb = dense_error(mb), er = dense_error(mr);
+  std::printf("[ Theodorsen ] 6 poles: Bode max rel error %.3e (dense), %.3e (data); refined %.3e (dense), %.3e (data); "
+              "cost %.3e -> %.3e, %d iterations\n",
+              eb, sb.final_max_rel_error, er, sr.final_max_rel_error, sr.initial_cost, sr.final_cost, sr.iterations);
+  std::printf("[ Theodorsen ] refined poles:");
+  for (int j = 0; j < 6; ++j) std::printf(" %.6g", mr.poles(0, 0, j));
+  std::printf("\n");
+  RecordProperty("bode_dense_max_rel_error", std::to_string(eb));
+  RecordProperty("refined_dense_max_rel_error", std::to_string(er));
+  EXPECT_LE(er, kTheodorsenTol);
+  EXPECT_LE(sr.final_cost, sr.initial_cost);
+  EXPECT_NEAR(sr.initial_cost, sb.final_cost, 1e-15 + 1e-12 * sb.final_cost);
+  EXPECT_GT(eb, er);
+  // C0 = Q(0) imposed
+  EXPECT_NEAR(mr.coefficients(0, 0, 0, 0, 0), 2 * kPi, 1e-14);
+}
+
+TEST(RfaFit, RefinedCostNeverAboveStart) {
+  Spectra s = theodorsen_spectra(data_k());
+  for (int iters : {0, 1, 3}) {
+    FitOptions o;
+    o.pole_list = {0.001, 0.5, 9.0};  // poor start
+    o.max_iterations = iters;
+    FitSummary sum;
+    fit(s, o, &sum);
+    EXPECT_LE(sum.final_cost, sum.initial_cost) << iters;
+    if (iters == 0) {
+      EXPECT_EQ(sum.final_cost, sum.initial_cost);
+      EXPECT_EQ(sum.final_poles[0], sum.initial_poles[0]);
+    }
+  }
+}
+
+TEST(RfaFit, TooManyPolesForTheData) {
+  Spectra s = theodorsen_spectra({0.0, 0.05, 0.1, 0.2});
+  FitOptions o;
+  o.n_poles = 6;
+  try {
+    fit(s, o, nullptr);
+    FAIL() << "expected NumericError";
+  } catch (const NumericError& e) {
+    EXPECT_STREQ(e.what(),
+                 "6 poles need at least 4 data frequencies (k > 0); the spectra have 3 (k = 0.05, 0.1, 0.2): "
+                 "use --poles <= 5");
+  }
+  o.reduce_poles = true;
+  FitSummary sum;
+  ModelData m = fit(s, o, &sum);
+  EXPECT_EQ(m.n_poles, 5);
+  EXPECT_EQ(sum.status, Status::warning);
+  ASSERT_FALSE(sum.warnings.empty());
+  EXPECT_NE(sum.warnings[0].find("reduced to 5 poles"), std::string::npos);
+}
+
+TEST(RfaFit, EqualityConstraintMetExactly) {
+  Spectra s = theodorsen_spectra(data_k());
+  FitOptions o;
+  o.n_poles = 2;  // a coarse fit, so the constraint is active
+  o.constrain_k = {0.1};
+  FitSummary sum;
+  ModelData m = fit(s, o, &sum);
+  FitOptions free2;
+  free2.n_poles = 2;
+  FitSummary sf;
+  ModelData mf = fit(s, free2, &sf);
+  const std::vector<double> g{m.poles(0, 0, 0), m.poles(0, 0, 1)};
+  const std::vector<double> gf{mf.poles(0, 0, 0), mf.poles(0, 0, 1)};
+  double free_err = 0;
+  for (int l = 0; l < 2; ++l)
+    for (int h = 0; h < 2; ++h) {
+      std::vector<double> c(4), cf(4);
+      for (std::size_t t = 0; t < 4; ++t) {
+        c[t] = m.coefficients(0, 0, t, l, h);
+        cf[t] = mf.coefficients(0, 0, t, l, h);
+      }
+      const cplx want = thin_airfoil(0.1, l, h);
+      EXPECT_NEAR(std::abs(roger_eval(0.1, g, c) - want), 0.0, kConstraintTol * std::abs(thin_airfoil(0, l, h)) + 1e-14)
+          << l << "," << h;
+      free_err = std::max(free_err, std::abs(roger_eval(0.1, gf, cf) - want));
+    }
+  EXPECT_GT(free_err, 1e-6);  // without the constraint the fit is not exact there
+  o.constrain_k = {0.11};
+  EXPECT_THROW(fit(s, o, nullptr), InputError);
+}
+
+TEST(RfaFit, AutomaticOrderPicksSmallestSufficient) {
+  std::mt19937 rng(7);
+  Spectra s = empty_spectra({0.3}, {0.0}, data_k(), {Load::cl}, {Motion::W0, Motion::W1});
+  RogerTruth t = random_roger(rng, 2, 2);
+  fill_roger(s, 0, 0, t);
+  FitOptions o;
+  o.target_error = 1e-9;
+  FitSummary sum;
+  ModelData m = fit(s, o, &sum);
+  EXPECT_TRUE(sum.auto_order);
+  EXPECT_EQ(m.n_poles, 2);
+  ASSERT_EQ(sum.order_trials.size(), 2u);
+  EXPECT_GT(sum.order_trials[0].second, 1e-9);
+  EXPECT_LE(sum.order_trials[1].second, 1e-9);
+}
+
+TEST(RfaFit, BadOptionsAndInput) {
+  Spectra s = theodorsen_spectra(data_k());
+  FitOptions o;
+  o.gamma_min = 0;
+  EXPECT_THROW(fit(s, o, nullptr), Error);
+  o = FitOptions{};
+  o.pole_list = {0.05, 0.051};  // closer than min_pole_ratio
+  EXPECT_THROW(fit(s, o, nullptr), Error);
+  o = FitOptions{};
+  s.Q(0, 0, 3, 0, 0) = cplx(std::nan(""), 0);
+  EXPECT_THROW(fit(s, o, nullptr), InputError);
+}
+
+TEST(RfaSchedule, FrequencyResponseIsPchipOfCoefficients) {
+  // Coefficients linear in Mach and alpha: PCHIP reproduces linear data exactly.
+  ModelData m;
+  m.mach = {0.3, 0.5, 0.7};
+  m.alpha_deg = {0.0, 4.0};
+  m.loads = {Load::cl};
+  m.motions = {Motion::W0};
+  m.n_poles = 1;
+  m.poles = NdArray<double>({3, 2, 1}, 0.1);
+  m.coefficients = NdArray<double>({3, 2, 3, 1, 1});
+  auto lin = [](double M, double a, std::size_t t) { return 1.0 + t + 2.0 * M - 0.1 * a * (t + 1.0); };
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 2; ++j)
+      for (std::size_t t = 0; t < 3; ++t) m.coefficients(i, j, t, 0, 0) = lin(m.mach[i], m.alpha_deg[j], t);
+  const std::vector<double> k{0.0, 0.05, 0.2};
+  auto r = frequency_response(m, 0.42, 1.5, k);
+  EXPECT_FALSE(r.clamped);
+  for (std::size_t q = 0; q < k.size(); ++q) {
+    const std::vector<double> c{lin(0.42, 1.5, 0), lin(0.42, 1.5, 1), lin(0.42, 1.5, 2)};
+    EXPECT_NEAR(std::abs(r.Q(q, 0, 0) - roger_eval(k[q], std::vector<double>{0.1}, c)), 0.0, 1e-13);
+  }
+  EXPECT_TRUE(frequency_response(m, 0.9, 1.5, k).clamped);
+}
+
+}  // namespace
+}  // namespace aerorom

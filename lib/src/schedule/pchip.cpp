@@ -1,0 +1,196 @@
+// Shape-preserving piecewise cubic Hermite interpolation (Fritsch-Carlson, as MATLAB pchip):
+// R3.24-3.30 of the reference, with the weighted harmonic mean for unequal spacing and
+// one-sided three-point end slopes.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "aerorom/error.hpp"
+#include "aerorom/schedule.hpp"
+
+namespace aerorom {
+namespace {
+
+int sgn(double v) { return (v > 0) - (v < 0); }
+
+/// Interior node between intervals of width h0 (before) and h1 (after) with divided
+/// differences del0, del1: 0 unless both have the same strict sign, else the weighted harmonic
+/// mean (w1 + w2) / d = w1 / del0 + w2 / del1, w1 = 2 h1 + h0, w2 = h1 + 2 h0.
+inline double interior_slope(double h0, double h1, double del0, double del1) {
+  if (sgn(del0) * sgn(del1) <= 0) return 0.0;
+  const double w1 = 2 * h1 + h0, w2 = h1 + 2 * h0;
+  return (w1 + w2) * del0 * del1 / (w1 * del1 + w2 * del0);
+}
+
+/// End node: one-sided three-point formula, shape-preserving (MATLAB pchipend). h0/del0 is the
+/// interval at the end, h1/del1 its neighbour.
+inline double end_slope(double h0, double h1, double del0, double del1) {
+  double d = ((2 * h0 + h1) * del0 - h0 * del1) / (h0 + h1);
+  if (sgn(d) != sgn(del0)) return 0.0;
+  if (sgn(del0) != sgn(del1) && std::abs(d) > std::abs(3 * del0)) return 3 * del0;
+  return d;
+}
+
+/// Slope at node k of an axis with n >= 2 nodes, from values g(j) (any indexable).
+template <class G>
+inline double node_slope(const std::vector<double>& x, const std::vector<double>& inv_h, std::size_t k, G&& g) {
+  const std::size_t n = x.size();
+  if (n == 2) return (g(1) - g(0)) * inv_h[0];
+  if (k == 0) {
+    return end_slope(x[1] - x[0], x[2] - x[1], (g(1) - g(0)) * inv_h[0], (g(2) - g(1)) * inv_h[1]);
+  }
+  if (k == n - 1) {
+    return end_slope(x[n - 1] - x[n - 2], x[n - 2] - x[n - 3], (g(n - 1) - g(n - 2)) * inv_h[n - 2],
+                     (g(n - 2) - g(n - 3)) * inv_h[n - 3]);
+  }
+  return interior_slope(x[k] - x[k - 1], x[k + 1] - x[k], (g(k) - g(k - 1)) * inv_h[k - 1],
+                        (g(k + 1) - g(k)) * inv_h[k]);
+}
+
+void check_axis(std::span<const double> x, const char* what) {
+  if (x.empty()) throw Error(fmt::format("PCHIP: {} axis is empty", what));
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i])) throw Error(fmt::format("PCHIP: {} axis node {} is not finite", what, i));
+    if (i > 0 && !(x[i] > x[i - 1]))
+      throw Error(fmt::format("PCHIP: {} axis is not strictly increasing at node {} ({} after {})", what, i, x[i],
+                              x[i - 1]));
+  }
+}
+
+std::vector<double> inverse_widths(std::span<const double> x) {
+  std::vector<double> r(x.size() > 1 ? x.size() - 1 : 0);
+  for (std::size_t i = 0; i + 1 < x.size(); ++i) r[i] = 1.0 / (x[i + 1] - x[i]);
+  return r;
+}
+
+}  // namespace
+
+std::vector<double> pchip_slopes(std::span<const double> x, std::span<const double> y) {
+  check_axis(x, "interpolation");
+  if (y.size() != x.size())
+    throw Error(fmt::format("PCHIP: {} values for {} nodes", y.size(), x.size()));
+  const std::size_t n = x.size();
+  std::vector<double> d(n, 0.0);
+  if (n == 1) return d;
+  const std::vector<double> xv(x.begin(), x.end());
+  const auto inv_h = inverse_widths(x);
+  auto g = [&](std::size_t j) { return y[j]; };
+  for (std::size_t k = 0; k < n; ++k) d[k] = node_slope(xv, inv_h, k, g);
+  return d;
+}
+
+AxisPos locate(std::span<const double> x, double q) {
+  AxisPos p;
+  const std::size_t n = x.size();
+  if (n == 0) throw Error("PCHIP: locate on an empty axis");
+  if (n == 1) {
+    p.clamped = !(q == x[0]);
+    return p;
+  }
+  if (!(q >= x.front())) {  // also catches NaN
+    p.i = 0;
+    p.h = x[1] - x[0];
+    p.s = 0;
+    p.clamped = true;
+    return p;
+  }
+  if (q >= x.back()) {
+    p.i = n - 2;
+    p.h = x[n - 1] - x[n - 2];
+    p.s = p.h;
+    p.clamped = q > x.back();
+    return p;
+  }
+  // first node > q, minus one: x[i] <= q < x[i+1]
+  auto it = std::upper_bound(x.begin(), x.end(), q);
+  p.i = static_cast<std::size_t>(it - x.begin()) - 1;
+  p.h = x[p.i + 1] - x[p.i];
+  p.s = q - x[p.i];
+  return p;
+}
+
+HermiteWeights hermite_weights(const AxisPos& p) {
+  // R3.26 in t = s / h: exact 1/0 weights at t = 0 and t = 1.
+  const double t = p.s / p.h, u = 1.0 - t;
+  return {{u * u * (1 + 2 * t), t * t * (3 - 2 * t), p.h * t * u * u, -p.h * t * t * u}};
+}
+
+double pchip_eval(std::span<const double> x, std::span<const double> y, double q) {
+  const auto d = pchip_slopes(x, y);
+  if (x.size() == 1) return y[0];
+  const auto p = locate(x, q);
+  const auto w = hermite_weights(p);
+  return w.w[0] * y[p.i] + w.w[1] * y[p.i + 1] + w.w[2] * d[p.i] + w.w[3] * d[p.i + 1];
+}
+
+PchipGrid::PchipGrid(std::vector<std::vector<double>> axes, std::size_t width, std::vector<double> values)
+    : axes_(std::move(axes)), width_(width), values_(std::move(values)) {
+  if (axes_.empty() || axes_.size() > kMaxDims)
+    throw Error(fmt::format("PCHIP grid: {} axes given, 1..{} supported", axes_.size(), kMaxDims));
+  if (width_ == 0) throw Error("PCHIP grid: zero values per node");
+  std::size_t nodes = 1;
+  for (std::size_t d = 0; d < axes_.size(); ++d) {
+    check_axis(axes_[d], fmt::format("grid axis {}", d).c_str());
+    inv_h_.push_back(inverse_widths(axes_[d]));
+    nodes *= axes_[d].size();
+  }
+  if (values_.size() != nodes * width_)
+    throw Error(fmt::format("PCHIP grid: {} values given, expected {} nodes x {} = {}", values_.size(), nodes, width_,
+                            nodes * width_));
+  for (double v : values_)
+    if (!std::isfinite(v)) throw Error("PCHIP grid: node values must be finite");
+  // innermost-axis slopes for every line of nodes along it
+  const auto& xi = axes_.back();
+  const std::size_t ni = xi.size(), lines = nodes / ni;
+  slopes_.assign(values_.size(), 0.0);
+  if (ni >= 2) {
+    for (std::size_t l = 0; l < lines; ++l)
+      for (std::size_t e = 0; e < width_; ++e) {
+        auto g = [&](std::size_t j) { return values_[(l * ni + j) * width_ + e]; };
+        for (std::size_t k = 0; k < ni; ++k) slopes_[(l * ni + k) * width_ + e] = node_slope(xi, inv_h_.back(), k, g);
+      }
+  }
+}
+
+PchipGrid::Query PchipGrid::locate(std::span<const double> q) const {
+  if (q.size() < axes_.size()) throw Error(fmt::format("PCHIP grid: {} coordinates for {} axes", q.size(), axes_.size()));
+  Query r;
+  for (std::size_t d = 0; d < axes_.size(); ++d) {
+    r.pos[d] = aerorom::locate(axes_[d], q[d]);
+    r.w[d] = hermite_weights(r.pos[d]);
+    if (r.pos[d].clamped) r.clamped |= 1u << d;
+  }
+  return r;
+}
+
+double PchipGrid::nested(const Query& q, std::size_t d, std::size_t base, std::size_t e) const {
+  const auto& x = axes_[d];
+  const std::size_t n = x.size(), off = base * n;
+  const AxisPos& p = q.pos[d];
+  const double* w = q.w[d].w;
+  if (d + 1 == axes_.size()) {  // innermost: precomputed slopes
+    const std::size_t a = (off + p.i) * width_ + e;
+    if (n == 1 || p.s == 0) return values_[a];
+    const std::size_t b = a + width_;
+    return w[0] * values_[a] + w[1] * values_[b] + w[2] * slopes_[a] + w[3] * slopes_[b];
+  }
+  if (n == 1 || p.s == 0) return nested(q, d + 1, off + p.i, e);
+  if (p.s == p.h) return nested(q, d + 1, off + p.i + 1, e);
+  // window [lo, hi] of at most 4 nodes holds every value the slopes at i and i+1 need
+  const std::size_t i = p.i, lo = i > 0 ? i - 1 : 0, hi = std::min(i + 2, n - 1);
+  double win[4];
+  for (std::size_t j = lo; j <= hi; ++j) win[j - lo] = nested(q, d + 1, off + j, e);
+  auto g = [&](std::size_t j) { return win[j - lo]; };
+  const double d0 = node_slope(x, inv_h_[d], i, g), d1 = node_slope(x, inv_h_[d], i + 1, g);
+  return w[0] * g(i) + w[1] * g(i + 1) + w[2] * d0 + w[3] * d1;
+}
+
+double PchipGrid::eval(const Query& q, std::size_t e) const { return nested(q, 0, 0, e); }
+
+void PchipGrid::eval(const Query& q, std::span<double> out) const {
+  if (out.size() < width_) throw Error(fmt::format("PCHIP grid: output holds {} values, {} needed", out.size(), width_));
+  for (std::size_t e = 0; e < width_; ++e) out[e] = nested(q, 0, 0, e);
+}
+
+}  // namespace aerorom

@@ -1,0 +1,335 @@
+#include "spectral/harmonic.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "aerorom/error.hpp"
+
+namespace aerorom::spectral {
+namespace {
+
+constexpr int kP = 1 + 2 * kHarmonics;  // columns of the harmonic basis: mean, (cos, sin) x 5
+// Loads whose fundamental is below this fraction of the largest load fundamental are compared
+// against that floor (a load with ~no response, e.g. cd in a linear run, must not fail the
+// periodicity check or blow up the nonlinearity index on noise alone).
+constexpr double kScaleFloor = 0.1;
+// A load's start transient is fitted only when its oldest whole cycle differs from the newest by
+// more than cycle_tolerance * kTransientGate (otherwise there is nothing visible to remove).
+constexpr double kTransientGate = 0.05;
+// The fitted transient is kept only when it is statistically significant: the drop of the residual
+// sum of squares over the residual variance (an F statistic with 2 extra parameters) above this.
+constexpr double kTransientF = 50.0;
+// Candidate decay times: kTauGrid values log-spaced over [T / 20, record span], then a golden-section
+// refinement of kTauRefine steps in log tau around the best grid value.
+constexpr int kTauGrid = 12;
+// A removal may not worsen the agreement of the cycles already periodic without it by more than this factor.
+constexpr double kTransientKeepSlack = 1.5;
+constexpr int kTauRefine = 8;
+// Samples per cycle needed for 5 harmonics with some redundancy.
+constexpr int kMinSamplesPerCycle = 4 * kP;
+
+using Mat = Eigen::Matrix<double, Eigen::Dynamic, kP>;
+using Vec = Eigen::Matrix<double, kP, 1>;
+using Gram = Eigen::Matrix<double, kP, kP>;
+
+// Basis rows [1, cos wt, sin wt, ..., cos 5wt, sin 5wt] for samples [i0, i1).
+Mat basis(std::span<const double> t, std::size_t i0, std::size_t i1, double w) {
+  Mat B(static_cast<Eigen::Index>(i1 - i0), kP);
+  for (std::size_t i = i0; i < i1; ++i) {
+    const auto r = static_cast<Eigen::Index>(i - i0);
+    const double c1 = std::cos(w * t[i]), s1 = std::sin(w * t[i]);
+    double c = c1, s = s1;
+    B(r, 0) = 1.0;
+    for (int n = 1; n <= kHarmonics; ++n) {
+      B(r, 2 * n - 1) = c;
+      B(r, 2 * n) = s;
+      const double cn = c * c1 - s * s1, sn = s * c1 + c * s1;
+      c = cn;
+      s = sn;
+    }
+  }
+  return B;
+}
+
+struct Window {
+  std::size_t i0 = 0, i1 = 0;
+  Mat B;
+  Eigen::LDLT<Gram> ldlt;
+  Gram Ginv;
+  void build(std::span<const double> t, std::size_t a, std::size_t b, double w) {
+    i0 = a;
+    i1 = b;
+    B = basis(t, a, b, w);
+    Gram G = B.transpose() * B;
+    ldlt.compute(G);
+    Ginv = ldlt.solve(Gram::Identity());
+  }
+  Eigen::Map<const Eigen::VectorXd> view(std::span<const double> y) const {
+    return {y.data() + i0, static_cast<Eigen::Index>(i1 - i0)};
+  }
+  Vec solve(std::span<const double> y) const { return ldlt.solve(B.transpose() * view(y)); }
+};
+
+cplx fundamental(const Vec& beta, int n = 1) { return {beta(2 * n - 1), -beta(2 * n)}; }
+
+double median_step(std::span<const double> t) {
+  std::vector<double> d(t.size() - 1);
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) d[i] = t[i + 1] - t[i];
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  return d[d.size() / 2];
+}
+
+struct Transient {
+  double c = 0, tau = 0, drss = 0;
+};
+
+// Best c * exp(-(t - t0)/tau) added to the harmonic basis over the whole record.
+Transient fit_transient_term(std::span<const double> t, const Window& w, std::span<const double> y,
+                             double tau_lo, double tau_hi) {
+  const auto y_ = w.view(y);
+  const Vec By = w.B.transpose() * y_;
+  const Vec beta0 = w.ldlt.solve(By);
+  const double t0 = t[w.i0];
+  const auto n = static_cast<Eigen::Index>(w.i1 - w.i0);
+  Eigen::VectorXd e(n);
+  auto eval = [&](double tau) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double x = (t[w.i0 + static_cast<std::size_t>(i)] - t0) / tau;
+      e(i) = x > 40 ? 0.0 : std::exp(-x);
+    }
+    const Vec g = w.B.transpose() * e;
+    const double d = e.squaredNorm() - g.dot(w.Ginv * g);
+    if (!(d > 0)) return Transient{};
+    const double num = e.dot(y_) - g.dot(beta0);
+    return Transient{num / d, tau, num * num / d};
+  };
+  const double r = std::log(tau_hi / tau_lo);
+  Transient best;
+  int ib = 0;
+  for (int k = 0; k < kTauGrid; ++k) {
+    auto tr = eval(tau_lo * std::exp(r * k / (kTauGrid - 1)));
+    if (tr.drss > best.drss) best = tr, ib = k;
+  }
+  // golden section in log tau on the bracket around the best grid value
+  double a = std::log(tau_lo) + r * std::max(ib - 1, 0) / (kTauGrid - 1);
+  double b = std::log(tau_lo) + r * std::min(ib + 1, kTauGrid - 1) / (kTauGrid - 1);
+  constexpr double g = 0.6180339887498949;
+  double x1 = b - g * (b - a), x2 = a + g * (b - a);
+  Transient f1 = eval(std::exp(x1)), f2 = eval(std::exp(x2));
+  for (int it = 0; it < kTauRefine; ++it) {
+    if (f1.drss > f2.drss) {
+      b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = eval(std::exp(x1));
+    } else {
+      a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = eval(std::exp(x2));
+    }
+  }
+  for (const auto& f : {f1, f2})
+    if (f.drss > best.drss) best = f;
+  return best;
+}
+
+}  // namespace
+
+HarmonicFit fit_harmonics(std::span<const double> t, std::span<const double> y, double omega, int nh) {
+  if (nh < 1 || nh > kHarmonics) throw Error(fmt::format("fit_harmonics: nh = {} outside 1..{}", nh, kHarmonics));
+  if (t.size() != y.size() || t.size() < static_cast<std::size_t>(kP))
+    throw Error("fit_harmonics: need equally long t and y with at least 11 samples");
+  const int p = 1 + 2 * nh;
+  Mat B = basis(t, 0, t.size(), omega);
+  Eigen::MatrixXd Bp = B.leftCols(p);
+  Eigen::Map<const Eigen::VectorXd> yv(y.data(), static_cast<Eigen::Index>(y.size()));
+  Eigen::VectorXd beta = Bp.colPivHouseholderQr().solve(yv);
+  HarmonicFit f;
+  f.mean = beta(0);
+  for (int n = 1; n <= nh; ++n) f.X.emplace_back(beta(2 * n - 1), -beta(2 * n));
+  f.residual_rms = std::sqrt((yv - Bp * beta).squaredNorm() / static_cast<double>(y.size()));
+  return f;
+}
+
+RunAnalysis analyze_run(const std::string& file, std::span<const double> t, double omega,
+                        const std::vector<std::span<const double>>& motions,
+                        const std::vector<std::span<const double>>& loads, const HarmonicOptions& opt) {
+  const std::size_t N = t.size();
+  if (N < 2) throw InputError(file, "", "fewer than two samples: nothing to analyse");
+  if (!(omega > 0) || !std::isfinite(omega))
+    throw InputError(file, "", fmt::format("oscillatory run needs a positive frequency (omega = {})", omega));
+  for (auto& s : motions)
+    if (s.size() != N) throw Error(file + ": motion signal length differs from the time column");
+  for (auto& s : loads)
+    if (s.size() != N) throw Error(file + ": load signal length differs from the time column");
+  const double T = 2 * std::numbers::pi / omega;
+  const double dt = median_step(t);
+  // A sample stands for the interval around it: the record spans [t0 - dt/2, t_end + dt/2].
+  const double t_hi = t[N - 1] + 0.5 * dt;
+  const double span = t[N - 1] - t[0] + dt;
+  const int Nc = static_cast<int>(std::floor(span / T + 1e-6));
+  RunAnalysis ra;
+  ra.cycles_total = Nc;
+  if (Nc < opt.min_cycles)
+    throw InputError(file, "time_s",
+                     fmt::format("the record spans {:.3g} s = {:.2f} periods of T = {:.4g} s (k and Mach of the run); "
+                                 "at least {} whole cycles are needed",
+                                 span, span / T, T, opt.min_cycles));
+  // Cycle j (0 = last) covers [t_hi - (j+1) T, t_hi - j T).
+  auto index_at = [&](double tc) {
+    return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), tc) - t.begin());
+  };
+  std::vector<std::size_t> edge(static_cast<std::size_t>(Nc) + 1);
+  for (int j = 0; j <= Nc; ++j) edge[static_cast<std::size_t>(j)] = j == 0 ? N : index_at(t_hi - j * T);
+  for (int j = 0; j < Nc; ++j) {
+    auto n = edge[static_cast<std::size_t>(j)] - edge[static_cast<std::size_t>(j) + 1];
+    if (n < static_cast<std::size_t>(kMinSamplesPerCycle))
+      throw InputError(file, "time_s",
+                       fmt::format("cycle {} from the end holds {} samples; at least {} per cycle are needed to resolve "
+                                   "5 harmonics",
+                                   j + 1, n, kMinSamplesPerCycle));
+  }
+  std::vector<Window> cyc(static_cast<std::size_t>(Nc));
+  for (int j = 0; j < Nc; ++j)
+    cyc[static_cast<std::size_t>(j)].build(t, edge[static_cast<std::size_t>(j) + 1], edge[static_cast<std::size_t>(j)], omega);
+
+  const std::size_t L = loads.size();
+  auto cycle_X = [&](std::span<const double> y) {
+    std::vector<cplx> X(static_cast<std::size_t>(Nc));
+    for (int j = 0; j < Nc; ++j) X[static_cast<std::size_t>(j)] = fundamental(cyc[static_cast<std::size_t>(j)].solve(y));
+    return X;
+  };
+  std::vector<std::vector<cplx>> cx(L);
+  for (std::size_t l = 0; l < L; ++l) cx[l] = cycle_X(loads[l]);
+  auto scales = [&]() {
+    double big = 0;
+    for (std::size_t l = 0; l < L; ++l) big = std::max(big, std::abs(cx[l][0]));
+    std::vector<double> s(L);
+    for (std::size_t l = 0; l < L; ++l) s[l] = std::max({std::abs(cx[l][0]), kScaleFloor * big, 1e-300});
+    return s;
+  };
+
+  // Per-load relative change between consecutive cycles (j = 0: last two).
+  auto changes = [&](const std::vector<cplx>& X, double scale) {
+    std::vector<double> c(static_cast<std::size_t>(Nc) - 1);
+    for (std::size_t j = 0; j + 1 < static_cast<std::size_t>(Nc); ++j) c[j] = std::abs(X[j] - X[j + 1]) / scale;
+    return c;
+  };
+  auto kept_cycles = [&](const std::vector<double>& ch) {
+    int mm = 1;
+    if (!ch.empty() && ch[0] > opt.cycle_tolerance) return 1;
+    while (mm < Nc && ch[static_cast<std::size_t>(mm) - 1] <= opt.cycle_tolerance) ++mm;
+    return mm;
+  };
+
+  // Optional start-transient removal on the loads whose cycles show one. A removal is kept only
+  // when it is significant (F test) and does not make the cycles that are already periodic
+  // without it agree less well (a non-exponential settling must not be "corrected" into a bias).
+  std::vector<std::vector<double>> cleaned(L);
+  std::vector<std::span<const double>> lsig(loads.begin(), loads.end());
+  std::vector<SignalAmplitude> la(L);
+  if (opt.fit_transient && Nc >= 2) {
+    auto sc = scales();
+    std::vector<double> overall(static_cast<std::size_t>(Nc) - 1, 0.0);
+    for (std::size_t l = 0; l < L; ++l) {
+      auto c = changes(cx[l], sc[l]);
+      for (std::size_t j = 0; j < c.size(); ++j) overall[j] = std::max(overall[j], c[j]);
+    }
+    const int m_raw = kept_cycles(overall);
+    auto worst = [&](const std::vector<double>& c) {
+      double w_ = 0;
+      for (int j = 0; j + 1 < m_raw; ++j) w_ = std::max(w_, c[static_cast<std::size_t>(j)]);
+      return w_;
+    };
+    Window whole;
+    bool built = false;
+    for (std::size_t l = 0; l < L; ++l) {
+      const double change = std::abs(cx[l][0] - cx[l][static_cast<std::size_t>(Nc) - 1]) / sc[l];
+      if (change <= opt.cycle_tolerance * kTransientGate) continue;
+      if (!built) whole.build(t, 0, N, omega), built = true;
+      auto tr = fit_transient_term(t, whole, loads[l], T / 20, span);
+      const auto n = static_cast<double>(N);
+      const Vec beta0 = whole.solve(loads[l]);
+      const double rss0 = (whole.view(loads[l]) - whole.B * beta0).squaredNorm();
+      const double rss1 = std::max(rss0 - tr.drss, 0.0);
+      const double var1 = rss1 / std::max(n - kP - 2, 1.0);
+      if (!(tr.drss > kTransientF * var1) || !(tr.drss > 1e-24 * n * sc[l] * sc[l])) continue;
+      std::vector<double> y(loads[l].begin(), loads[l].end());
+      for (std::size_t i = 0; i < N; ++i) y[i] -= tr.c * std::exp(-(t[i] - t[0]) / tr.tau);
+      auto X = cycle_X(y);
+      if (worst(changes(X, sc[l])) > kTransientKeepSlack * worst(changes(cx[l], sc[l])) + 1e-12) continue;
+      cleaned[l] = std::move(y);
+      lsig[l] = cleaned[l];
+      cx[l] = std::move(X);
+      la[l].transient_removed = true;
+      la[l].transient_amplitude = tr.c;
+      la[l].transient_tau = tr.tau;
+      ra.transient_fitted = true;
+    }
+  }
+
+  // Periodicity: relative change between consecutive cycles, from the end.
+  auto sc = scales();
+  std::vector<double> change(static_cast<std::size_t>(Nc) - 1, 0.0);
+  for (std::size_t j = 0; j + 1 < static_cast<std::size_t>(Nc); ++j)
+    for (std::size_t l = 0; l < L; ++l) change[j] = std::max(change[j], std::abs(cx[l][j] - cx[l][j + 1]) / sc[l]);
+  ra.last_two_change = change.empty() ? 0.0 : change[0];
+  int m = 1;
+  if (!change.empty() && change[0] > opt.cycle_tolerance) {
+    if (!opt.allow_transient)
+      throw NumericError(fmt::format(
+          "{}: the run never becomes periodic: its last two cycles differ by {:.2f} % of the load amplitude "
+          "(tolerance {:.2f} %); run the CFD longer, raise --cycle-tolerance, or pass --allow-transient",
+          file, 100 * change[0], 100 * opt.cycle_tolerance));
+    ra.periodic = false;
+    ra.cycle_residual = change[0];
+    ra.note = fmt::format("never periodic: last two cycles differ by {:.2f} % (allowed by --allow-transient; last cycle used)",
+                          100 * change[0]);
+  } else {
+    while (m < Nc && change[static_cast<std::size_t>(m) - 1] <= opt.cycle_tolerance) {
+      ra.cycle_residual = std::max(ra.cycle_residual, change[static_cast<std::size_t>(m) - 1]);
+      ++m;
+    }
+  }
+  ra.cycles_used = m;
+
+  Window kept;
+  kept.build(t, edge[static_cast<std::size_t>(m)], N, omega);
+  const double nk = static_cast<double>(N - edge[static_cast<std::size_t>(m)]);
+  auto amplitude = [&](std::span<const double> y, const std::vector<cplx>* percycle, SignalAmplitude a) {
+    const Vec beta = kept.solve(y);
+    a.mean = beta(0);
+    for (int n = 1; n <= kHarmonics; ++n) a.X[static_cast<std::size_t>(n) - 1] = fundamental(beta, n);
+    const double rss = (kept.view(y) - kept.B * beta).squaredNorm();
+    a.residual_rms = std::sqrt(rss / nk);
+    const double var = rss / std::max(nk - kP, 1.0);
+    a.sigma_fit = std::sqrt(var * (kept.Ginv(1, 1) + kept.Ginv(2, 2)));
+    if (percycle) {
+      const auto& X = *percycle;
+      if (m >= 2) {
+        cplx mean = 0;
+        for (int j = 0; j < m; ++j) mean += X[static_cast<std::size_t>(j)];
+        mean /= static_cast<double>(m);
+        double s2 = 0;
+        for (int j = 0; j < m; ++j) s2 += std::norm(X[static_cast<std::size_t>(j)] - mean);
+        a.sigma_scatter = std::sqrt(s2 / (m - 1) / m);
+      } else if (Nc >= 2) {
+        a.sigma_scatter = std::abs(X[0] - X[1]);
+      }
+    }
+    a.sigma = std::max(a.sigma_fit, a.sigma_scatter);
+    return a;
+  };
+  for (auto& s : motions) ra.motions.push_back(amplitude(s, nullptr, {}));
+  for (std::size_t l = 0; l < L; ++l) ra.loads.push_back(amplitude(lsig[l], &cx[l], la[l]));
+  double big = 0;
+  for (auto& a : ra.loads) big = std::max(big, std::abs(a.X[0]));
+  for (auto& a : ra.loads) {
+    double h = 0;
+    for (int n = 2; n <= kHarmonics; ++n) h += std::norm(a.X[static_cast<std::size_t>(n) - 1]);
+    const double den = std::max({std::abs(a.X[0]), kScaleFloor * big, 1e-300});
+    ra.nonlinearity = std::max(ra.nonlinearity, std::sqrt(h) / den);
+  }
+  return ra;
+}
+
+}  // namespace aerorom::spectral

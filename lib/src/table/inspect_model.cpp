@@ -1,0 +1,180 @@
+// `aerorom inspect model.h5`: grid, loads / motions, poles, fit error map, worst points and entries.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "aerorom/inspect.hpp"
+#include "aerorom/model.hpp"
+
+namespace aerorom {
+namespace {
+
+constexpr std::size_t kWorstShown = 5;  // rows in the worst-points / worst-entries lists
+
+std::string join(const std::vector<double>& v, const char* f = "{:g}") {
+  std::string r;
+  for (std::size_t i = 0; i < v.size(); ++i) r += (i ? ", " : "") + fmt::format(fmt::runtime(f), v[i]);
+  return r;
+}
+template <class E>
+std::vector<std::string> names_of(const std::vector<E>& v) {
+  std::vector<std::string> r;
+  for (auto e : v) r.emplace_back(name(e));
+  return r;
+}
+std::string join(const std::vector<std::string>& v) {
+  std::string r;
+  for (std::size_t i = 0; i < v.size(); ++i) r += (i ? ", " : "") + v[i];
+  return r;
+}
+std::string pct(double v) { return fmt::format("{:.3g}%", 100 * v); }
+
+}  // namespace
+
+InspectReport inspect_model(const std::string& path) {
+  const ModelData m = read_model(path);
+  const std::size_t nM = m.mach.size(), nA = m.alpha_deg.size(), nL = m.loads.size(), nH = m.motions.size();
+  const std::size_t np = static_cast<std::size_t>(m.n_poles);
+  auto prov = [&](const std::string& k) {
+    auto it = m.provenance.find(k);
+    return it == m.provenance.end() ? std::string() : it->second;
+  };
+  InspectReport r;
+  r.format = "aerorom-model/1";
+  auto& j = r.json;
+  j["file"] = path;
+  j["format"] = r.format;
+  j["software"] = prov("software");
+  j["created"] = prov("created");
+  j["case"] = {{"name", m.case_name},           {"airfoil", m.airfoil},   {"control_surface", m.control_surface},
+               {"control_x_c", m.control_x_c},  {"chord_m", m.chord_m}, {"speed_of_sound_mps", m.speed_of_sound_mps}};
+  j["source_manifest"] = prov("source_manifest");
+  j["source_manifest_sha256"] = prov("source_manifest_sha256");
+  j["fit_options"] = nlohmann::json::accept(prov("fit_options")) ? nlohmann::json::parse(prov("fit_options"))
+                                                                 : nlohmann::json(prov("fit_options"));
+  j["grid"] = {{"mach", m.mach}, {"alpha_deg", m.alpha_deg}};
+  j["loads"] = names_of(m.loads);
+  j["motions"] = names_of(m.motions);
+
+  std::string t;
+  t += fmt::format("{}: {} (written by {}, {})\n", path, r.format, prov("software"), prov("created"));
+  t += fmt::format("case        {} — {}, control surface {}{}, chord {} m, a = {} m/s\n", m.case_name, m.airfoil,
+                   m.control_surface, m.control_surface == "none" ? "" : fmt::format(" at x/c = {}", m.control_x_c),
+                   m.chord_m, m.speed_of_sound_mps);
+  if (!prov("source_manifest").empty())
+    t += fmt::format("source      {} (sha256 {})\n", prov("source_manifest"), prov("source_manifest_sha256"));
+  t += fmt::format("fit options {}\n", prov("fit_options"));
+  t += fmt::format("grid        {} Mach x {} alpha = {} points\n", nM, nA, nM * nA);
+  t += fmt::format("  Mach      {}\n  alpha deg {}\n", join(m.mach), join(m.alpha_deg));
+  t += fmt::format("loads       {}\nmotions     {}\n", join(names_of(m.loads)), join(names_of(m.motions)));
+
+  // poles
+  nlohmann::json jp;
+  jp["n_poles"] = m.n_poles;
+  jp["sharing"] = m.sharing == PoleSharing::grid ? "grid" : "point";
+  if (m.sharing == PoleSharing::grid) {
+    std::vector<double> g(m.poles.data.begin(), m.poles.data.begin() + static_cast<std::ptrdiff_t>(np));
+    jp["gamma"] = g;
+    t += fmt::format("poles       {} shared by the whole grid: gamma = {}\n", np, join(g, "{:.6g}"));
+  } else {
+    t += fmt::format("poles       {} per grid point (ranges over the grid):\n", np);
+    nlohmann::json ranges = nlohmann::json::array();
+    for (std::size_t n = 0; n < np; ++n) {
+      double lo = 1e300, hi = -1e300;
+      for (std::size_t p = 0; p < nM * nA; ++p) {
+        lo = std::min(lo, m.poles.data[p * np + n]);
+        hi = std::max(hi, m.poles.data[p * np + n]);
+      }
+      ranges.push_back({{"min", lo}, {"max", hi}});
+      t += fmt::format("  gamma_{}   {:.6g} .. {:.6g}\n", n + 1, lo, hi);
+    }
+    jp["gamma_range"] = ranges;
+  }
+  j["poles"] = jp;
+
+  // error map: worst entry per grid point
+  const std::size_t nE = nL * nH;
+  std::vector<double> pmax(nM * nA, 0), prms(nM * nA, 0);
+  std::vector<std::size_t> parg(nM * nA, 0);
+  std::vector<double> emax(nE, 0);
+  for (std::size_t p = 0; p < nM * nA; ++p)
+    for (std::size_t e = 0; e < nE; ++e) {
+      const double v = m.max_rel_error.data[p * nE + e];
+      if (v > pmax[p]) {
+        pmax[p] = v;
+        parg[p] = e;
+      }
+      prms[p] = std::max(prms[p], m.rms_rel_error.data[p * nE + e]);
+      emax[e] = std::max(emax[e], v);
+    }
+  auto entry_name = [&](std::size_t e) {
+    return fmt::format("{}/{}", name(m.loads[e / nH]), name(m.motions[e % nH]));
+  };
+  t += "fit error   max |Q~ - Q| / max|Q| over the entries, per (Mach, alpha):\n";
+  t += fmt::format("  {:>6} |", "M \\ a");
+  for (double a : m.alpha_deg) t += fmt::format(" {:>8g}", a);
+  t += "\n";
+  nlohmann::json map = nlohmann::json::array();
+  for (std::size_t i = 0; i < nM; ++i) {
+    t += fmt::format("  {:>6g} |", m.mach[i]);
+    std::vector<double> row;
+    for (std::size_t a = 0; a < nA; ++a) {
+      t += fmt::format(" {:>8}", pct(pmax[i * nA + a]));
+      row.push_back(pmax[i * nA + a]);
+    }
+    map.push_back(row);
+    t += "\n";
+  }
+  j["error_map"] = {{"quantity", "max_rel_error, max over entries"}, {"rows", "mach"}, {"columns", "alpha_deg"},
+                    {"values", map}};
+
+  std::vector<std::size_t> order(nM * nA);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return pmax[a] > pmax[b]; });
+  t += "worst points:\n";
+  nlohmann::json wp = nlohmann::json::array();
+  for (std::size_t n = 0; n < std::min(kWorstShown, order.size()); ++n) {
+    const std::size_t p = order[n], i = p / nA, a = p % nA;
+    t += fmt::format("  M = {:<6g} alpha = {:<6g} max {:>8} (worst entry {}), rms {}\n", m.mach[i], m.alpha_deg[a],
+                     pct(pmax[p]), entry_name(parg[p]), pct(prms[p]));
+    wp.push_back({{"mach", m.mach[i]},
+                  {"alpha_deg", m.alpha_deg[a]},
+                  {"max_rel_error", pmax[p]},
+                  {"rms_rel_error", prms[p]},
+                  {"worst_entry", entry_name(parg[p])}});
+  }
+  j["worst_points"] = wp;
+  std::vector<std::size_t> eorder(nE);
+  std::iota(eorder.begin(), eorder.end(), 0);
+  std::stable_sort(eorder.begin(), eorder.end(), [&](auto a, auto b) { return emax[a] > emax[b]; });
+  t += "worst entries (max over the grid):\n";
+  nlohmann::json we = nlohmann::json::array();
+  for (std::size_t n = 0; n < std::min(kWorstShown, nE); ++n) {
+    t += fmt::format("  {:<8} {}\n", entry_name(eorder[n]), pct(emax[eorder[n]]));
+    we.push_back({{"entry", entry_name(eorder[n])}, {"max_rel_error", emax[eorder[n]]}});
+  }
+  j["worst_entries"] = we;
+
+  const auto& s = m.statics;
+  if (!s.loads.empty()) {
+    t += fmt::format("static      {} over {} Mach [{:g}, {:g}] x {} alpha [{:g}, {:g}] deg x {} delta [{:g}, {:g}]\n",
+                     join(names_of(s.loads)), s.mach.size(), s.mach.front(), s.mach.back(), s.alpha_deg.size(),
+                     s.alpha_deg.front(), s.alpha_deg.back(), s.delta.size(), s.delta.front(), s.delta.back());
+    j["static"] = {{"loads", names_of(s.loads)}, {"mach", s.mach}, {"alpha_deg", s.alpha_deg}, {"delta", s.delta}};
+  } else {
+    t += "static      none\n";
+    j["static"] = nullptr;
+  }
+  if (m.spectra) {
+    t += fmt::format("spectra     stored: {} k values ({})\n", m.spectra->k.size(), join(m.spectra->k));
+    j["spectra"] = {{"k", m.spectra->k}};
+  } else {
+    t += "spectra     not stored\n";
+    j["spectra"] = nullptr;
+  }
+  r.text = std::move(t);
+  return r;
+}
+
+}  // namespace aerorom

@@ -1,0 +1,337 @@
+// `aerorom-model/1` HDF5 writer and reader. Layout: schemas/model.md (keep the two in step).
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <nlohmann/json.hpp>
+
+#include "aerorom/error.hpp"
+#include "aerorom/model.hpp"
+#include "core/h5.hpp"
+#include "table/model_layout.hpp"
+
+namespace aerorom {
+namespace {
+
+std::string now_utc_iso8601() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string delta_units(const std::string& control_surface) {
+  return control_surface == "plain_flap" ? "deg" : "1";
+}
+
+template <class E>
+std::vector<std::string> names_of(const std::vector<E>& v) {
+  std::vector<std::string> r;
+  for (auto e : v) r.emplace_back(name(e));
+  return r;
+}
+
+std::string shape_str(const std::vector<std::size_t>& s) {
+  std::string r = "[";
+  for (std::size_t i = 0; i < s.size(); ++i) r += (i ? " x " : "") + std::to_string(s[i]);
+  return r + "]";
+}
+
+/// Internal consistency of a ModelData before writing (a programming error upstream otherwise).
+void check_model_shapes(const ModelData& m, const std::string& path) {
+  const std::size_t nM = m.mach.size(), nA = m.alpha_deg.size(), nL = m.loads.size(), nH = m.motions.size();
+  const auto np = static_cast<std::size_t>(std::max(m.n_poles, 0));
+  auto need = [&](const char* what, const std::vector<std::size_t>& got, const std::vector<std::size_t>& want) {
+    if (got != want)
+      throw Error(fmt::format("write_model {}: {} has shape {}, expected {}", path, what, shape_str(got), shape_str(want)));
+  };
+  if (nM == 0 || nA == 0 || nL == 0 || nH == 0)
+    throw Error(fmt::format("write_model {}: empty grid or load/motion list", path));
+  need("poles", m.poles.shape, {nM, nA, np});
+  need("coefficients", m.coefficients.shape, {nM, nA, np + 2, nL, nH});
+  need("max_rel_error", m.max_rel_error.shape, {nM, nA, nL, nH});
+  need("rms_rel_error", m.rms_rel_error.shape, {nM, nA, nL, nH});
+  need("static values", m.statics.values.shape,
+       {m.statics.mach.size(), m.statics.alpha_deg.size(), m.statics.delta.size(), m.statics.loads.size()});
+}
+
+void write_spectra_group(hid_t root, const Spectra& s) {
+  auto g = h5::create_group(root, model_layout::kSpectraGroup);
+  h5::write_attr(g.id(), "description", std::string("the Q(ik) spectra this model was fitted to (see aerorom-spectra/1)"));
+  h5::write(g.id(), "mach", s.mach, "1", "Mach number axis of the spectra");
+  h5::write(g.id(), "alpha_deg", s.alpha_deg, "deg", "mean angle of attack axis of the spectra");
+  h5::write(g.id(), "k", s.k, "1", "reduced frequency k = omega b / U, ascending, k[0] = 0");
+  h5::write(g.id(), "loads", names_of(s.loads), "generalized loads (rows of Q)");
+  h5::write(g.id(), "motions", names_of(s.motions), "generalized motions (columns of Q)");
+  h5::write(g.id(), "Q", s.Q, "1", "transfer matrix U f = Q h [mach][alpha][k][load][motion]");
+  h5::write(g.id(), "uncertainty", s.uncertainty, "1", "1-sigma estimate of |Q - Q_true|, same shape as Q");
+  h5::write(g.id(), "condition", s.condition, "1", "condition number of the motion set [mach][alpha][k]");
+}
+
+}  // namespace
+
+void write_model(const std::string& path, const ModelData& m) {
+  check_model_shapes(m, path);
+  auto get = [&](const std::string& key, const std::string& fallback) {
+    auto it = m.provenance.find(key);
+    return it != m.provenance.end() ? it->second : fallback;
+  };
+  const std::string fit_options = get("fit_options", "{}");
+  if (!nlohmann::json::accept(fit_options))
+    throw Error(fmt::format("write_model {}: provenance fit_options is not valid JSON: {}", path, fit_options));
+
+  h5::AtomicFile f(path);
+  const hid_t root = f.id();
+  h5::write_attr(root, "format", std::string(model_layout::kFormat));
+  h5::write_attr(root, "software", std::string("aerorom ") + AEROROM_VERSION);
+  h5::write_attr(root, "created", now_utc_iso8601());
+  h5::write_attr(root, "source_manifest", get("source_manifest", m.spectra ? m.spectra->source_manifest : ""));
+  h5::write_attr(root, "source_manifest_sha256",
+                 get("source_manifest_sha256", m.spectra ? m.spectra->source_manifest_sha256 : ""));
+  h5::write_attr(root, "fit_options", fit_options);
+  h5::write_attr(root, "case_name", m.case_name);
+  h5::write_attr(root, "airfoil", m.airfoil);
+  h5::write_attr(root, "control_surface", m.control_surface);
+  h5::write_attr(root, "control_x_c", m.control_x_c);
+  h5::write_attr(root, "chord_m", m.chord_m);
+  h5::write_attr(root, "speed_of_sound_mps", m.speed_of_sound_mps);
+
+  {
+    auto g = h5::create_group(root, "grid");
+    h5::write(g.id(), "mach", m.mach, "1", "Mach number axis of the schedule, strictly increasing");
+    h5::write(g.id(), "alpha_deg", m.alpha_deg, "deg", "mean angle of attack axis of the schedule, strictly increasing");
+  }
+  {
+    auto g = h5::create_group(root, "names");
+    h5::write(g.id(), "loads", names_of(m.loads), "generalized loads f (design §3), order of the load axis");
+    h5::write(g.id(), "motions", names_of(m.motions), "generalized motions h (design §3), order of the motion axis");
+  }
+  {
+    auto g = h5::create_group(root, "rom");
+    h5::write(g.id(), "poles", m.poles, "1",
+              "Roger lag poles gamma_n (reduced, in sbar = s b / U) [mach][alpha][pole]");
+    {
+      h5::Handle d(H5Dopen2(g.id(), "poles", H5P_DEFAULT));
+      h5::write_attr(d.id(), "sharing", std::string(m.sharing == PoleSharing::grid ? "grid" : "point"));
+      h5::write_attr(d.id(), "n_poles", static_cast<long long>(m.n_poles));
+    }
+    h5::write(g.id(), "coefficients", m.coefficients, "1",
+              "Roger coefficients [mach][alpha][term][load][motion]; term 0 = C0, 1 = C1, 2+n = C_{n+2} "
+              "(lag term of pole n)");
+  }
+  {
+    auto g = h5::create_group(root, "static");
+    const auto& s = m.statics;
+    h5::write(g.id(), "mach", s.mach, "1", "Mach axis of the static polars");
+    h5::write(g.id(), "alpha_deg", s.alpha_deg, "deg", "angle of attack axis of the static polars");
+    h5::write(g.id(), "delta", s.delta, delta_units(m.control_surface),
+              "control-surface deflection axis (plain flap: deg TE down; microflap: height / c; none: {0})");
+    h5::write(g.id(), "loads", names_of(s.loads), "loads of the static polars (last axis of values)");
+    h5::write(g.id(), "values", s.values, "1", "static load coefficients f_s [mach][alpha][delta][load]");
+  }
+  {
+    auto g = h5::create_group(root, "metrics");
+    h5::write(g.id(), "max_rel_error", m.max_rel_error, "1",
+              "max over data k of |Q~ - Q| / max_k |Q| per entry [mach][alpha][load][motion]");
+    h5::write(g.id(), "rms_rel_error", m.rms_rel_error, "1",
+              "RMS over data k of |Q~ - Q| / max_k |Q| per entry [mach][alpha][load][motion]");
+  }
+  {
+    auto g = h5::create_group(root, "provenance");
+    for (const auto& [k, v] : m.provenance) h5::write_attr(g.id(), k, v);
+  }
+  if (m.spectra) write_spectra_group(root, *m.spectra);
+  f.commit();
+}
+
+namespace {
+
+std::string expected_shape_msg(const std::vector<std::size_t>& got, const std::vector<std::size_t>& want,
+                               const char* axes) {
+  return fmt::format("has shape {}, expected {} ({}) from the grid, names and pole count", shape_str(got),
+                     shape_str(want), axes);
+}
+
+void check_axis(const std::vector<double>& x, const std::string& path, const std::string& ds) {
+  if (x.empty()) throw InputError(path, "dataset " + ds, "is empty; expected at least one grid node");
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i])) throw InputError(path, fmt::format("dataset {} [{}]", ds, i), "is not a finite number");
+    if (i && !(x[i] > x[i - 1]))
+      throw InputError(path, fmt::format("dataset {} [{}]", ds, i),
+                       fmt::format("{} follows {}: the axis must be strictly increasing", x[i], x[i - 1]));
+  }
+}
+
+void check_finite(const NdArray<double>& a, const std::string& path, const std::string& ds) {
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!std::isfinite(a.data[i]))
+      throw InputError(path, fmt::format("dataset {} (flat element {})", ds, i), "holds NaN or Inf; the table is corrupt");
+}
+
+template <class E>
+std::vector<E> parse_names(const std::vector<std::string>& v, std::optional<E> (*parse)(std::string_view),
+                           const std::string& path, const std::string& ds, const char* expected) {
+  if (v.empty()) throw InputError(path, "dataset " + ds, "is empty");
+  std::vector<E> r;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    auto e = parse(v[i]);
+    if (!e) throw InputError(path, fmt::format("dataset {} [{}]", ds, i), fmt::format("\"{}\" is not one of {}", v[i], expected));
+    for (auto x : r)
+      if (x == *e) throw InputError(path, fmt::format("dataset {} [{}]", ds, i), fmt::format("\"{}\" appears twice", v[i]));
+    r.push_back(*e);
+  }
+  return r;
+}
+
+std::vector<Load> read_loads(hid_t loc, const std::string& ds, const std::string& path, const std::string& label) {
+  return parse_names<Load>(h5::read_strings(loc, ds, path), &parse_load, path, label, "cl, cm, cd, chm");
+}
+std::vector<Motion> read_motions(hid_t loc, const std::string& ds, const std::string& path, const std::string& label) {
+  return parse_names<Motion>(h5::read_strings(loc, ds, path), &parse_motion, path, label, "W0, W1, D0, D1");
+}
+
+void need_shape(const NdArray<double>& a, const std::vector<std::size_t>& want, const std::string& path,
+                const std::string& ds, const char* axes) {
+  if (a.shape != want) throw InputError(path, "dataset " + ds, expected_shape_msg(a.shape, want, axes));
+}
+
+double required_double_attr(hid_t obj, const std::string& name, const std::string& path) {
+  auto v = h5::read_attr_double(obj, name);
+  if (!v) throw InputError(path, "root attribute '" + name + "'", "missing (required by aerorom-model/1)");
+  return *v;
+}
+
+herr_t collect_attr(hid_t loc, const char* name, const H5A_info_t*, void* op) {
+  static_cast<std::vector<std::string>*>(op)->emplace_back(name);
+  return 0;
+}
+
+Spectra read_spectra_group(hid_t root, const std::string& path, const ModelData& m) {
+  auto g = h5::open_group(root, model_layout::kSpectraGroup, path);
+  const std::string p = std::string("/") + model_layout::kSpectraGroup + "/";
+  Spectra s;
+  s.case_name = m.case_name;
+  s.airfoil = m.airfoil;
+  s.control_surface = m.control_surface;
+  s.control_x_c = m.control_x_c;
+  s.chord_m = m.chord_m;
+  s.speed_of_sound_mps = m.speed_of_sound_mps;
+  s.source_manifest = h5::read_attr_string(root, "source_manifest").value_or("");
+  s.source_manifest_sha256 = h5::read_attr_string(root, "source_manifest_sha256").value_or("");
+  s.mach = h5::read_vector(g.id(), "mach", path);
+  check_axis(s.mach, path, p + "mach");
+  s.alpha_deg = h5::read_vector(g.id(), "alpha_deg", path);
+  check_axis(s.alpha_deg, path, p + "alpha_deg");
+  s.k = h5::read_vector(g.id(), "k", path);
+  check_axis(s.k, path, p + "k");
+  s.loads = read_loads(g.id(), "loads", path, p + "loads");
+  s.motions = read_motions(g.id(), "motions", path, p + "motions");
+  s.Q = h5::read_complex(g.id(), "Q", path, 5);
+  const std::vector<std::size_t> want{s.mach.size(), s.alpha_deg.size(), s.k.size(), s.loads.size(), s.motions.size()};
+  if (s.Q.shape != want)
+    throw InputError(path, "dataset " + p + "Q", expected_shape_msg(s.Q.shape, want, "mach x alpha x k x load x motion"));
+  s.uncertainty = h5::read_doubles(g.id(), "uncertainty", path, 5);
+  need_shape(s.uncertainty, want, path, p + "uncertainty", "mach x alpha x k x load x motion");
+  s.condition = h5::read_doubles(g.id(), "condition", path, 3);
+  need_shape(s.condition, {want[0], want[1], want[2]}, path, p + "condition", "mach x alpha x k");
+  s.statics = m.statics;
+  return s;
+}
+
+}  // namespace
+
+ModelData read_model(const std::string& path) {
+  auto f = h5::open_read(path);
+  const hid_t root = f.id();
+  h5::check_format(root, path, model_layout::kFamily, model_layout::kMajor);
+  ModelData m;
+  m.case_name = h5::read_attr_string(root, "case_name").value_or("");
+  m.airfoil = h5::read_attr_string(root, "airfoil").value_or("");
+  m.control_surface = h5::read_attr_string(root, "control_surface").value_or("none");
+  if (m.control_surface != "none" && m.control_surface != "plain_flap" && m.control_surface != "microflap")
+    throw InputError(path, "root attribute 'control_surface'",
+                     fmt::format("\"{}\" is not one of none, plain_flap, microflap", m.control_surface));
+  m.control_x_c = h5::read_attr_double(root, "control_x_c").value_or(0.0);
+  m.chord_m = required_double_attr(root, "chord_m", path);
+  m.speed_of_sound_mps = required_double_attr(root, "speed_of_sound_mps", path);
+  if (!(m.chord_m > 0) || !(m.speed_of_sound_mps > 0))
+    throw InputError(path, "root attributes 'chord_m', 'speed_of_sound_mps'",
+                     fmt::format("must be positive (found {} m, {} m/s)", m.chord_m, m.speed_of_sound_mps));
+
+  m.mach = h5::read_vector(root, "grid/mach", path);
+  check_axis(m.mach, path, "/grid/mach");
+  m.alpha_deg = h5::read_vector(root, "grid/alpha_deg", path);
+  check_axis(m.alpha_deg, path, "/grid/alpha_deg");
+  m.loads = read_loads(root, "names/loads", path, "/names/loads");
+  m.motions = read_motions(root, "names/motions", path, "/names/motions");
+  const std::size_t nM = m.mach.size(), nA = m.alpha_deg.size(), nL = m.loads.size(), nH = m.motions.size();
+
+  m.poles = h5::read_doubles(root, "rom/poles", path, 3);
+  {
+    h5::Handle d(H5Dopen2(root, "rom/poles", H5P_DEFAULT));
+    auto sharing = h5::read_attr_string(d.id(), "sharing");
+    if (!sharing) throw InputError(path, "attribute 'sharing' of /rom/poles", "missing; expected \"grid\" or \"point\"");
+    if (*sharing == "grid") m.sharing = PoleSharing::grid;
+    else if (*sharing == "point") m.sharing = PoleSharing::point;
+    else throw InputError(path, "attribute 'sharing' of /rom/poles", fmt::format("\"{}\": expected \"grid\" or \"point\"", *sharing));
+    m.n_poles = static_cast<int>(m.poles.shape[2]);
+    if (auto np = h5::read_attr_double(d.id(), "n_poles"); np && static_cast<int>(*np) != m.n_poles)
+      throw InputError(path, "attribute 'n_poles' of /rom/poles",
+                       fmt::format("says {} poles but the dataset holds {}", *np, m.n_poles));
+  }
+  const auto np = static_cast<std::size_t>(m.n_poles);
+  need_shape(m.poles, {nM, nA, np}, path, "/rom/poles", "mach x alpha x pole");
+  check_finite(m.poles, path, "/rom/poles");
+  for (std::size_t i = 0; i < m.poles.size(); ++i)
+    if (!(m.poles.data[i] > 0))
+      throw InputError(path, fmt::format("dataset /rom/poles (flat element {})", i),
+                       fmt::format("pole {} is not positive: the model would be undamped", m.poles.data[i]));
+  if (m.sharing == PoleSharing::grid && np > 0)
+    for (std::size_t i = 0; i < m.poles.size(); ++i)
+      if (m.poles.data[i] != m.poles.data[i % np])
+        throw InputError(path, "dataset /rom/poles",
+                         fmt::format("sharing = \"grid\" but the poles differ at grid point {} of {}", i / np, nM * nA));
+
+  m.coefficients = h5::read_doubles(root, "rom/coefficients", path, 5);
+  need_shape(m.coefficients, {nM, nA, np + 2, nL, nH}, path, "/rom/coefficients", "mach x alpha x (n_poles + 2) x load x motion");
+  check_finite(m.coefficients, path, "/rom/coefficients");
+
+  auto& s = m.statics;
+  s.mach = h5::read_vector(root, "static/mach", path);
+  check_axis(s.mach, path, "/static/mach");
+  s.alpha_deg = h5::read_vector(root, "static/alpha_deg", path);
+  check_axis(s.alpha_deg, path, "/static/alpha_deg");
+  s.delta = h5::read_vector(root, "static/delta", path);
+  check_axis(s.delta, path, "/static/delta");
+  s.loads = read_loads(root, "static/loads", path, "/static/loads");
+  s.values = h5::read_doubles(root, "static/values", path, 4);
+  need_shape(s.values, {s.mach.size(), s.alpha_deg.size(), s.delta.size(), s.loads.size()}, path, "/static/values",
+             "static mach x alpha x delta x load");
+  check_finite(s.values, path, "/static/values");
+
+  m.max_rel_error = h5::read_doubles(root, "metrics/max_rel_error", path, 4);
+  need_shape(m.max_rel_error, {nM, nA, nL, nH}, path, "/metrics/max_rel_error", "mach x alpha x load x motion");
+  m.rms_rel_error = h5::read_doubles(root, "metrics/rms_rel_error", path, 4);
+  need_shape(m.rms_rel_error, {nM, nA, nL, nH}, path, "/metrics/rms_rel_error", "mach x alpha x load x motion");
+
+  {
+    auto g = h5::open_group(root, "provenance", path);
+    std::vector<std::string> keys;
+    hsize_t idx = 0;
+    if (H5Aiterate2(g.id(), H5_INDEX_NAME, H5_ITER_INC, &idx, &collect_attr, &keys) < 0)
+      throw InputError(path, "group /provenance", "cannot list its attributes (file corrupt?)");
+    for (const auto& k : keys)
+      if (auto v = h5::read_attr_string(g.id(), k)) m.provenance[k] = *v;
+    for (const char* k : {"software", "created"})
+      if (auto v = h5::read_attr_string(root, k)) m.provenance.insert_or_assign(k, *v);
+    for (const char* k : {"source_manifest", "source_manifest_sha256", "fit_options"})
+      if (auto v = h5::read_attr_string(root, k)) m.provenance.emplace(k, *v);
+  }
+  if (h5::exists(root, model_layout::kSpectraGroup)) m.spectra = read_spectra_group(root, path, m);
+  return m;
+}
+
+}  // namespace aerorom

@@ -1,0 +1,439 @@
+#!/usr/bin/python3
+"""Generate the SYNTHETIC NACA 0012 + 1.5 %c microflap sample dataset (sample_cfd/README.md).
+
+    /usr/bin/python3 scripts/gen_sample_cfd.py                 # sample_cfd/naca0012_microflap
+    /usr/bin/python3 scripts/gen_sample_cfd.py --seed-grid [OUT_DIR]   # benchmark grid (not committed)
+    /usr/bin/python3 scripts/gen_sample_cfd.py --run-xfoil     # refresh sample_cfd/xfoil/ (needs xfoil, gcc)
+
+Only numpy is needed (Debian python3-numpy); the static polars come from the XFOIL polars cached
+in sample_cfd/xfoil/. The model (exact Theodorsen, not of Roger form) is documented in
+sample_cfd/README.md; keep the two in step.
+"""
+import argparse
+import fnmatch
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+XFOIL_DIR = os.path.join(ROOT, "sample_cfd", "xfoil")
+
+# ---------------------------------------------------------------- fixed parameters
+SEED = 20240602            # base seed; run i uses SeedSequence([SEED, i])
+CHORD_M = 0.27
+SOUND_MPS = 340.3
+SEMI = CHORD_M / 2
+RE = 4.0e6                 # XFOIL Reynolds number (all Mach)
+XFOIL_ALPHAS = (-4, 17)    # XFOIL sweep, deg, step 1
+MICROFLAP_XC = 0.94
+MF_FULL = 0.015            # full deployment, fraction of chord
+CYCLES, STEPS = 4, 400     # oscillatory runs: 4 cycles x 400 samples
+STEADY_SAMPLES = 800       # steady runs: 800 samples over STEADY_S semichords of travel
+STEADY_S = 100.0
+STEADY_TAU_S = 8.0         # steady start-transient time constant, semichords
+PITCH_AMP_DEG = 1.0        # pitch amplitude; plunge amplitude gives the same effective angle
+TRANSIENT_TAU_T = 0.4      # oscillatory start transient time constant, periods
+TRANSIENT_AMP = (0.2, 0.5) # transient amplitude range, fraction of the response amplitude
+PHASE_RANGE = 0.2          # random motion phase offset range, rad (+-)
+HARM2_REL = 0.004          # synthetic 2nd harmonic, fraction of the response amplitude
+NOISE = {"cl": 1e-4, "cm": 5e-5, "cd": 5e-5}
+# Microflap: CFD increments of the reference thesis, Tables 2.1 / 2.2 (medium grid):
+#   M 0.1, alpha 2: dCl 0.5460-0.2156 = 0.3304, dCm -0.0639-0.0017 = -0.0656, dCd 0.0151-0.0095 = 0.0056
+#   M 0.3, alpha 4: dCl 0.8258-0.4583 = 0.3675, dCm -0.0700-0.0029 = -0.0729, dCd 0.0149-0.0084 = 0.0065
+MF_DCL_REF, MF_M_REF, MF_A_REF = 0.3304, 0.1, 2.0
+MF_DCL_PER_DEG = 0.0332    # (0.3675 / (0.3304 * beta(0.1)/beta(0.3)) - 1) / 2 deg
+MF_CM_PER_CL = -0.1985     # -0.0656/0.3304 = -0.1986, -0.0729/0.3675 = -0.1984
+MF_DCD_REF, MF_DCD_PER_DEG = 0.0056, 0.080   # (0.0065/0.0056 - 1) / 2 deg
+MF_SHAPE = 0.3             # f(x) = x (1 + s - s x), x = delta / 1.5 %c: diminishing gain
+MF_DELAY_S = 1.0           # microflap response delay, semichords
+MF_KAPPA = {"cl": 0.5, "cm": 0.5, "cd": 0.0}   # apparent-mass-like lead, Q ~ g'(C e^{-iks} + i k kappa)
+
+SAMPLE = dict(mach=[0.3, 0.5, 0.7], alpha=[-2, 2, 6, 10], k=[0.02, 0.05, 0.1, 0.2],
+              steady_alpha=list(range(-4, 13)))
+SEED_GRID = dict(mach=[round(0.05 * i, 2) for i in range(1, 17)], alpha=list(range(-2, 16)),
+                 k=[round(0.02 * i, 2) for i in range(1, 11)], steady_alpha=list(range(-2, 16)))
+MOTIONS = ("pitch", "plunge", "microflap")
+LOADS = ("cl", "cm", "cd")
+
+
+# ---------------------------------------------------------------- Theodorsen function
+def _bessel_01(x):
+    """J0, J1, Y0, Y1 for real 0 < x <= ~5 by their ascending series (double precision)."""
+    x = np.asarray(x, dtype=float)
+    g = 0.5772156649015329
+    q = (x / 2) ** 2
+    j0 = np.zeros_like(x); j1 = np.zeros_like(x); s0 = np.zeros_like(x); s1 = np.zeros_like(x)
+    t0 = np.ones_like(x)             # (-q)^m / (m!)^2
+    hm = 0.0                          # harmonic number H_m
+    for m in range(40):
+        if m > 0:
+            t0 = t0 * (-q) / (m * m)
+            hm += 1.0 / m
+        t1 = t0 * (x / 2) / (m + 1)  # (-1)^m (x/2)^(2m+1) / (m! (m+1)!)
+        j0 += t0
+        j1 += t1
+        s0 += -t0 * hm               # sum (-1)^(m+1) H_m q^m/(m!)^2
+        s1 += t1 * (2 * hm + 1.0 / (m + 1) - 2 * g)   # psi(m+1)+psi(m+2) = 2H_m + 1/(m+1) - 2g
+    lg = np.log(x / 2) + g
+    y0 = (2 / np.pi) * (lg * j0 + s0)
+    y1 = -2 / (np.pi * x) + (2 / np.pi) * np.log(x / 2) * j1 - s1 / np.pi
+    return j0, j1, y0, y1
+
+
+def theodorsen(k):
+    """C(k) = H1(k) / (H1(k) + i H0(k)), Hankel functions of the second kind (e^{i w t})."""
+    k = np.asarray(k, dtype=float)
+    j0, j1, y0, y1 = _bessel_01(k)
+    h0 = j0 - 1j * y0
+    h1 = j1 - 1j * y1
+    return h1 / (h1 + 1j * h0)
+
+
+def _self_check():
+    """Known values (Bisplinghoff/Theodorsen tables) and the Wronskian; abort if off."""
+    for k, ref in ((0.1, 0.8319 - 0.1723j), (0.2, 0.7276 - 0.1886j), (0.5, 0.5979 - 0.1507j)):
+        c = complex(theodorsen(k))
+        assert abs(c - ref) < 2e-4, (k, c, ref)
+    x = np.array([0.01, 0.1, 1.0, 3.0])
+    j0, j1, y0, y1 = _bessel_01(x)
+    assert np.max(np.abs((j1 * y0 - j0 * y1) * np.pi * x / 2 - 1)) < 1e-12
+
+
+# ---------------------------------------------------------------- XFOIL polars
+def polar_files(mach):
+    return [os.path.join(XFOIL_DIR, f"naca0012_M{mach:.2f}_{side}.txt") for side in ("up", "down")]
+
+
+def run_xfoil(machs):
+    """Run XFOIL (viscous, Re 4e6, compressible MACH) for each Mach, two sweeps from 0 deg."""
+    os.makedirs(XFOIL_DIR, exist_ok=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        # Debian's xfoil 6.99 is built with gfortran FPE traps and dies with SIGFPE in its
+        # inviscid solve; a no-op _gfortran_set_fpe (LD_PRELOAD) keeps IEEE defaults.
+        shim = os.path.join(tmp, "nofpe.so")
+        with open(os.path.join(tmp, "nofpe.c"), "w") as f:
+            f.write("void _gfortran_set_fpe(int v) { (void)v; }\n")
+        subprocess.run(["gcc", "-shared", "-fPIC", "-o", shim, os.path.join(tmp, "nofpe.c")], check=True)
+        env = dict(os.environ, LD_PRELOAD=shim)
+        for mach in machs:
+            for path, (a0, a1) in zip(polar_files(mach), ((0, XFOIL_ALPHAS[1]), (0, XFOIL_ALPHAS[0]))):
+                out = os.path.join(tmp, "polar.txt")
+                if os.path.exists(out):
+                    os.remove(out)
+                step = 1 if a1 > a0 else -1
+                cmd = (f"PLOP\nG F\n\nNACA 0012\nPANE\nOPER\nVISC {RE:.0f}\nMACH {mach}\nITER 200\n"
+                       f"PACC\n{out}\n\nASEQ {a0} {a1} {step}\n\nQUIT\n")
+                subprocess.run(["xfoil"], input=cmd, text=True, env=env, cwd=tmp,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=600)
+                with open(out) as f:
+                    text = f.read()
+                with open(path, "w") as f:
+                    f.write(text)
+                print(f"xfoil M {mach:.2f} {a0}..{a1}: {len(parse_xfoil(path))} points -> {os.path.relpath(path, ROOT)}")
+
+
+def parse_xfoil(path):
+    rows = {}
+    with open(path) as f:
+        lines = f.read().splitlines()
+    start = next(i for i, l in enumerate(lines) if l.strip().startswith("------")) + 1
+    for l in lines[start:]:
+        p = l.split()
+        if len(p) >= 5:
+            rows[round(float(p[0]), 3)] = (float(p[1]), float(p[4]), float(p[2]))  # cl, cm, cd
+    return rows
+
+
+def load_polars(machs):
+    """Static polars on the integer alpha grid of XFOIL_ALPHAS for each Mach.
+
+    XFOIL points that did not converge are filled: inside the converged range by linear
+    interpolation in alpha; outside it from the nearest lower Mach whose point exists, cl and cm
+    scaled by Prandtl-Glauert beta_low/beta, cd copied. Returns {mach: (alpha, cl, cm, cd, filled)}.
+    """
+    alpha = np.arange(XFOIL_ALPHAS[0], XFOIL_ALPHAS[1] + 1, dtype=float)
+    all_machs = sorted(set(SEED_GRID["mach"]) | set(SAMPLE["mach"]))
+    raw = {}
+    for m in all_machs:
+        rows = {}
+        for p in polar_files(m):
+            if os.path.exists(p):
+                rows.update(parse_xfoil(p))
+        raw[m] = rows
+    out = {}
+    for m in all_machs:
+        vals = np.full((3, alpha.size), np.nan)
+        for i, a in enumerate(alpha):
+            if a in raw[m]:
+                vals[:, i] = raw[m][a]
+        filled = np.isnan(vals[0])
+        have = np.flatnonzero(~filled)
+        if have.size < 4:
+            raise SystemExit(f"gen_sample_cfd: XFOIL polar for M {m:.2f} has {have.size} points; run --run-xfoil")
+        inside = (alpha > alpha[have[0]]) & (alpha < alpha[have[-1]]) & filled
+        for j in range(3):
+            vals[j, inside] = np.interp(alpha[inside], alpha[have], vals[j, have])
+        for i in np.flatnonzero(np.isnan(vals[0])):
+            lower = [ml for ml in all_machs if ml < m and ml in out and not out[ml][4][i]]
+            if not lower:
+                raise SystemExit(f"gen_sample_cfd: no converged XFOIL point for M {m:.2f} alpha {alpha[i]:g}")
+            ml = lower[-1]
+            s = math.sqrt(1 - ml * ml) / math.sqrt(1 - m * m)
+            vals[:, i] = (out[ml][1][i] * s, out[ml][2][i] * s, out[ml][3][i])
+        out[m] = (alpha, vals[0], vals[1], vals[2], filled)
+    return {m: out[m] for m in machs}
+
+
+def local_fit(alpha, y, a0, half=2):
+    """Value at a0 (the polar node), slope and curvature of a quadratic least-squares fit over
+    a0 +- half deg (clipped to the polar). Per degree."""
+    sel = np.abs(alpha - a0) <= half + 1e-9
+    x = alpha[sel] - a0
+    A = np.vstack([np.ones_like(x), x, x * x]).T
+    c = np.linalg.lstsq(A, y[sel], rcond=None)[0]
+    return float(np.interp(a0, alpha, y)), c[1], 2 * c[2]
+
+
+# ---------------------------------------------------------------- aerodynamic model
+class Point:
+    """Static polar data and microflap increments at one (Mach, alpha)."""
+
+    def __init__(self, polar, mach, alpha_deg):
+        alpha, cl, cm, cd, _ = polar
+        self.mach, self.alpha = mach, alpha_deg
+        self.val, self.slope, self.curv = {}, {}, {}
+        for name, y in zip(LOADS, (cl, cm, cd)):
+            self.val[name], self.slope[name], self.curv[name] = local_fit(alpha, y, alpha_deg)
+        lin = local_fit(alpha, cl, 1.0)[1]           # linear-range lift slope, per deg
+        ratio = min(max(self.slope["cl"] / lin, 0.3), 1.0)
+        beta = math.sqrt(1 - mach * mach)
+        dcl = (MF_DCL_REF * math.sqrt(1 - MF_M_REF ** 2) / beta
+               * (1 + MF_DCL_PER_DEG * (alpha_deg - MF_A_REF)) * ratio)
+        dcd = MF_DCD_REF * max(1 + MF_DCD_PER_DEG * (alpha_deg - MF_A_REF), 0.3)
+        self.mf_full = {"cl": dcl, "cm": MF_CM_PER_CL * dcl, "cd": dcd}   # increment at 1.5 %c
+
+    def static(self, name, delta):
+        x = delta / MF_FULL
+        return self.val[name] + self.mf_full[name] * x * (1 + MF_SHAPE - MF_SHAPE * x)
+
+    def q_motion(self, name, k):
+        """(Q_W0, Q_W1) at reduced frequency k: thin-airfoil theory with the circulatory slope
+        replaced by the local XFOIL slope (per rad) and lagged by the exact C(k)."""
+        c = complex(theodorsen(k))
+        a = self.slope[name] * 180 / math.pi
+        ik = 1j * k
+        if name == "cl":
+            return a * c + math.pi * ik, a * c + math.pi / 2 * ik
+        if name == "cm":
+            return a * c - math.pi / 4 * ik, a * c - math.pi / 4 - 3 * math.pi / 16 * ik
+        return a * c, a * c
+
+    def q_microflap(self, name, k):
+        """Q_D0 at k about half deployment: local static gain g' = f'(1/2) dF/d(delta) = dF/d(delta)
+        times the Theodorsen lag with a convective delay, plus an apparent-mass-like lead."""
+        g = self.mf_full[name] / MF_FULL        # f'(1/2) = 1 for f(x) = x(1+s-sx)
+        return g * (complex(theodorsen(k)) * np.exp(-1j * k * MF_DELAY_S) + 1j * k * MF_KAPPA[name])
+
+
+def oscillatory_run(pt, k, motion, rng):
+    mach, a0 = pt.mach, pt.alpha
+    U = mach * SOUND_MPS
+    w = k * U / SEMI
+    T = 2 * math.pi / w
+    t = np.arange(CYCLES * STEPS) * (T / STEPS)
+    phi = rng.uniform(-PHASE_RANGE, PHASE_RANGE)
+    e1 = np.exp(1j * w * t)
+    alpha = np.full(t.size, float(a0)); plunge = np.zeros(t.size); delta = np.zeros(t.size)
+    Ck = complex(theodorsen(k))
+    amp = math.radians(PITCH_AMP_DEG)
+    if motion == "pitch":                      # alpha = a0 + A sin(wt + phi), about c/4
+        ah = amp * np.exp(1j * (phi - math.pi / 2))
+        alpha = a0 + PITCH_AMP_DEG * np.sin(w * t + phi)
+        w0, w1 = ah, 1j * k * ah               # W0/U, W1/U complex amplitudes
+    elif motion == "plunge":                   # y/c = Y sin(wt + phi), Y = A / (2k): 2kY = A
+        Y = amp / (2 * k)
+        yh = Y * np.exp(1j * (phi - math.pi / 2))
+        plunge = Y * np.sin(w * t + phi)
+        w0, w1 = -2j * k * yh, 0.0             # hdot (down) = -ydot
+    else:                                      # delta = d/2 (1 - cos(wt + phi)): 0 .. 1.5 %c
+        dh = -MF_FULL / 2 * np.exp(1j * phi)
+        delta = MF_FULL / 2 * (1 - np.cos(w * t + phi))
+    loads = {}
+    for name in LOADS:
+        if motion == "microflap":
+            mean = pt.static(name, MF_FULL / 2)
+            fh = pt.q_microflap(name, k) * dh
+            lag = np.real(Ck * np.exp(-1j * k * MF_DELAY_S) * (dh / MF_FULL) * e1)
+            nonlin = -MF_SHAPE * pt.mf_full[name] * lag ** 2
+        else:
+            mean = pt.static(name, 0.0)
+            q0, q1 = pt.q_motion(name, k)
+            fh = q0 * w0 + q1 * w1
+            lag = np.degrees(np.real(Ck * (w0 + w1) * e1))
+            nonlin = 0.5 * pt.curv[name] * lag ** 2
+        resp = abs(fh)
+        h2 = HARM2_REL * resp * np.cos(2 * w * t + rng.uniform(0, 2 * math.pi))
+        tr = (rng.uniform(*TRANSIENT_AMP) * resp * np.exp(-t / (TRANSIENT_TAU_T * T))
+              * np.cos(1.3 * w * t + rng.uniform(0, 2 * math.pi)))
+        loads[name] = (mean + np.real(fh * e1) + nonlin + h2 + tr
+                       + rng.standard_normal(t.size) * NOISE[name])
+    return t, alpha, plunge, delta, loads
+
+
+def steady_run(pt, delta0, rng):
+    U = pt.mach * SOUND_MPS
+    t = np.arange(STEADY_SAMPLES) * (STEADY_S * SEMI / U / STEADY_SAMPLES)
+    tau = STEADY_TAU_S * SEMI / U
+    loads = {}
+    for name in LOADS:
+        v = pt.static(name, delta0)
+        a = rng.uniform(*TRANSIENT_AMP) * max(abs(v), 0.02)
+        tr = a * np.exp(-t / tau) * np.cos(2 * math.pi * t / (3 * tau) + rng.uniform(0, 2 * math.pi))
+        loads[name] = v + tr + rng.standard_normal(t.size) * NOISE[name]
+    n = t.size
+    return t, np.full(n, float(pt.alpha)), np.zeros(n), np.full(n, delta0), loads
+
+
+# ---------------------------------------------------------------- compact CSV writer
+def _digits(v, dec):
+    """Char codes (uint8 matrix) and keep mask for fixed-point numbers with `dec` decimals,
+    leading zeros and trailing fractional zeros dropped: 0.0123400 -> 0.01234, 2.0 -> 2."""
+    n = np.rint(np.abs(v) * 10.0 ** dec).astype(np.int64)
+    neg = (v < 0) & (n > 0)
+    ip, fp = n // 10 ** dec, n % 10 ** dec
+    wi = max(1, len(str(int(ip.max()))))
+    idig = (ip[:, None] // 10 ** np.arange(wi - 1, -1, -1, dtype=np.int64)) % 10
+    fdig = (fp[:, None] // 10 ** np.arange(dec - 1, -1, -1, dtype=np.int64)) % 10
+    ikeep = np.maximum.accumulate(idig > 0, axis=1)
+    ikeep[:, -1] = True
+    fkeep = np.maximum.accumulate((fdig > 0)[:, ::-1], axis=1)[:, ::-1]
+    chars = np.concatenate([np.full((v.size, 1), ord("-")), idig + 48,
+                            np.full((v.size, 1), ord(".")), fdig + 48], axis=1).astype(np.uint8)
+    keep = np.concatenate([neg[:, None], ikeep, fkeep[:, :1], fkeep], axis=1)
+    return chars, keep
+
+
+HEADER = "time_s,alpha_deg,plunge_c,microflap_c,cl,cm,cd\n"
+DECIMALS = (10, 7, 8, 9, 7, 7, 7)   # time_s, alpha_deg, plunge_c, microflap_c, cl, cm, cd
+
+
+def csv_bytes(cols):
+    n = cols[0].size
+    parts, keeps = [], []
+    for i, (c, d) in enumerate(zip(cols, DECIMALS)):
+        ch, kp = _digits(c, d)
+        parts.append(ch); keeps.append(kp)
+        sep = ord("\n") if i == len(cols) - 1 else ord(",")
+        parts.append(np.full((n, 1), sep, np.uint8)); keeps.append(np.ones((n, 1), bool))
+    chars = np.concatenate(parts, axis=1)
+    keep = np.concatenate(keeps, axis=1)
+    return HEADER.encode() + chars[keep].tobytes()
+
+
+def write_atomic(path, data):
+    tmp = path + ".tmp"
+    with open(tmp, "wb") as f:
+        f.write(data)
+    os.replace(tmp, path)
+
+
+# ---------------------------------------------------------------- dataset
+def run_list(grid):
+    runs = []
+    for m in grid["mach"]:
+        for a in grid["steady_alpha"]:
+            for d in (0.0, MF_FULL):
+                tag = "_steady" if d == 0 else f"_d{d:.3f}_steady"
+                r = {"file": f"runs/M{m:.2f}_a{a:03d}{tag}.csv", "mach": m, "alpha_deg": a,
+                     "motion": "steady"}
+                if d:
+                    r["delta_mean"] = d
+                runs.append(r)
+        for a in grid["alpha"]:
+            for k in grid["k"]:
+                for mo in MOTIONS:
+                    r = {"file": f"runs/M{m:.2f}_a{a:03d}_k{k:.2f}_{mo}.csv", "mach": m,
+                         "alpha_deg": a, "k": k, "motion": mo}
+                    if mo == "pitch":
+                        r["pitch_axis_c"] = 0.25
+                    runs.append(r)
+    return runs
+
+
+def generate(out_dir, grid, name, only=None, jobs=1):
+    t0 = time.time()
+    runs = run_list(grid)
+    os.makedirs(os.path.join(out_dir, "runs"), exist_ok=True)
+    manifest = {"format": "aerorom-case/1", "name": name, "airfoil": "NACA 0012",
+                "chord_m": CHORD_M, "speed_of_sound_mps": SOUND_MPS,
+                "control_surface": {"type": "microflap", "x_c": MICROFLAP_XC},
+                "loads": list(LOADS), "runs": runs}
+    text = "{\n" + ",\n".join(f'  {json.dumps(k)}: {json.dumps(v)}' for k, v in manifest.items()
+                              if k != "runs")
+    text += ',\n  "runs": [\n' + ",\n".join("    " + json.dumps(r) for r in runs) + "\n  ]\n}\n"
+    write_atomic(os.path.join(out_dir, "case.json"), text.encode())
+    todo = [i for i, r in enumerate(runs) if only is None or fnmatch.fnmatch(r["file"], only)]
+    if jobs > 1:
+        import multiprocessing as mp
+        chunks = [todo[j::jobs] for j in range(jobs)]
+        with mp.get_context("fork").Pool(jobs) as pool:
+            sizes = pool.starmap(_write_runs, [(out_dir, grid, runs, c) for c in chunks])
+    else:
+        sizes = [_write_runs(out_dir, grid, runs, todo)]
+    total = sum(sizes) + len(text)
+    dt = time.time() - t0
+    print(f"gen_sample_cfd: {len(todo)} of {len(runs)} runs, {total / 1e6:.1f} MB -> {out_dir} "
+          f"({dt:.1f} s)")
+
+
+def _write_runs(out_dir, grid, runs, todo):
+    polars = load_polars(grid["mach"])
+    points = {}
+    size = 0
+    for i in todo:
+        r = runs[i]
+        key = (r["mach"], r["alpha_deg"])
+        if key not in points:
+            points[key] = Point(polars[r["mach"]], *key)
+        pt = points[key]
+        rng = np.random.default_rng(np.random.SeedSequence([SEED, i]))
+        if r["motion"] == "steady":
+            t, al, pl, de, ld = steady_run(pt, r.get("delta_mean", 0.0), rng)
+        else:
+            t, al, pl, de, ld = oscillatory_run(pt, r["k"], r["motion"], rng)
+        data = csv_bytes([t, al, pl, de, ld["cl"], ld["cm"], ld["cd"]])
+        write_atomic(os.path.join(out_dir, r["file"]), data)
+        size += len(data)
+    return size
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", default=os.path.join(ROOT, "sample_cfd", "naca0012_microflap"),
+                    help="output directory of the sample case (default sample_cfd/naca0012_microflap)")
+    ap.add_argument("--seed-grid", nargs="?", const=os.path.join(ROOT, "sample_cfd", "seed_grid"),
+                    metavar="OUT_DIR", help="write the seed-size benchmark grid instead "
+                    "(default OUT_DIR sample_cfd/seed_grid, gitignored)")
+    ap.add_argument("--only", metavar="GLOB", help="write only the runs whose file matches GLOB "
+                    "(manifest always complete), e.g. 'runs/M0.50_*'")
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes (output is identical)")
+    ap.add_argument("--run-xfoil", action="store_true",
+                    help="re-run XFOIL for every Mach and refresh the cache sample_cfd/xfoil/ first")
+    a = ap.parse_args()
+    _self_check()
+    if a.run_xfoil:
+        run_xfoil(sorted(set(SEED_GRID["mach"]) | set(SAMPLE["mach"])))
+    if a.seed_grid:
+        generate(a.seed_grid, SEED_GRID, "naca0012-microflap-seed-grid", a.only, a.jobs)
+    else:
+        generate(a.out, SAMPLE, "naca0012-microflap", a.only, a.jobs)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
