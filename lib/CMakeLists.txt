@@ -14,16 +14,30 @@ endif()
 set(AEROROM_ALL_SOURCES ${AEROROM_LIB_SOURCES})
 list(FILTER AEROROM_LIB_SOURCES EXCLUDE REGEX "_test\\.cpp$")
 
-add_library(aerorom ${AEROROM_LIB_SOURCES})
-add_library(aerorom::aerorom ALIAS aerorom)
-target_include_directories(aerorom
+# One set of objects, two libraries: static aerorom::aerorom for C++ users and the CLI, and a
+# shared libaerorom.so (C API in aerorom/aerorom.h) for C and Fortran solvers.
+add_library(aerorom_objects OBJECT ${AEROROM_LIB_SOURCES})
+target_include_directories(aerorom_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${FAST_FLOAT_INCLUDE_DIR} ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(aerorom_objects
+  PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE Ceres::ceres)
+target_compile_options(aerorom_objects PRIVATE ${AEROROM_WARNINGS})
+target_compile_definitions(aerorom_objects PUBLIC AEROROM_VERSION="${PROJECT_VERSION}")
+
+add_library(aerorom STATIC $<TARGET_OBJECTS:aerorom_objects>)
+add_library(aerorom::aerorom ALIAS aerorom)
+target_include_directories(aerorom PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(aerorom
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE Ceres::ceres ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
-target_compile_options(aerorom PRIVATE ${AEROROM_WARNINGS})
+         Ceres::ceres ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
 target_compile_definitions(aerorom PUBLIC AEROROM_VERSION="${PROJECT_VERSION}")
+
+add_library(aerorom_shared SHARED $<TARGET_OBJECTS:aerorom_objects>)
+set_target_properties(aerorom_shared PROPERTIES OUTPUT_NAME aerorom
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(aerorom_shared PRIVATE fmt::fmt Threads::Threads Ceres::ceres ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
 
 if(AEROROM_BUILD_TESTS)
   set(AEROROM_UNIT_TESTS ${AEROROM_ALL_SOURCES})
@@ -31,8 +45,7 @@ if(AEROROM_BUILD_TESTS)
   add_executable(aerorom_unit_tests ${AEROROM_UNIT_TESTS})
   target_include_directories(aerorom_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
     ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-  target_link_libraries(aerorom_unit_tests PRIVATE aerorom Ceres::ceres ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES}
-    GTest::gtest GTest::gtest_main)
+  target_link_libraries(aerorom_unit_tests PRIVATE aerorom GTest::gtest GTest::gtest_main)
   target_compile_options(aerorom_unit_tests PRIVATE ${AEROROM_WARNINGS})
   target_compile_definitions(aerorom_unit_tests PRIVATE
     AEROROM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -24,7 +24,8 @@ std::string now_utc_iso8601() {
 }
 
 std::string delta_units(const std::string& control_surface) {
-  return control_surface == "plain_flap" ? "deg" : "1";
+  // same units as the spectra file (schemas/spectra.md)
+  return control_surface == "plain_flap" ? "deg" : control_surface == "microflap" ? "c" : "1";
 }
 
 template <class E>
@@ -61,6 +62,8 @@ void check_model_shapes(const ModelData& m, const std::string& path) {
 void write_spectra_group(hid_t root, const Spectra& s) {
   auto g = h5::create_group(root, model_layout::kSpectraGroup);
   h5::write_attr(g.id(), "description", std::string("the Q(ik) spectra this model was fitted to (see aerorom-spectra/1)"));
+  h5::write_attr(g.id(), "created", s.created);
+  h5::write_attr(g.id(), "ingest_options", s.ingest_options.empty() ? std::string("{}") : s.ingest_options);
   h5::write(g.id(), "mach", s.mach, "1", "Mach number axis of the spectra");
   h5::write(g.id(), "alpha_deg", s.alpha_deg, "deg", "mean angle of attack axis of the spectra");
   h5::write(g.id(), "k", s.k, "1", "reduced frequency k = omega b / U, ascending, k[0] = 0");
@@ -221,6 +224,8 @@ Spectra read_spectra_group(hid_t root, const std::string& path, const ModelData&
   s.speed_of_sound_mps = m.speed_of_sound_mps;
   s.source_manifest = h5::read_attr_string(root, "source_manifest").value_or("");
   s.source_manifest_sha256 = h5::read_attr_string(root, "source_manifest_sha256").value_or("");
+  s.created = h5::read_attr_string(g.id(), "created").value_or("");
+  s.ingest_options = h5::read_attr_string(g.id(), "ingest_options").value_or("{}");
   s.mach = h5::read_vector(g.id(), "mach", path);
   check_axis(s.mach, path, p + "mach");
   s.alpha_deg = h5::read_vector(g.id(), "alpha_deg", path);

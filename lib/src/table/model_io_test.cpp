@@ -67,6 +67,8 @@ TEST(TableModelIo, RoundTripGivesIdenticalArrays) {
   EXPECT_EQ(created.back(), 'Z');
   ASSERT_TRUE(r.spectra.has_value());
   EXPECT_EQ(r.spectra->k, m.spectra->k);
+  EXPECT_EQ(r.spectra->created, m.spectra->created);
+  EXPECT_EQ(r.spectra->ingest_options, m.spectra->ingest_options);
   EXPECT_EQ(r.spectra->Q, m.spectra->Q);
   EXPECT_EQ(r.spectra->uncertainty, m.spectra->uncertainty);
   EXPECT_EQ(r.spectra->condition, m.spectra->condition);

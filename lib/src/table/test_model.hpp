@@ -77,6 +77,8 @@ inline ModelData make_test_model(bool with_spectra = true) {
     sp.uncertainty = NdArray<double>({nM, nA, 4, nL, nH}, 1e-4);
     sp.condition = NdArray<double>({nM, nA, 4}, 3.0);
     for (std::size_t n = 0; n < sp.Q.size(); ++n) sp.Q.data[n] = cplx(0.1 * static_cast<double>(n % 17), -0.01 * static_cast<double>(n % 5));
+    sp.created = "2024-05-01T12:00:00Z";
+    sp.ingest_options = R"({"tolerance":0.02})";
     sp.source_manifest = "sample_cfd/case.json";
     sp.source_manifest_sha256 = std::string(64, 'a');
     m.spectra = sp;
