@@ -1,0 +1,63 @@
+// `aerorom ingest CASE.json -o spectra.h5`: CFD time histories -> Q(ik) spectra + static polars.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "aerorom/error.hpp"
+#include "aerorom/ingest.hpp"
+#include "cli.hpp"
+
+namespace {
+struct Options {
+  std::string manifest, output;
+  aerorom::IngestOptions ingest;
+  bool no_transient_fit = false;
+};
+const bool registered = aerorom::cli::register_command(
+    "ingest", "Read a case's CFD runs and write the Q(ik) spectra + static polars (aerorom-spectra/1)",
+    [](CLI::App& sub, const aerorom::cli::Common& c) {
+      auto o = std::make_shared<Options>();
+      sub.add_option("case", o->manifest, "case manifest (aerorom-case/1 JSON)")->required();
+      sub.add_option("-o,--output", o->output, "spectra file to write (.h5)")->required();
+      sub.add_flag("--allow-transient", o->ingest.allow_transient,
+                   "Warn instead of failing when a run's last two cycles differ by more than the tolerance");
+      sub.add_option("--cycle-tolerance", o->ingest.cycle_tolerance,
+                     "Relative cycle-to-cycle change of the load amplitude taken as periodic")
+          ->default_val(o->ingest.cycle_tolerance);
+      sub.add_flag("--no-transient-fit", o->no_transient_fit, "Only cut start transients, never fit and remove them");
+      sub.add_option("--min-cycles", o->ingest.min_cycles, "Whole cycles a run must hold")->default_val(o->ingest.min_cycles);
+      sub.add_option("--max-condition", o->ingest.max_condition, "Largest condition number of a grid point's motion set")
+          ->default_val(o->ingest.max_condition);
+      sub.add_option("--threads", o->ingest.threads, "Worker threads (0 = all cores)")->default_val(0);
+      return [o, &c]() {
+        o->ingest.fit_transient = !o->no_transient_fit;
+        o->ingest.validate();
+        aerorom::ProgressBar bar("ingest", aerorom::cli::show_progress(c));
+        o->ingest.progress = bar.fn();
+        aerorom::IngestSummary sum;
+        auto spectra = aerorom::ingest(o->manifest, o->ingest, &sum);
+        bar.finish();
+        aerorom::write_spectra(o->output, spectra);
+        const double mb = static_cast<double>(sum.bytes_read) / 1e6;
+        const double mbs = sum.seconds > 0 ? mb / sum.seconds : 0.0;
+        if (c.json) {
+          aerorom::cli::print_json({{"status", std::string(aerorom::name(sum.status))},
+                                    {"message", sum.message},
+                                    {"output", o->output},
+                                    {"runs", sum.runs},
+                                    {"grid_points", sum.grid_points},
+                                    {"bytes_read", sum.bytes_read},
+                                    {"seconds", sum.seconds},
+                                    {"mb_per_s", mbs},
+                                    {"runs_per_s", sum.seconds > 0 ? static_cast<double>(sum.runs) / sum.seconds : 0.0},
+                                    {"warnings", sum.warnings}});
+        } else {
+          for (auto& w : sum.warnings) std::fprintf(stderr, "aerorom ingest: warning: %s\n", w.c_str());
+          if (!c.quiet)
+            std::printf("%s\nwrote %s (%.1f MB read in %.2f s, %.0f MB/s)\n", sum.message.c_str(), o->output.c_str(), mb,
+                        sum.seconds, mbs);
+        }
+        return 0;
+      };
+    });
+}  // namespace
