@@ -11,6 +11,7 @@ sample_cfd/README.md; keep the two in step.
 """
 import argparse
 import fnmatch
+import functools
 import json
 import math
 import os
@@ -95,6 +96,11 @@ def theodorsen(k):
     return h1 / (h1 + 1j * h0)
 
 
+@functools.lru_cache(maxsize=None)
+def theodorsen_scalar(k):
+    return complex(theodorsen(k))
+
+
 def _self_check():
     """Known values (Bisplinghoff/Theodorsen tables) and the Wronskian; abort if off."""
     for k, ref in ((0.1, 0.8319 - 0.1723j), (0.2, 0.7276 - 0.1886j), (0.5, 0.5979 - 0.1507j)):
@@ -129,8 +135,11 @@ def run_xfoil(machs):
                 step = 1 if a1 > a0 else -1
                 cmd = (f"PLOP\nG F\n\nNACA 0012\nPANE\nOPER\nVISC {RE:.0f}\nMACH {mach}\nITER 200\n"
                        f"PACC\n{out}\n\nASEQ {a0} {a1} {step}\n\nQUIT\n")
-                subprocess.run(["xfoil"], input=cmd, text=True, env=env, cwd=tmp,
-                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=600)
+                try:   # a hopeless transonic point can make XFOIL loop: keep what it wrote
+                    subprocess.run(["xfoil"], input=cmd, text=True, env=env, cwd=tmp,
+                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=60)
+                except subprocess.TimeoutExpired:
+                    print(f"xfoil M {mach:.2f} {a0}..{a1}: timed out after 60 s", file=sys.stderr)
                 with open(out) as f:
                     text = f.read()
                 with open(path, "w") as f:
@@ -225,7 +234,7 @@ class Point:
     def q_motion(self, name, k):
         """(Q_W0, Q_W1) at reduced frequency k: thin-airfoil theory with the circulatory slope
         replaced by the local XFOIL slope (per rad) and lagged by the exact C(k)."""
-        c = complex(theodorsen(k))
+        c = theodorsen_scalar(k)
         a = self.slope[name] * 180 / math.pi
         ik = 1j * k
         if name == "cl":
@@ -238,7 +247,7 @@ class Point:
         """Q_D0 at k about half deployment: local static gain g' = f'(1/2) dF/d(delta) = dF/d(delta)
         times the Theodorsen lag with a convective delay, plus an apparent-mass-like lead."""
         g = self.mf_full[name] / MF_FULL        # f'(1/2) = 1 for f(x) = x(1+s-sx)
-        return g * (complex(theodorsen(k)) * np.exp(-1j * k * MF_DELAY_S) + 1j * k * MF_KAPPA[name])
+        return g * (theodorsen_scalar(k) * np.exp(-1j * k * MF_DELAY_S) + 1j * k * MF_KAPPA[name])
 
 
 def oscillatory_run(pt, k, motion, rng):
@@ -250,7 +259,7 @@ def oscillatory_run(pt, k, motion, rng):
     phi = rng.uniform(-PHASE_RANGE, PHASE_RANGE)
     e1 = np.exp(1j * w * t)
     alpha = np.full(t.size, float(a0)); plunge = np.zeros(t.size); delta = np.zeros(t.size)
-    Ck = complex(theodorsen(k))
+    Ck = theodorsen_scalar(k)
     amp = math.radians(PITCH_AMP_DEG)
     if motion == "pitch":                      # alpha = a0 + A sin(wt + phi), about c/4
         ah = amp * np.exp(1j * (phi - math.pi / 2))

@@ -30,7 +30,10 @@ PY=/usr/bin/python3
 MACH=0.5
 P_INF=100000          # Pa
 T_INF=288.15          # K
-PRECURSOR_TRANSITS=20 # chord transits c/U of the static precursor
+PRECURSOR_TRANSITS=20 # static precursor phase 1: impulsive start, dt <= 2.3e-4 s, Co <= 10
+SETTLE_TRANSITS=60    # phase 2 up to this many chord transits c/U: dt <= 9.2e-4 s, Co <= 50
+                      # (the lift of an impulsive start approaches its final value like
+                      # Wagner's 1/s: at 20 transits cl(4 deg) is still 2-3 % low)
 CYCLES=4
 STEPS=400             # time steps per cycle (dt = T/STEPS)
 N_OUTER=8             # PIMPLE outer correctors, oscillatory runs
@@ -78,16 +81,17 @@ add 4 plunge 0.2
 add 2 steady
 add -2 steady
 add 6 steady
-# time-step check (not in the manifest): k = 0.1 pitch at T/800, 2 cycles
-add 0 pitch 0.1 800 2 no
+# time-step check (not in the manifest): k = 0.1 pitch at T/800 for one cycle, compared with
+# cycle 1 of the T/400 run (same initial state, so the difference is the time-step error)
+add 0 pitch 0.1 800 1 no
 
 field() { local IFS='|'; read -r -a f <<< "$1"; echo "${f[$2]}"; }
 
 # --- numbers derived from the set-up --------------------------------------------------------
 derive() {  # alpha motion k steps cycles -> shell assignments
-  "$PY" - "$@" "$MACH" "$P_INF" "$T_INF" "$PRECURSOR_TRANSITS" "$PITCH_DEG" "$PLUNGE_EFF_DEG" <<'EOF'
+  "$PY" - "$@" "$MACH" "$P_INF" "$T_INF" "$PRECURSOR_TRANSITS" "$PITCH_DEG" "$PLUNGE_EFF_DEG" "$SETTLE_TRANSITS" <<'EOF'
 import math, sys
-alpha, motion, k, steps, cycles, mach, p, T, transits, pitch, plunge = sys.argv[1:]
+alpha, motion, k, steps, cycles, mach, p, T, transits, pitch, plunge, settle = sys.argv[1:]
 alpha, k, steps, cycles = float(alpha), float(k), int(steps), int(cycles)
 mach, p, T, transits = float(mach), float(p), float(T), float(transits)
 R = 8314.47 / 28.9                 # J/(kg K), OpenFOAM specie with molWeight 28.9
@@ -102,7 +106,7 @@ out = dict(SOUND=a, UMAG=U, RHO=rho, NUTILDA=3 * nu,
            UX=U * math.cos(ar), UZ=U * math.sin(ar),
            LX=-math.sin(ar), LZ=math.cos(ar), DX=math.cos(ar), DZ=math.sin(ar))
 if motion == "steady":
-    out.update(END=transits * c / U)
+    out.update(END=transits * c / U, END2=float(settle) * c / U)
 else:
     omega = 2 * k * U / c
     period = 2 * math.pi / omega
@@ -161,25 +165,50 @@ make_mesh() {  # once, shared by all runs
 latest_time() { ls -1 "$1" | grep -E '^[0-9.e+-]+$' | sort -g | tail -1; }
 
 run_one() (  # condition line (subshell: derived variables stay local)
-  local name alpha motion k steps cycles d t0 t1 pre latest
+  local name alpha motion k steps cycles d t0 t1 pre latest coef nsteps cells f first
   name=$(field "$1" 0); alpha=$(field "$1" 1); motion=$(field "$1" 2); k=$(field "$1" 3)
   steps=$(field "$1" 4); cycles=$(field "$1" 5)
   d="$SCR/$name"
   eval "$(derive "$alpha" "$motion" "$k" "$steps" "$cycles")"
-  rm -rf "$d"; mkdir -p "$d"
-  cp -r "$TEMPLATE/system" "$TEMPLATE/constant" "$d/"
-  cp -r "$SCR/mesh/constant/polyMesh" "$d/constant/"
+  t0=$(date +%s)
   if [[ "$motion" == steady ]]; then
-    cp -r "$TEMPLATE/0.orig" "$d/0"
-    # impulsive start: dt grows from 1e-6 s (at most x1.2 per step) to the Courant / dt cap
-    write_params "$d" Euler "$END" 1e-6 yes 10 2.3e-4 adjustable "$END" 4
+    # phase 1 (marker PHASE1; DONE from older versions of this script) is kept when present
+    if [[ ! -f "$d/PHASE1" && ! -f "$d/DONE" ]]; then
+      rm -rf "$d"; mkdir -p "$d"
+      cp -r "$TEMPLATE/system" "$TEMPLATE/constant" "$d/"
+      cp -r "$SCR/mesh/constant/polyMesh" "$d/constant/"
+      cp -r "$TEMPLATE/0.orig" "$d/0"
+      # impulsive start: dt grows from 1e-6 s (at most x1.2 per step) to the Courant / dt cap
+      write_params "$d" Euler "$END" 1e-6 yes 10 2.3e-4 adjustable "$END" 4
+      log "start $name phase 1 (alpha $alpha, to $END s = $PRECURSOR_TRANSITS transits)"
+      ( cd "$d" && foam && nice -n 19 rhoPimpleFoam > log.rhoPimpleFoam 2>&1 ) || true
+      grep -q '^End' "$d/log.rhoPimpleFoam" || { log "FAILED $name phase 1, see $d/log.rhoPimpleFoam"; return 1; }
+      touch "$d/PHASE1"
+    fi
+    # phase 2: settle with a larger time step (steady state, time accuracy not needed)
+    write_params "$d" Euler "$END2" 1e-6 yes 50 9.2e-4 adjustable "$END2" 4
+    log "start $name phase 2 (to $END2 s = $SETTLE_TRANSITS transits)"
+    ( cd "$d" && foam && nice -n 19 rhoPimpleFoam > log.rhoPimpleFoam.2 2>&1 ) || true
+    grep -q '^End' "$d/log.rhoPimpleFoam.2" || { log "FAILED $name phase 2, see $d/log.rhoPimpleFoam.2"; return 1; }
+    # one time history: the phase 1 file with its header, then the later ones without
+    coef="$d/coefficient.all.dat"
+    first=1
+    for f in $(ls -1 "$d/postProcessing/forceCoeffs1" | sort -g); do
+      if [[ $first == 1 ]]; then cat "$d/postProcessing/forceCoeffs1/$f/coefficient.dat"; first=0
+      else grep -v '^#' "$d/postProcessing/forceCoeffs1/$f/coefficient.dat"; fi
+    done > "$coef"
+    nsteps=$(( $(grep -c '^Time = ' "$d/log.rhoPimpleFoam") + $(grep -c '^Time = ' "$d/log.rhoPimpleFoam.2") ))
   else
+    rm -rf "$d"; mkdir -p "$d"
+    cp -r "$TEMPLATE/system" "$TEMPLATE/constant" "$d/"
+    cp -r "$SCR/mesh/constant/polyMesh" "$d/constant/"
     pre="$SCR/$(name_of "$alpha" steady)"
     latest=$(latest_time "$pre")
     mkdir -p "$d/0"
     for f in U p T nuTilda nut alphat phi; do
       [[ -f "$pre/$latest/$f" ]] && cp "$pre/$latest/$f" "$d/0/"
     done
+    echo "initial state: $pre/$latest" > "$d/INITIAL_STATE"
     write_params "$d" backward "$END" "$DT" no 1000 1 timeStep "$steps" "$N_OUTER"
     {
       echo 'FoamFile { version 2.0; format ascii; class dictionary; object dynamicMeshDict; }'
@@ -197,20 +226,18 @@ run_one() (  # condition line (subshell: derived variables stay local)
       fi
       echo "omega           $OMEGA;          // rad/s"
     } > "$d/constant/dynamicMeshDict"
+    log "start $name (alpha $alpha, $motion, k $k, end $END s, dt $DT s, from $latest)"
+    ( cd "$d" && foam && nice -n 19 rhoPimpleFoam > log.rhoPimpleFoam 2>&1 ) || true
+    coef="$d/postProcessing/forceCoeffs1/0/coefficient.dat"
+    if ! grep -q '^End' "$d/log.rhoPimpleFoam" || [[ ! -s "$coef" ]]; then
+      log "FAILED $name, see $d/log.rhoPimpleFoam"
+      return 1
+    fi
+    nsteps=$(grep -c '^Time = ' "$d/log.rhoPimpleFoam" || true)
   fi
-  log "start $name (alpha $alpha, $motion, k $k, end $END s${DT:+, dt $DT s})"
-  t0=$(date +%s)
-  ( cd "$d" && foam && nice -n 19 rhoPimpleFoam > log.rhoPimpleFoam 2>&1 ) || true
   t1=$(date +%s)
-  local coef="$d/postProcessing/forceCoeffs1/0/coefficient.dat"
-  if ! grep -q '^End' "$d/log.rhoPimpleFoam" || [[ ! -s "$coef" ]]; then
-    log "FAILED $name after $((t1 - t0)) s, see $d/log.rhoPimpleFoam"
-    return 1
-  fi
   mkdir -p "$OUT/$name"
   cp "$coef" "$OUT/$name/coefficient.dat.tmp" && mv "$OUT/$name/coefficient.dat.tmp" "$OUT/$name/coefficient.dat"
-  local nsteps cells
-  nsteps=$(grep -c '^Time = ' "$d/log.rhoPimpleFoam" || true)
   cells=$(grep -m1 'cells:' "$SCR/mesh/log.checkMesh" | awk '{print $2}')
   cat > "$OUT/$name/run_info.txt" <<EOF
 name $name
@@ -220,14 +247,16 @@ motion $motion
 k $k
 steps_per_cycle $steps
 cycles $cycles
+transits $( [[ $motion == steady ]] && echo "$SETTLE_TRANSITS" || echo "-" )
 time_steps $nsteps
 cells $cells
-wall_s $((t1 - t0))
-cpu_s $(grep 'ExecutionTime' "$d/log.rhoPimpleFoam" | tail -1 | awk '{print $3}')
+wall_s_this_invocation $((t1 - t0))
+cpu_s_last_solver_call $(cat "$d"/log.rhoPimpleFoam* | grep 'ExecutionTime' | awk '{print $3}' | tail -1)
 finished $(date -u '+%Y-%m-%dT%H:%M:%SZ')
 EOF
+  [[ "$motion" == steady ]] && touch "$d/SETTLED"
   touch "$d/DONE"
-  log "done $name: $nsteps steps in $((t1 - t0)) s wall"
+  log "done $name: $nsteps steps, $((t1 - t0)) s wall"
 )
 
 write_manifest() {
@@ -271,7 +300,11 @@ mkdir -p "$SCR" "$OUT"
 if [[ $MANIFEST_ONLY == 1 ]]; then write_manifest; exit 0; fi
 
 selected() { [[ -z "$ONLY" ]] || [[ ",$ONLY," == *",$1,"* ]]; }
-is_done() { [[ -f "$OUT/$1/coefficient.dat" ]]; }
+is_done() {  # committed output exists (steady: settled for SETTLE_TRANSITS)
+  [[ -f "$OUT/$1/coefficient.dat" ]] || return 1
+  [[ "$1" == *_steady ]] || return 0
+  grep -q "^transits $SETTLE_TRANSITS\$" "$OUT/$1/run_info.txt" 2>/dev/null
+}
 needs_precursor_fields() {  # steady name -> some pending oscillatory run at that alpha
   local c
   for c in "${CONDITIONS[@]}"; do
@@ -285,7 +318,7 @@ pending() {  # condition -> 0 if it still has to run
   local name; name=$(field "$1" 0)
   selected "$name" || [[ $(field "$1" 2) == steady ]] || return 1
   if [[ $(field "$1" 2) == steady ]]; then
-    [[ -f "$SCR/$name/DONE" ]] && return 1
+    [[ -f "$SCR/$name/SETTLED" ]] && return 1
     is_done "$name" && ! needs_precursor_fields "$name" && return 1
     selected "$name" || needs_precursor_fields "$name" || return 1
     return 0
@@ -294,11 +327,18 @@ pending() {  # condition -> 0 if it still has to run
 }
 ready() {  # condition -> 0 if its precursor fields exist
   [[ $(field "$1" 2) == steady ]] && return 0
-  [[ -f "$SCR/$(name_of "$(field "$1" 1)" steady)/DONE" ]]
+  [[ -f "$SCR/$(name_of "$(field "$1" 1)" steady)/SETTLED" ]]
 }
 
 make_mesh
-rm -rf "$SCR/claims"; mkdir -p "$SCR/claims"
+# A claim is a directory claims/<name> holding the pid of the worker that runs it; claims of
+# workers that are gone (interrupted session) are dropped, so several instances (e.g. one
+# with --only) can share the scratch directory.
+mkdir -p "$SCR/claims"
+for cl in "$SCR"/claims/*/; do
+  [[ -d "$cl" ]] || continue
+  if [[ -f "$cl/pid" ]] && ! kill -0 "$(cat "$cl/pid")" 2>/dev/null; then rm -rf "$cl"; fi
+done
 log "run_conditions: ${#CONDITIONS[@]} conditions, $JOBS at a time, scratch $SCR"
 
 worker() {
@@ -312,10 +352,12 @@ worker() {
       left=1
       ready "$c" || continue
       mkdir "$SCR/claims/$name" 2>/dev/null || continue
+      echo "$BASHPID" > "$SCR/claims/$name/pid"
       picked="$c"; break
     done
     if [[ -n "$picked" ]]; then
-      run_one "$picked" || true
+      # a finished run releases its claim; a failed one keeps it (no retry in this session)
+      if run_one "$picked"; then rm -rf "${SCR:?}/claims/$name"; fi
       ( flock 9; write_manifest >/dev/null ) 9> "$SCR/manifest.lock"
     elif [[ $left == 0 ]]; then
       return 0

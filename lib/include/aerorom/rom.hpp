@@ -18,7 +18,8 @@
 // coefficients at both ends of the step. Constant U and coefficients: exact for that hold.
 //
 // Out-of-grid policy (Options::out_of_grid): `clamp` (default) evaluates the schedule at the
-// nearest grid edge and sets SectionLoads::out_of_grid bits; `error` throws OutOfGridError.
+// nearest grid edge (ModelTable's clamp) and sets SectionLoads::out_of_grid bits; `error` throws
+// OutOfGridError (model_table.hpp). A table whose own policy is `error` throws in either case.
 // Non-finite or non-positive-speed inputs throw InputError. Outputs are never NaN.
 //
 // No allocation in reset(), step(), derivatives() or loads(): every buffer is sized in the
@@ -34,16 +35,10 @@
 
 #include "aerorom/error.hpp"
 #include "aerorom/model.hpp"
-#include "aerorom/schedule.hpp"
+#include "aerorom/model_table.hpp"
 #include "aerorom/types.hpp"
 
 namespace aerorom {
-
-/// Thrown by the runtime when a query leaves the table's grid and the policy is `error`.
-class OutOfGridError : public Error {
- public:
-  using Error::Error;
-};
 
 /// Bits of SectionLoads::out_of_grid (which schedule axis was clamped).
 inline constexpr unsigned kOutOfGridMach = 1u;        // coefficient schedule, Mach
@@ -52,43 +47,7 @@ inline constexpr unsigned kOutOfGridPolarMach = 4u;   // static polar, Mach
 inline constexpr unsigned kOutOfGridPolarAlpha = 8u;  // static polar, effective alpha W0/U
 inline constexpr unsigned kOutOfGridPolarDelta = 16u; // static polar, delta D0/U
 
-enum class OutOfGridPolicy { clamp, error };
 enum class StaticForm { nonlinear, linear };
-
-/// A model table prepared for the runtime: the ModelData plus allocation-free PCHIP schedules of
-/// the Roger coefficients + poles (over mach x alpha) and of the static polars (mach x alpha
-/// [x delta]). Immutable; share one between all sections (std::shared_ptr<const RomModel>).
-class RomModel {
- public:
-  /// Validates the layout (shapes, finite values, poles > 0, static polars for every load).
-  explicit RomModel(ModelData m);
-  /// Read an `aerorom-model/1` file (read_model) and prepare it.
-  static std::shared_ptr<const RomModel> load(const std::string& path);
-
-  const ModelData& data() const { return data_; }
-  std::size_t n_poles() const { return static_cast<std::size_t>(data_.n_poles); }
-  std::size_t n_loads() const { return data_.loads.size(); }
-  std::size_t n_motions() const { return data_.motions.size(); }
-  std::size_t n_terms() const { return n_poles() + 2; }
-  /// Width of a coefficient vector: [term][load][motion] followed by [pole].
-  std::size_t coefficient_width() const { return n_terms() * n_loads() * n_motions() + n_poles(); }
-  /// Static polar delta per unit of D0/U: 180/pi for a plain flap (polar axis in deg), 1 otherwise.
-  double delta_scale() const { return delta_scale_; }
-  bool has_delta_axis() const { return statics_has_delta_; }
-
-  /// Coefficients and poles at (mach, alpha_deg) into out (size >= coefficient_width()).
-  /// Returns out-of-grid bits (kOutOfGridMach | kOutOfGridAlpha). Allocation-free.
-  unsigned coefficients(double mach, double alpha_deg, std::span<double> out) const;
-  /// Static polar values f_s for the model's loads (model order) into out (size >= n_loads()).
-  /// Returns kOutOfGridPolar* bits. Allocation-free.
-  unsigned static_loads(double mach, double alpha_deg, double delta, std::span<double> out) const;
-
- private:
-  ModelData data_;
-  PchipGrid coef_grid_, static_grid_;
-  bool statics_has_delta_ = false;
-  double delta_scale_ = 1;
-};
 
 /// Instantaneous motion inputs of a section (SI, design §3 signs).
 struct SectionInputs {
@@ -122,7 +81,7 @@ class SectionRom {
     // Static form: nonlinear (default; steady loads = static polars) or the reference's linear C0 h.
     StaticForm static_form = StaticForm::nonlinear;
     // Out-of-grid: clamp + flag (default) or throw OutOfGridError.
-    OutOfGridPolicy out_of_grid = OutOfGridPolicy::clamp;
+    OutOfGrid out_of_grid = OutOfGrid::clamp;
     // Semichord b in m; 0 = half the model's chord_m.
     double semichord_m = 0;
     // Speed of sound in m/s (Mach = U / a); 0 = the model's speed_of_sound_mps.
@@ -133,10 +92,12 @@ class SectionRom {
     void validate() const;  // throws Error naming the bad setting
   };
 
-  explicit SectionRom(std::shared_ptr<const RomModel> model);
-  SectionRom(std::shared_ptr<const RomModel> model, Options options);
+  /// The table is shared (one per model, any number of sections). Checks that the statics hold
+  /// every model load (nonlinear form) and that chord / speed of sound are known.
+  explicit SectionRom(std::shared_ptr<const ModelTable> model);
+  SectionRom(std::shared_ptr<const ModelTable> model, Options options);
 
-  const RomModel& model() const { return *model_; }
+  const ModelTable& model() const { return *model_; }
   const Options& options() const { return opt_; }
   double semichord() const { return b_; }
   double speed_of_sound() const { return a_; }
@@ -168,17 +129,21 @@ class SectionRom {
   void output(std::span<const double> x, const SectionInputs& in, std::span<const double> coef,
               std::span<const double> h, std::span<const double> hdot, unsigned flags, SectionLoads& out);
 
-  std::shared_ptr<const RomModel> model_;
+  std::shared_ptr<const ModelTable> model_;
   Options opt_;
   double b_ = 0, a_ = 0;
+  std::size_t nL_ = 0, nH_ = 0, nP_ = 0, nC_ = 0;  // loads, motions, poles, coefficient count
+  double delta_scale_ = 1;         // polar delta per unit D0/U (plain flap: 180/pi, deg axis)
+  std::vector<std::size_t> static_index_;  // model load l -> index in the statics' load list
   bool started_ = false;
   std::vector<int> motion_kind_;   // Motion enum value of each model motion
   std::vector<int> load_kind_;     // Load enum value of each model load
   int iW0_ = -1, iD0_ = -1;        // model motion index of W0 / D0 (-1 absent)
   std::vector<double> x_;          // lag states
+  // coefficient vectors: [term][load][motion] (ModelTable layout) followed by [pole]
   std::vector<double> coef_prev_, coef_, coef_tmp_;
   std::vector<double> h_prev_, h_, dh_, hdot_, fs_;
-  std::vector<double> decay_, phi_, gamma_;
+  std::vector<double> decay_, phi_;
   double U_prev_ = 0;
   unsigned flags_prev_ = 0;
 };

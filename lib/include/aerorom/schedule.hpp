@@ -67,9 +67,11 @@ class PchipGrid {
   double eval(const Query& q, std::size_t e) const;
   /// All width() values at a located query into out (out.size() >= width()).
   void eval(const Query& q, std::span<double> out) const;
+  /// Values first .. first+count-1 of the node vectors into out[0..count-1].
+  void eval(const Query& q, std::size_t first, std::size_t count, double* out) const;
 
  private:
-  double nested(const Query& q, std::size_t d, std::size_t base, std::size_t e) const;
+  void nested(const Query& q, std::size_t d, std::size_t base, std::size_t e0, std::size_t ne, double* out) const;
   std::vector<std::vector<double>> axes_;
   std::vector<std::vector<double>> inv_h_;  // 1 / (x[i+1] - x[i]) per axis
   std::size_t width_ = 0;

@@ -12,13 +12,16 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <fmt/format.h>
+#include <memory>
 #include <mutex>
 #include <thread>
 
 #include "aerorom/error.hpp"
 #include "aerorom/rfa.hpp"
+#include "rfa/fit_internal.hpp"
 
 namespace aerorom {
 namespace {
@@ -125,8 +128,67 @@ struct PointCost {
     Mat<T> R;
     solve_point<T>(*S, *P, g.data(), n, nullptr, &R);
     Eigen::Map<Mat<T>>(res, R.rows(), R.cols()) = R;
+    for (Eigen::Index i = 0; i < R.size(); ++i)
+      if (!ceres::isfinite(res[i])) return false;  // coalesced poles: reject the step
     return true;
   }
+};
+
+/// Analytic variable-projection Jacobian (Golub-Pereyra) for the common case: no extra
+/// constraints, one weight per entry (one factorisation A = Q1 R for every entry). With
+/// r_e = w_e (I - P) y_e and dA/dp_j = a_j' e_{1+j}^T (only column 1+j depends on pole j):
+///   dr_e/dp_j = -w_e [ (I - P) a_j' C_{1+j,e} + Q1 R^-T e_{1+j} (a_j' . r_e / w_e) ].
+class PointCostVP final : public ceres::CostFunction {
+ public:
+  PointCostVP(const Setup* S, const Point* P, int n) : S_(S), P_(P), n_(n) {
+    set_num_residuals(static_cast<int>(2 * S->k.size() * S->E));
+    mutable_parameter_block_sizes()->push_back(n);
+  }
+  bool Evaluate(double const* const* par, double* res, double** jac) const override {
+    const int K = static_cast<int>(S_->k.size()), m = 2 * K, p = n_ + 1, E = static_cast<int>(S_->E);
+    std::vector<double> g(static_cast<std::size_t>(n_));
+    for (int j = 0; j < n_; ++j) g[static_cast<std::size_t>(j)] = std::exp(par[0][j]);
+    Eigen::MatrixXd A(m, p), dA(m, n_);
+    for (int i = 0; i < K; ++i) {
+      const double k = S_->k[static_cast<std::size_t>(i)];
+      A(i, 0) = 0;
+      A(K + i, 0) = k;
+      for (int j = 0; j < n_; ++j) {
+        const double gj = g[static_cast<std::size_t>(j)], den = k * k + gj * gj;
+        A(i, 1 + j) = k * k / den;
+        A(K + i, 1 + j) = k * gj / den;
+        dA(i, j) = -2 * gj * gj * k * k / (den * den);            // g d/dg (k^2 / den)
+        dA(K + i, j) = gj * k * (k * k - gj * gj) / (den * den);  // g d/dg (k g / den)
+      }
+    }
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
+    const Eigen::MatrixXd Q1 = qr.householderQ() * Eigen::MatrixXd::Identity(m, p);
+    const auto R = qr.matrixQR().topLeftCorner(p, p).triangularView<Eigen::Upper>();
+    const Eigen::MatrixXd C = R.solve(Q1.transpose() * P_->Y);
+    const Eigen::MatrixXd r = P_->Y - A * C;  // unweighted
+    const Eigen::RowVectorXd w = P_->W.row(0);
+    Eigen::Map<Eigen::MatrixXd> out(res, m, E);
+    out = r * w.asDiagonal();
+    if (!out.allFinite()) return false;
+    if (jac && jac[0]) {
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jac[0], m * E, n_);
+      for (int j = 0; j < n_; ++j) {
+        const Eigen::VectorXd v = dA.col(j);
+        const Eigen::VectorXd Pv = v - Q1 * (Q1.transpose() * v);
+        const Eigen::VectorXd u = Q1 * R.transpose().solve(Eigen::VectorXd::Unit(p, 1 + j));
+        const Eigen::RowVectorXd sdot = v.transpose() * r;
+        const Eigen::MatrixXd d = -(Pv * C.row(1 + j) + u * sdot) * w.asDiagonal();
+        J.col(j) = Eigen::Map<const Eigen::VectorXd>(d.data(), m * E);
+      }
+      if (!J.allFinite()) return false;
+    }
+    return true;
+  }
+
+ private:
+  const Setup* S_;
+  const Point* P_;
+  int n_;
 };
 
 /// Hinge penalty keeping consecutive poles at least min_ratio apart: w * max(0, log r - (p_{j+1} - p_j)).
@@ -142,6 +204,15 @@ struct DistinctCost {
     return true;
   }
 };
+
+/// Analytic VP Jacobian where it applies (no constraints, per-entry weights), autodiff otherwise.
+ceres::CostFunction* make_point_cost(const Setup& S, const Point& P, int n, bool force_autodiff = false) {
+  if (S.cons.empty() && P.uniform && !force_autodiff && !std::getenv("XX_AD")) return new PointCostVP(&S, &P, n);
+  auto* cf = new ceres::DynamicAutoDiffCostFunction<PointCost, kStride>(new PointCost{&S, &P, n});
+  cf->AddParameterBlock(n);
+  cf->SetNumResiduals(static_cast<int>(2 * S.k.size() * S.E));
+  return cf;
+}
 
 double data_cost(const Setup& S, const Point& P, const std::vector<double>& g) {
   Mat<double> R;
@@ -204,13 +275,7 @@ PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::
   std::vector<double> p(g0.size());
   for (std::size_t j = 0; j < g0.size(); ++j) p[j] = std::log(g0[j]);
   ceres::Problem problem;
-  const int nres = static_cast<int>(2 * S.k.size() * S.E);
-  for (auto* P : pts) {
-    auto* cf = new ceres::DynamicAutoDiffCostFunction<PointCost, kStride>(new PointCost{&S, P, n});
-    cf->AddParameterBlock(n);
-    cf->SetNumResiduals(nres);
-    problem.AddResidualBlock(cf, nullptr, p.data());
-  }
+  for (auto* P : pts) problem.AddResidualBlock(make_point_cost(S, *P, n), nullptr, p.data());
   if (n > 1) {
     const double w = kPenaltyGain * std::sqrt(2 * r.initial_cost) + 1e-12;
     auto* cf = new ceres::DynamicAutoDiffCostFunction<DistinctCost, kStride>(
@@ -230,7 +295,7 @@ PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::
   so.parameter_tolerance = o.parameter_tolerance;
   so.gradient_tolerance = o.gradient_tolerance;
   so.num_threads = threads;
-  so.logging_type = ceres::SILENT;
+  so.logging_type = std::getenv("XX_LOG") ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT; so.minimizer_progress_to_stdout = std::getenv("XX_LOG");
   ceres::Solver::Summary sum;
   ceres::Solve(so, &problem, &sum);
   r.iterations = static_cast<int>(sum.iterations.size()) - 1;
@@ -445,6 +510,30 @@ std::string utc_now() {
 }
 
 }  // namespace
+
+namespace detail {
+double jacobian_mismatch(const Spectra& s, const FitOptions& o, const std::vector<double>& poles) {
+  Setup S = prepare(s, o);
+  const int n = static_cast<int>(poles.size());
+  std::vector<double> p(poles.size());
+  for (std::size_t j = 0; j < p.size(); ++j) p[j] = std::log(poles[j]);
+  const double* par[] = {p.data()};
+  double worst = 0;
+  for (const auto& P : S.points) {
+    std::unique_ptr<ceres::CostFunction> a(make_point_cost(S, P, n)), b(make_point_cost(S, P, n, true));
+    const int nr = a->num_residuals();
+    std::vector<double> ra(static_cast<std::size_t>(nr)), rb(ra.size()), ja(ra.size() * p.size()), jb(ja.size());
+    double* jpa[] = {ja.data()};
+    double* jpb[] = {jb.data()};
+    if (!a->Evaluate(par, ra.data(), jpa) || !b->Evaluate(par, rb.data(), jpb)) return HUGE_VAL;
+    double scale = 0;
+    for (double v : jb) scale = std::max(scale, std::abs(v));
+    for (std::size_t i = 0; i < ja.size(); ++i) worst = std::max(worst, std::abs(ja[i] - jb[i]) / scale);
+    for (std::size_t i = 0; i < ra.size(); ++i) worst = std::max(worst, std::abs(ra[i] - rb[i]));
+  }
+  return worst;
+}
+}  // namespace detail
 
 void FitOptions::validate() const {
   auto bad = [](const std::string& field, const std::string& problem) { throw Error("fit options: " + field + ": " + problem); };

@@ -344,3 +344,18 @@ TEST(RfaSchedule, FrequencyResponseIsPchipOfCoefficients) {
 
 }  // namespace
 }  // namespace aerorom
+
+#include "rfa/fit_internal.hpp"
+
+namespace aerorom {
+namespace {
+// Analytic VP Jacobian equals the autodiff one to round-off.
+constexpr double kJacobianTol = 1e-9;
+
+TEST(RfaFit, AnalyticVarProJacobianMatchesAutodiff) {
+  Spectra s = theodorsen_spectra(data_k());
+  EXPECT_LT(detail::jacobian_mismatch(s, FitOptions{}, {0.01, 0.04, 0.09, 0.3}), kJacobianTol);
+  EXPECT_LT(detail::jacobian_mismatch(s, FitOptions{}, {0.005, 0.02, 0.05, 0.1, 0.2, 0.5}), kJacobianTol);
+}
+}  // namespace
+}  // namespace aerorom

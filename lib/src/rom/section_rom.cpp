@@ -16,107 +16,7 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 // two-term series 1 - z/2 (relative error z^2/6 < 1e-17).
 constexpr double kSmallZ = 1e-8;
 
-void check_finite(const std::vector<double>& v, const std::string& what) {
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i]))
-      throw InputError("model table", what, fmt::format("value {} is not finite", i));
-}
-
-void check_axis(const std::vector<double>& a, const std::string& what) {
-  if (a.empty()) throw InputError("model table", what, "axis is empty");
-  check_finite(a, what);
-  for (std::size_t i = 1; i < a.size(); ++i)
-    if (!(a[i] > a[i - 1]))
-      throw InputError("model table", what, fmt::format("axis not strictly increasing at index {}", i));
-}
-
 }  // namespace
-
-RomModel::RomModel(ModelData m) : data_(std::move(m)) {
-  const auto& d = data_;
-  check_axis(d.mach, "mach");
-  check_axis(d.alpha_deg, "alpha_deg");
-  if (d.loads.empty()) throw InputError("model table", "loads", "no loads");
-  if (d.motions.empty()) throw InputError("model table", "motions", "no motions");
-  if (d.n_poles < 0) throw InputError("model table", "n_poles", "negative pole count");
-  const std::size_t nM = d.mach.size(), nA = d.alpha_deg.size(), nP = n_poles(), nT = n_terms(),
-                    nL = n_loads(), nH = n_motions();
-  const std::vector<std::size_t> cshape{nM, nA, nT, nL, nH}, pshape{nM, nA, nP};
-  if (d.coefficients.shape != cshape)
-    throw InputError("model table", "coefficients",
-                     fmt::format("shape must be [mach {}][alpha {}][term {}][load {}][motion {}]", nM, nA, nT, nL, nH));
-  if (nP > 0 && d.poles.shape != pshape)
-    throw InputError("model table", "poles", fmt::format("shape must be [mach {}][alpha {}][pole {}]", nM, nA, nP));
-  check_finite(d.coefficients.data, "coefficients");
-  for (std::size_t i = 0; i < d.poles.data.size(); ++i)
-    if (!(d.poles.data[i] > 0) || !std::isfinite(d.poles.data[i]))
-      throw InputError("model table", "poles", fmt::format("pole value {} must be finite and > 0 (damped lag state)", i));
-  for (auto mo : d.motions)
-    if (std::count(d.motions.begin(), d.motions.end(), mo) != 1)
-      throw InputError("model table", "motions", fmt::format("motion {} listed twice", name(mo)));
-
-  // Coefficients + poles: one vector per grid point.
-  const std::size_t w = coefficient_width(), nc = nT * nL * nH;
-  std::vector<double> vals(nM * nA * w);
-  for (std::size_t i = 0; i < nM * nA; ++i) {
-    std::copy_n(d.coefficients.data.begin() + static_cast<std::ptrdiff_t>(i * nc), nc, vals.begin() + static_cast<std::ptrdiff_t>(i * w));
-    for (std::size_t p = 0; p < nP; ++p) vals[i * w + nc + p] = d.poles.data[i * nP + p];
-  }
-  coef_grid_ = PchipGrid({d.mach, d.alpha_deg}, w, std::move(vals));
-
-  // Static polars, reordered to the model's load order.
-  const auto& s = d.statics;
-  check_axis(s.mach, "statics/mach");
-  check_axis(s.alpha_deg, "statics/alpha_deg");
-  check_axis(s.delta, "statics/delta");
-  const std::size_t sM = s.mach.size(), sA = s.alpha_deg.size(), sD = s.delta.size(), sL = s.loads.size();
-  if (s.values.shape != std::vector<std::size_t>{sM, sA, sD, sL})
-    throw InputError("model table", "statics/values",
-                     fmt::format("shape must be [mach {}][alpha {}][delta {}][load {}]", sM, sA, sD, sL));
-  check_finite(s.values.data, "statics/values");
-  std::vector<std::size_t> src(nL);
-  for (std::size_t l = 0; l < nL; ++l) {
-    auto it = std::find(s.loads.begin(), s.loads.end(), d.loads[l]);
-    if (it == s.loads.end())
-      throw InputError("model table", "statics/loads",
-                       fmt::format("no static polar for load {} (every model load needs one)", name(d.loads[l])));
-    src[l] = static_cast<std::size_t>(it - s.loads.begin());
-  }
-  std::vector<double> sv(sM * sA * sD * nL);
-  for (std::size_t i = 0; i < sM * sA * sD; ++i)
-    for (std::size_t l = 0; l < nL; ++l) sv[i * nL + l] = s.values.data[i * sL + src[l]];
-  statics_has_delta_ = sD > 1;
-  if (statics_has_delta_) static_grid_ = PchipGrid({s.mach, s.alpha_deg, s.delta}, nL, std::move(sv));
-  else static_grid_ = PchipGrid({s.mach, s.alpha_deg}, nL, std::move(sv));
-  delta_scale_ = d.control_surface == "plain_flap" ? kRadToDeg : 1.0;
-}
-
-std::shared_ptr<const RomModel> RomModel::load(const std::string& path) {
-  return std::make_shared<const RomModel>(read_model(path));
-}
-
-unsigned RomModel::coefficients(double mach, double alpha_deg, std::span<double> out) const {
-  const double q[2] = {mach, alpha_deg};
-  const auto loc = coef_grid_.locate(q);
-  coef_grid_.eval(loc, out);
-  unsigned f = 0;
-  if (loc.clamped & 1u) f |= kOutOfGridMach;
-  if (loc.clamped & 2u) f |= kOutOfGridAlpha;
-  return f;
-}
-
-unsigned RomModel::static_loads(double mach, double alpha_deg, double delta, std::span<double> out) const {
-  const double q[3] = {mach, alpha_deg, delta};
-  const auto loc = static_grid_.locate(std::span<const double>(q, statics_has_delta_ ? 3 : 2));
-  static_grid_.eval(loc, out);
-  unsigned f = 0;
-  if (loc.clamped & 1u) f |= kOutOfGridPolarMach;
-  if (loc.clamped & 2u) f |= kOutOfGridPolarAlpha;
-  if (loc.clamped & 4u) f |= kOutOfGridPolarDelta;
-  // Without a delta axis the polar holds one delta value: a different delta is out of its grid.
-  if (!statics_has_delta_ && delta != data_.statics.delta.front()) f |= kOutOfGridPolarDelta;
-  return f;
-}
 
 void SectionRom::Options::validate() const {
   if (!(semichord_m >= 0) || !std::isfinite(semichord_m))
@@ -125,9 +25,9 @@ void SectionRom::Options::validate() const {
     throw Error(fmt::format("SectionRom option speed_of_sound_mps = {}: must be >= 0 (0 = from the model)", speed_of_sound_mps));
 }
 
-SectionRom::SectionRom(std::shared_ptr<const RomModel> model) : SectionRom(std::move(model), Options{}) {}
+SectionRom::SectionRom(std::shared_ptr<const ModelTable> model) : SectionRom(std::move(model), Options{}) {}
 
-SectionRom::SectionRom(std::shared_ptr<const RomModel> model, Options options)
+SectionRom::SectionRom(std::shared_ptr<const ModelTable> model, Options options)
     : model_(std::move(model)), opt_(options) {
   if (!model_) throw Error("SectionRom: no model given");
   opt_.validate();
@@ -138,26 +38,44 @@ SectionRom::SectionRom(std::shared_ptr<const RomModel> model, Options options)
     throw Error("SectionRom: the model has no chord_m; set Options::semichord_m");
   if (!(a_ > 0) || !std::isfinite(a_))
     throw Error("SectionRom: the model has no speed_of_sound_mps; set Options::speed_of_sound_mps");
-  const std::size_t nL = model_->n_loads(), nH = model_->n_motions(), nP = model_->n_poles(),
-                    w = model_->coefficient_width();
-  for (std::size_t m = 0; m < nH; ++m) {
+  nL_ = model_->n_loads();
+  nH_ = model_->n_motions();
+  nP_ = model_->n_poles();
+  nC_ = model_->coefficient_count();
+  for (std::size_t m = 0; m < nH_; ++m) {
+    if (std::count(d.motions.begin(), d.motions.end(), d.motions[m]) != 1)
+      throw InputError("model table", "motions", fmt::format("motion {} listed twice", name(d.motions[m])));
     motion_kind_.push_back(static_cast<int>(d.motions[m]));
     if (d.motions[m] == Motion::W0) iW0_ = static_cast<int>(m);
     if (d.motions[m] == Motion::D0) iD0_ = static_cast<int>(m);
   }
   for (auto l : d.loads) load_kind_.push_back(static_cast<int>(l));
-  x_.assign(nP * nL, 0.0);
+  const auto& st = d.statics;
+  if (opt_.static_form == StaticForm::nonlinear) {
+    for (auto l : d.loads) {
+      auto it = std::find(st.loads.begin(), st.loads.end(), l);
+      if (it == st.loads.end())
+        throw InputError("model table", "statics/loads",
+                         fmt::format("no static polar for load {}: the nonlinear static form needs one for every "
+                                     "model load (or choose the linear form)",
+                                     name(l)));
+      static_index_.push_back(static_cast<std::size_t>(it - st.loads.begin()));
+    }
+    if (st.delta.empty()) throw InputError("model table", "statics/delta", "empty delta axis");
+  }
+  delta_scale_ = d.control_surface == "plain_flap" ? kRadToDeg : 1.0;
+  const std::size_t w = nC_ + nP_;
+  x_.assign(nP_ * nL_, 0.0);
   coef_prev_.assign(w, 0.0);
   coef_.assign(w, 0.0);
   coef_tmp_.assign(w, 0.0);
-  h_prev_.assign(nH, 0.0);
-  h_.assign(nH, 0.0);
-  dh_.assign(nH, 0.0);
-  hdot_.assign(nH, 0.0);
-  fs_.assign(nL, 0.0);
-  decay_.assign(nP, 0.0);
-  phi_.assign(nP, 0.0);
-  gamma_.assign(nP, 0.0);
+  h_prev_.assign(nH_, 0.0);
+  h_.assign(nH_, 0.0);
+  dh_.assign(nH_, 0.0);
+  hdot_.assign(nH_, 0.0);
+  fs_.assign(std::max<std::size_t>(st.loads.size(), 1), 0.0);
+  decay_.assign(nP_, 0.0);
+  phi_.assign(nP_, 0.0);
 }
 
 void SectionRom::check_inputs(const SectionInputs& in) const {
@@ -192,29 +110,37 @@ void SectionRom::motion_rates(const SectionInputs& in, const SectionAcceleration
 
 unsigned SectionRom::schedule(const SectionInputs& in, std::span<double> coef) {
   const double mach = in.U / a_;
-  const double alpha = opt_.schedule_on_effective_alpha ? (in.alpha + in.hdot / in.U) : in.alpha;
-  const unsigned f = model_->coefficients(mach, alpha * kRadToDeg, coef);
-  if (f != 0 && opt_.out_of_grid == OutOfGridPolicy::error)
+  const double alpha_deg = (opt_.schedule_on_effective_alpha ? (in.alpha + in.hdot / in.U) : in.alpha) * kRadToDeg;
+  const GridFlags g = model_->coefficients(mach, alpha_deg, coef.first(nC_));
+  model_->poles(mach, alpha_deg, coef.subspan(nC_, nP_));
+  const unsigned f = (g.mach ? kOutOfGridMach : 0u) | (g.alpha ? kOutOfGridAlpha : 0u);
+  if (f != 0 && opt_.out_of_grid == OutOfGrid::error) {
+    const auto& d = model_->data();
     throw OutOfGridError(fmt::format("ROM schedule query Mach {:.6g}, alpha {:.6g} deg is outside the model grid "
-                                     "(Mach {:g}..{:g}, alpha {:g}..{:g} deg)",
-                                     mach, alpha * kRadToDeg, model_->data().mach.front(), model_->data().mach.back(),
-                                     model_->data().alpha_deg.front(), model_->data().alpha_deg.back()));
+                                     "(Mach {:g}..{:g}, alpha {:g}..{:g} deg; out-of-grid policy 'error')",
+                                     mach, alpha_deg, d.mach.front(), d.mach.back(), d.alpha_deg.front(),
+                                     d.alpha_deg.back()));
+  }
   return f;
 }
 
 void SectionRom::output(std::span<const double> x, const SectionInputs& in, std::span<const double> coef,
                         std::span<const double> h, std::span<const double> hdot, unsigned flags, SectionLoads& out) {
-  const std::size_t nL = model_->n_loads(), nH = model_->n_motions(), nP = model_->n_poles();
+  const std::size_t nL = nL_, nH = nH_, nP = nP_;
   const bool nonlinear = opt_.static_form == StaticForm::nonlinear;
   if (nonlinear) {
+    const auto& st = model_->data().statics;
     const double alpha_eff = iW0_ >= 0 ? h[static_cast<std::size_t>(iW0_)] / in.U : in.alpha;
-    const double delta = iD0_ >= 0 ? h[static_cast<std::size_t>(iD0_)] / in.U * model_->delta_scale() : 0.0;
-    const double delta_q = model_->has_delta_axis() || iD0_ >= 0 ? delta : model_->data().statics.delta.front();
-    const unsigned fs_flags = model_->static_loads(in.U / a_, alpha_eff * kRadToDeg, delta_q, fs_);
-    if (fs_flags != 0 && opt_.out_of_grid == OutOfGridPolicy::error)
+    // a polar without a delta axis (or a model without D0) is queried at its one delta value
+    const double delta = iD0_ >= 0 ? h[static_cast<std::size_t>(iD0_)] / in.U * delta_scale_ : st.delta.front();
+    const double mach = in.U / a_;
+    const GridFlags g = model_->static_loads(mach, alpha_eff * kRadToDeg, delta, fs_);
+    const unsigned fs_flags = (g.mach ? kOutOfGridPolarMach : 0u) | (g.alpha ? kOutOfGridPolarAlpha : 0u) |
+                              (g.delta ? kOutOfGridPolarDelta : 0u);
+    if (fs_flags != 0 && opt_.out_of_grid == OutOfGrid::error)
       throw OutOfGridError(fmt::format("static polar query Mach {:.6g}, alpha {:.6g} deg, delta {:.6g} is outside "
-                                       "the polar grid",
-                                       in.U / a_, alpha_eff * kRadToDeg, delta_q));
+                                       "the polar grid (out-of-grid policy 'error')",
+                                       mach, alpha_eff * kRadToDeg, delta));
     flags |= fs_flags;
   }
   const double inv_U = 1.0 / in.U, bU = b_ / in.U;
@@ -228,7 +154,7 @@ void SectionRom::output(std::span<const double> x, const SectionInputs& in, std:
       uf += bU * C1[l * nH + m] * hdot[m];
     }
     for (std::size_t n = 0; n < nP; ++n) uf += x[n * nL + l];
-    out.f[static_cast<std::size_t>(load_kind_[l])] = (nonlinear ? fs_[l] : 0.0) + uf * inv_U;
+    out.f[static_cast<std::size_t>(load_kind_[l])] = (nonlinear ? fs_[static_index_[l]] : 0.0) + uf * inv_U;
   }
   out.out_of_grid = flags;
 }
@@ -247,8 +173,7 @@ void SectionRom::step(double dt, const SectionInputs& in, SectionLoads& out, con
     throw InputError("", "SectionRom::step: dt", fmt::format("time step {} s must be finite and > 0", dt));
   if (!started_) reset(in);
   check_inputs(in);
-  const std::size_t nL = model_->n_loads(), nH = model_->n_motions(), nP = model_->n_poles(),
-                    nc = model_->n_terms() * nL * nH;
+  const std::size_t nL = nL_, nH = nH_, nP = nP_, nc = nC_;
   const unsigned flags = schedule(in, coef_);
   motions(in, h_);
   for (std::size_t m = 0; m < nH; ++m) dh_[m] = h_[m] - h_prev_[m];
@@ -294,8 +219,7 @@ void SectionRom::set_states(std::span<const double> x) {
 void SectionRom::derivatives(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc,
                              std::span<double> xdot) {
   check_inputs(in);
-  const std::size_t nL = model_->n_loads(), nH = model_->n_motions(), nP = model_->n_poles(),
-                    nc = model_->n_terms() * nL * nH;
+  const std::size_t nL = nL_, nH = nH_, nP = nP_, nc = nC_;
   if (x.size() < n_states() || xdot.size() < n_states())
     throw Error(fmt::format("SectionRom::derivatives: state spans must hold {} values", n_states()));
   schedule(in, coef_tmp_);

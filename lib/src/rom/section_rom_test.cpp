@@ -94,9 +94,10 @@ void drive(SectionRom& rom, double U, double alpha0, double delta0, const std::v
 // (scheduling) terms are O(A^2) at 2 omega and O(A^3) at omega with A = 1e-4.
 constexpr double kLinearisationTol = 1e-4;  // relative amplitude and phase (rad), issue 4
 
+// About (M_i, alpha_j) and microflap delta 0.01 (mid-axis of the polar's delta range).
 void check_linearisation(StaticForm form, std::size_t iM, std::size_t iA, Harmonic hm) {
   const ModelData md = romtest::synthetic_model();
-  auto model = std::make_shared<const RomModel>(md);
+  auto model = std::make_shared<const ModelTable>(md);
   SectionRom::Options o;
   o.static_form = form;
   SectionRom rom(model, o);
@@ -107,7 +108,7 @@ void check_linearisation(StaticForm form, std::size_t iM, std::size_t iA, Harmon
   const std::size_t periods = 1 + static_cast<std::size_t>(std::ceil(600 * hm.k / (2 * kPi)));
   std::vector<double> t;
   std::vector<std::array<double, 4>> f;
-  drive(rom, U, md.alpha_deg[iA] * kPi / 180, 0.0, {hm}, period / kPerPeriod, periods * kPerPeriod, t, f);
+  drive(rom, U, md.alpha_deg[iA] * kPi / 180, 0.01, {hm}, period / kPerPeriod, periods * kPerPeriod, t, f);
 
   // complex amplitudes of the generalized motions (signal = Re(H e^{i w t}))
   const cd H_alpha(0, -hm.amp_alpha), H_delta(0, -hm.amp_delta);
@@ -139,7 +140,7 @@ TEST(RomSection, LinearisationMatchesRogerQLinearForm) {
 constexpr double kSteadyTol = 1e-12;  // absolute, issue 4 (values are O(1))
 
 TEST(RomSection, SteadyInputsReturnStaticPolarsExactly) {
-  auto model = std::make_shared<const RomModel>(romtest::synthetic_model());
+  auto model = std::make_shared<const ModelTable>(romtest::synthetic_model());
   struct Point { double M, alpha_deg, hdot_over_U, delta; };
   for (const Point p : {Point{0.3, 4.0, 0.0, 0.0}, Point{0.4137, 2.71, 0.013, 0.0071}, Point{0.5, -3.3, -0.02, 0.019}}) {
     {
@@ -177,7 +178,7 @@ TEST(RomSection, SteadyNonlinearPolarExactAtPolarNodes) {
       for (std::size_t d = 0; d < s.values.shape[2]; ++d)
         for (std::size_t l = 0; l < s.values.shape[3]; ++l)
           s.values(i, j, d, l) = std::tanh(0.2 * s.alpha_deg[j] + static_cast<double>(l)) * (1 + s.mach[i]) + 3 * s.delta[d];
-  auto model = std::make_shared<const RomModel>(md);
+  auto model = std::make_shared<const ModelTable>(md);
   SectionRom rom(model);
   for (std::size_t i = 0; i < 2; ++i)
     for (std::size_t j = 0; j < s.alpha_deg.size(); ++j) {
@@ -269,7 +270,7 @@ ModelData theodorsen_model(std::vector<double> poles) {
 constexpr double kTheodorsenTolPct = 0.5;
 
 TEST(RomSection, TheodorsenMultiHarmonicPitch) {
-  auto model = std::make_shared<const RomModel>(theodorsen_model({0.02, 0.06, 0.12, 0.2, 0.3, 0.5}));
+  auto model = std::make_shared<const ModelTable>(theodorsen_model({0.02, 0.06, 0.12, 0.2, 0.3, 0.5}));
   for (const auto form : {StaticForm::nonlinear, StaticForm::linear}) {
     SectionRom::Options o;
     o.static_form = form;
@@ -329,7 +330,7 @@ TEST(RomSection, ExactDiscretisationOfStepResponse) {
     for (std::size_t j = 0; j < 4; ++j)
       for (std::size_t k = 0; k < flat.coefficients.shape[2] * 9; ++k)
         flat.coefficients.data[(i * 4 + j) * flat.coefficients.shape[2] * 9 + k] = md.coefficients.data[k];
-  SectionRom rf(std::make_shared<const RomModel>(flat));
+  SectionRom rf(std::make_shared<const ModelTable>(flat));
   in.U = U;
   rf.reset(in);
   const double r = U * alpha_rate;  // dW0/dt on the ramp
@@ -358,7 +359,7 @@ TEST(RomSection, ExactDiscretisationOfStepResponse) {
 constexpr double kDerivativeTol = 2e-6;  // relative to the cl peak-to-peak
 
 TEST(RomSection, DerivativeInterfaceMatchesStepWithVaryingSpeed) {
-  auto model = std::make_shared<const RomModel>(romtest::synthetic_model());
+  auto model = std::make_shared<const ModelTable>(romtest::synthetic_model());
   SectionRom a(model), c(model);
   auto motion = [](double t, SectionInputs& in, SectionAccelerations& acc) {
     const double w = 40.0, wu = 9.0;
@@ -414,7 +415,7 @@ TEST(RomSection, DerivativeInterfaceMatchesStepWithVaryingSpeed) {
 // ---------------------------------------------------------------------------------------------
 // (e) No allocation in the step path.
 TEST(RomSection, NoAllocationInStepPath) {
-  auto model = std::make_shared<const RomModel>(romtest::synthetic_model({0.01, 0.03, 0.08, 0.15, 0.3, 0.6}));
+  auto model = std::make_shared<const ModelTable>(romtest::synthetic_model({0.01, 0.03, 0.08, 0.15, 0.3, 0.6}));
   SectionRom rom(model);
   SectionInputs in;
   in.U = 130;
@@ -442,7 +443,7 @@ TEST(RomSection, NoAllocationInStepPath) {
 // ---------------------------------------------------------------------------------------------
 // Out-of-grid policy and bad inputs.
 TEST(RomSection, OutOfGridClampsAndFlagsOrThrows) {
-  auto model = std::make_shared<const RomModel>(romtest::synthetic_model());
+  auto model = std::make_shared<const ModelTable>(romtest::synthetic_model());
   SectionRom rom(model);
   SectionInputs in;
   in.U = 0.8 * 340;                 // Mach 0.8 > 0.5
@@ -459,7 +460,7 @@ TEST(RomSection, OutOfGridClampsAndFlagsOrThrows) {
   EXPECT_NEAR(out[Load::cl], romtest::polar(0, 0.5, 9 * kPi / 180, 0), kSteadyTol);
 
   SectionRom::Options o;
-  o.out_of_grid = OutOfGridPolicy::error;
+  o.out_of_grid = OutOfGrid::error;
   SectionRom strict(model, o);
   EXPECT_THROW(strict.reset(in), OutOfGridError);
   in.U = 0.4 * 340;
@@ -475,19 +476,20 @@ TEST(RomSection, OutOfGridClampsAndFlagsOrThrows) {
 
 TEST(RomSection, ModelValidationNamesTheProblem) {
   ModelData md = romtest::synthetic_model();
-  md.poles(0, 1, 2) = -0.1;
+  md.statics.loads = {Load::cl, Load::cm, Load::chm};  // no cd polar
+  auto bad = std::make_shared<const ModelTable>(md);
   try {
-    RomModel m(md);
-    FAIL() << "negative pole accepted";
+    SectionRom r(bad);
+    FAIL() << "model without a cd polar accepted for the nonlinear form";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("poles"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("no static polar for load cd"), std::string::npos) << e.what();
   }
-  md = romtest::synthetic_model();
-  md.statics.loads = {Load::cl, Load::cm, Load::chm};
-  EXPECT_THROW(RomModel{md}, InputError);
+  SectionRom::Options lin;
+  lin.static_form = StaticForm::linear;
+  EXPECT_NO_THROW((SectionRom{bad, lin}));
   md = romtest::synthetic_model();
   md.chord_m = 0;
-  auto model = std::make_shared<const RomModel>(md);
+  auto model = std::make_shared<const ModelTable>(md);
   EXPECT_THROW(SectionRom{model}, Error);
   SectionRom::Options o;
   o.semichord_m = 0.25;

@@ -164,33 +164,94 @@ PchipGrid::Query PchipGrid::locate(std::span<const double> q) const {
   return r;
 }
 
-double PchipGrid::nested(const Query& q, std::size_t d, std::size_t base, std::size_t e) const {
+namespace {
+/// How the slope at one node of an outer axis follows from the window values g[]: the two
+/// divided differences del0 = (g[b0] - g[a0]) inv0, del1 = (g[b1] - g[a1]) inv1 and the rule.
+struct SlopeRule {
+  enum Kind { linear, end, interior } kind = linear;
+  std::size_t a0 = 0, b0 = 0, a1 = 0, b1 = 0;  // window indices
+  double h0 = 1, h1 = 1, inv0 = 1, inv1 = 1;
+  double apply(const double* const* g, std::size_t e) const {
+    const double del0 = (g[b0][e] - g[a0][e]) * inv0;
+    if (kind == linear) return del0;
+    const double del1 = (g[b1][e] - g[a1][e]) * inv1;
+    return kind == end ? end_slope(h0, h1, del0, del1) : interior_slope(h0, h1, del0, del1);
+  }
+};
+
+/// The rule for node k of axis x (n >= 2) with the window starting at node lo (mirrors node_slope).
+SlopeRule slope_rule(const std::vector<double>& x, const std::vector<double>& inv_h, std::size_t k, std::size_t lo) {
+  const std::size_t n = x.size();
+  SlopeRule r;
+  auto set = [&](std::size_t a0, std::size_t b0, std::size_t i0, std::size_t a1, std::size_t b1, std::size_t i1) {
+    r.a0 = a0 - lo, r.b0 = b0 - lo, r.a1 = a1 - lo, r.b1 = b1 - lo;
+    r.h0 = x[i0 + 1] - x[i0], r.h1 = x[i1 + 1] - x[i1], r.inv0 = inv_h[i0], r.inv1 = inv_h[i1];
+  };
+  if (n == 2) {
+    r.kind = SlopeRule::linear;
+    set(0, 1, 0, 0, 1, 0);
+  } else if (k == 0) {
+    r.kind = SlopeRule::end;
+    set(0, 1, 0, 1, 2, 1);
+  } else if (k == n - 1) {
+    r.kind = SlopeRule::end;
+    set(n - 2, n - 1, n - 2, n - 3, n - 2, n - 3);
+  } else {
+    r.kind = SlopeRule::interior;
+    set(k - 1, k, k - 1, k, k + 1, k);
+  }
+  return r;
+}
+constexpr std::size_t kChunk = 64;  // elements evaluated together (stack work arrays)
+}  // namespace
+
+void PchipGrid::nested(const Query& q, std::size_t d, std::size_t base, std::size_t e0, std::size_t ne,
+                       double* out) const {
   const auto& x = axes_[d];
   const std::size_t n = x.size(), off = base * n;
   const AxisPos& p = q.pos[d];
   const double* w = q.w[d].w;
   if (d + 1 == axes_.size()) {  // innermost: precomputed slopes
-    const std::size_t a = (off + p.i) * width_ + e;
-    if (n == 1 || p.s == 0) return values_[a];
-    const std::size_t b = a + width_;
-    return w[0] * values_[a] + w[1] * values_[b] + w[2] * slopes_[a] + w[3] * slopes_[b];
+    const double* ya = values_.data() + (off + p.i) * width_ + e0;
+    if (n == 1 || p.s == 0) {
+      std::copy(ya, ya + ne, out);
+      return;
+    }
+    const double* yb = ya + width_;
+    const double* da = slopes_.data() + (off + p.i) * width_ + e0;
+    const double* db = da + width_;
+    for (std::size_t e = 0; e < ne; ++e) out[e] = w[0] * ya[e] + w[1] * yb[e] + w[2] * da[e] + w[3] * db[e];
+    return;
   }
-  if (n == 1 || p.s == 0) return nested(q, d + 1, off + p.i, e);
-  if (p.s == p.h) return nested(q, d + 1, off + p.i + 1, e);
+  if (n == 1 || p.s == 0) return nested(q, d + 1, off + p.i, e0, ne, out);
+  if (p.s == p.h) return nested(q, d + 1, off + p.i + 1, e0, ne, out);
   // window [lo, hi] of at most 4 nodes holds every value the slopes at i and i+1 need
   const std::size_t i = p.i, lo = i > 0 ? i - 1 : 0, hi = std::min(i + 2, n - 1);
-  double win[4];
-  for (std::size_t j = lo; j <= hi; ++j) win[j - lo] = nested(q, d + 1, off + j, e);
-  auto g = [&](std::size_t j) { return win[j - lo]; };
-  const double d0 = node_slope(x, inv_h_[d], i, g), d1 = node_slope(x, inv_h_[d], i + 1, g);
-  return w[0] * g(i) + w[1] * g(i + 1) + w[2] * d0 + w[3] * d1;
+  double win[4][kChunk];
+  const double* g[4] = {win[0], win[1], win[2], win[3]};
+  for (std::size_t j = lo; j <= hi; ++j) nested(q, d + 1, off + j, e0, ne, win[j - lo]);
+  const SlopeRule r0 = slope_rule(x, inv_h_[d], i, lo), r1 = slope_rule(x, inv_h_[d], i + 1, lo);
+  const double* y0 = win[i - lo];
+  const double* y1 = win[i + 1 - lo];
+  for (std::size_t e = 0; e < ne; ++e)
+    out[e] = w[0] * y0[e] + w[1] * y1[e] + w[2] * r0.apply(g, e) + w[3] * r1.apply(g, e);
 }
 
-double PchipGrid::eval(const Query& q, std::size_t e) const { return nested(q, 0, 0, e); }
+void PchipGrid::eval(const Query& q, std::size_t first, std::size_t count, double* out) const {
+  if (first + count > width_)
+    throw Error(fmt::format("PCHIP grid: values {}..{} requested, {} per node", first, first + count, width_));
+  for (std::size_t e = 0; e < count; e += kChunk) nested(q, 0, 0, first + e, std::min(kChunk, count - e), out + e);
+}
+
+double PchipGrid::eval(const Query& q, std::size_t e) const {
+  double v = 0;
+  eval(q, e, 1, &v);
+  return v;
+}
 
 void PchipGrid::eval(const Query& q, std::span<double> out) const {
   if (out.size() < width_) throw Error(fmt::format("PCHIP grid: output holds {} values, {} needed", out.size(), width_));
-  for (std::size_t e = 0; e < width_; ++e) out[e] = nested(q, 0, 0, e);
+  eval(q, 0, width_, out.data());
 }
 
 }  // namespace aerorom

@@ -42,6 +42,9 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kSteadyTail = 0.10;
 // Two axis values closer than this (relative, floor 1) are the same grid coordinate.
 constexpr double kAxisTol = 1e-9;
+// Exact-rate and sampled-rate motion amplitudes must agree to this fraction of the largest motion
+// amplitude (the sampled rates are second-order finite differences: far below this at >= 20 steps/cycle).
+constexpr double kMotionAgree = 2e-2;
 
 bool same(double a, double b) { return std::abs(a - b) <= kAxisTol * std::max(1.0, std::max(std::abs(a), std::abs(b))); }
 void add_axis(std::vector<double>& ax, double v) {
@@ -170,9 +173,41 @@ Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, Inges
             rr.oscillatory = true;
             rr.U = run.mach * c.speed_of_sound_mps;
             const double omega = 2 * *run.k * rr.U / c.chord_m;
+            // Motion fundamentals from the displacement signals with exact rates (i omega X): the
+            // sampled rates of generalized_motions carry an O((omega dt)^2) scale error, which the
+            // separation of W1 (~ k W0) amplifies by 1/k. The sampled W's are fitted too and must agree.
+            std::vector<double> alpha(th.alpha_deg.size()), delta(th.delta.size());
+            const double dscale = c.control_surface == "plain_flap" ? kDeg : 1.0;
+            for (std::size_t j = 0; j < alpha.size(); ++j) alpha[j] = th.alpha_deg[j] * kDeg;
+            for (std::size_t j = 0; j < delta.size(); ++j) delta[j] = th.delta[j] * dscale;
             std::vector<std::span<const double>> msig(gm.h.begin(), gm.h.end());
+            msig.emplace_back(alpha);
+            msig.emplace_back(th.plunge_c);
+            if (!delta.empty()) msig.emplace_back(delta);
             rr.ra = spectral::analyze_run(run.path, th.time_s, omega, msig, lsig, ho);
             rr.motions = gm.motions;
+            const std::size_t nmo = gm.motions.size();
+            const cplx iw(0, omega);
+            const cplx Xa = rr.ra.motions[nmo].X[0], Xy = rr.ra.motions[nmo + 1].X[0];
+            const cplx Xd = delta.empty() ? cplx{} : rr.ra.motions[nmo + 2].X[0];
+            const double chord = c.chord_m, b = chord / 2;
+            double hmax = 0;
+            for (std::size_t j = 0; j < nmo; ++j) hmax = std::max(hmax, std::abs(rr.ra.motions[j].X[0]));
+            for (std::size_t j = 0; j < nmo; ++j) {
+              cplx h;
+              switch (gm.motions[j]) {
+                case Motion::W0: h = rr.U * Xa - chord * iw * Xy - (run.pitch_axis_c - 0.25) * chord * iw * Xa; break;
+                case Motion::W1: h = b * iw * Xa; break;
+                case Motion::D0: h = rr.U * Xd; break;
+                case Motion::D1: h = b * iw * Xd; break;
+              }
+              if (std::abs(h - rr.ra.motions[j].X[0]) > kMotionAgree * hmax)
+                throw Error(fmt::format("{}: internal inconsistency: {} amplitude from the displacement signals {} differs "
+                                        "from the sampled generalized motion {}",
+                                        run.path, name(gm.motions[j]), std::abs(h), std::abs(rr.ra.motions[j].X[0])));
+              rr.ra.motions[j].X[0] = h;
+            }
+            rr.ra.motions.resize(nmo);
           }
         }
       } catch (...) {
@@ -239,7 +274,7 @@ Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, Inges
     for (std::size_t iA = 0; iA < nA; ++iA)
       for (std::size_t iK = 1; iK < nK; ++iK) {
         auto it = at.find({iM, iA, iK});
-        const std::string where = point_name(s.mach[iM], s.alpha_deg[iA], s.k[iK]);
+        const std::string where = point_name(s.mach[iM], s.alpha_deg[iA], s.k[iK]) + " of " + c.manifest_path;
         if (it == at.end())
           throw InputError(c.manifest_path, "runs",
                            fmt::format("no oscillatory run at {}: the grid is every combination of the runs' Mach, alpha "

@@ -100,13 +100,17 @@ GridFlags ModelTable::frequency_response(double mach, double alpha_deg, double k
   if (!std::isfinite(k)) throw OutOfGridError("ModelTable::frequency_response: k is not finite");
   GridFlags f;
   const auto Q = locate2(mach, alpha_deg, f);
-  const std::size_t nE = n_loads() * n_motions();
+  const std::size_t nE = n_loads() * n_motions();  // <= 16 (4 loads x 4 motions)
   const cplx ik(0.0, k);
-  for (std::size_t e = 0; e < nE; ++e) Q_out[e] = coef_.eval(Q, e) + ik * coef_.eval(Q, nE + e);
+  double c0[16], c1[16];
+  coef_.eval(Q, 0, nE, c0);
+  coef_.eval(Q, nE, nE, c1);
+  for (std::size_t e = 0; e < nE; ++e) Q_out[e] = c0[e] + ik * c1[e];
   for (std::size_t n = 0; n < n_poles(); ++n) {
     const double gamma = poles_.empty() ? data_.poles.data[n] : poles_.eval(Q, n);
     const cplx lag = ik / (ik + gamma);
-    for (std::size_t e = 0; e < nE; ++e) Q_out[e] += lag * coef_.eval(Q, (2 + n) * nE + e);
+    coef_.eval(Q, (2 + n) * nE, nE, c0);
+    for (std::size_t e = 0; e < nE; ++e) Q_out[e] += lag * c0[e];
   }
   return f;
 }

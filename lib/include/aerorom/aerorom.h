@@ -1,0 +1,81 @@
+/* aerorom C API: load a model table, step blade-section ROMs, read loads.
+ * For C and Fortran (iso_c_binding) solvers. Every function returns an int status
+ * (AEROROM_OK = 0) except the destructors; aerorom_last_error() gives the message of the last
+ * failure on the calling thread. Handles are opaque; a section keeps its model alive, so
+ * aerorom_model_close() may be called before the sections are destroyed.
+ * Units: SI, design §3 signs (alpha nose up +, hdot = downward velocity of the quarter chord,
+ * delta: plain flap rad TE down + / microflap height over chord). Loads: cl, cm (c/4, nose up +),
+ * cd, chm (0 when the model has no such load). No allocation in aerorom_section_step().
+ */
+#ifndef AEROROM_H
+#define AEROROM_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum aerorom_status {
+  AEROROM_OK = 0,
+  AEROROM_E_IO = 1,       /* file missing, unreadable, not a model table */
+  AEROROM_E_INPUT = 2,    /* bad argument or input value (NaN, U <= 0, dt <= 0, null pointer) */
+  AEROROM_E_RANGE = 3,    /* query outside the model grid with the 'error' out-of-grid policy */
+  AEROROM_E_NUMERIC = 4,  /* numerical failure */
+  AEROROM_E_INTERNAL = 5  /* anything else (a bug: please report) */
+};
+
+/* out_of_grid bits of aerorom_loads (which schedule axis was clamped). */
+#define AEROROM_OOG_MACH 1
+#define AEROROM_OOG_ALPHA 2
+#define AEROROM_OOG_POLAR_MACH 4
+#define AEROROM_OOG_POLAR_ALPHA 8
+#define AEROROM_OOG_POLAR_DELTA 16
+
+typedef struct aerorom_model aerorom_model;
+typedef struct aerorom_section aerorom_section;
+
+typedef struct aerorom_section_options {
+  int linear_static_form;    /* 0: nonlinear (static polars, default), 1: linear C0 h */
+  int out_of_grid_error;     /* 0: clamp and flag (default), 1: fail with AEROROM_E_RANGE */
+  double semichord_m;        /* 0: half the model's chord */
+  double speed_of_sound_mps; /* 0: the model's */
+} aerorom_section_options;
+
+typedef struct aerorom_inputs {
+  double U;        /* freestream speed, m/s (> 0) */
+  double alpha;    /* pitch angle, rad */
+  double alphadot; /* rad/s */
+  double hdot;     /* quarter-chord velocity, m/s, downward + */
+  double delta;    /* flap rad | microflap height / chord */
+  double deltadot; /* 1/s */
+} aerorom_inputs;
+
+typedef struct aerorom_loads {
+  double cl, cm, cd, chm;
+  int out_of_grid; /* AEROROM_OOG_* bits, 0 = inside the grid */
+} aerorom_loads;
+
+/* Thread-local message of the last failed call on this thread ("" if none). */
+const char* aerorom_last_error(void);
+
+int aerorom_model_open(const char* path, aerorom_model** model);
+void aerorom_model_close(aerorom_model* model);
+/* Number of poles, loads and motions of the model, and its chord and speed of sound. */
+int aerorom_model_info(const aerorom_model* model, int* n_poles, int* n_loads, int* n_motions,
+                       double* chord_m, double* speed_of_sound_mps);
+
+/* options may be NULL (defaults). */
+int aerorom_section_create(const aerorom_model* model, const aerorom_section_options* options,
+                           aerorom_section** section);
+void aerorom_section_destroy(aerorom_section* section);
+/* Rest at the inputs (lag states zero). */
+int aerorom_section_reset(aerorom_section* section, const aerorom_inputs* inputs);
+/* Advance from the previous inputs to these over dt seconds; loads at the end of the step. */
+int aerorom_section_step(aerorom_section* section, double dt, const aerorom_inputs* inputs,
+                         aerorom_loads* loads);
+/* Loads of the last step (or reset: all zero flags, loads at rest after the first step). */
+int aerorom_section_loads(const aerorom_section* section, aerorom_loads* loads);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* AEROROM_H */

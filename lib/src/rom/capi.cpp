@@ -1,0 +1,144 @@
+// C API (aerorom.h) over ModelTable + SectionRom: exceptions become status codes + a
+// thread-local message.
+#include "aerorom/aerorom.h"
+
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <string>
+
+#include "aerorom/error.hpp"
+#include "aerorom/model_table.hpp"
+#include "aerorom/rom.hpp"
+
+struct aerorom_model {
+  std::shared_ptr<const aerorom::ModelTable> table;
+};
+struct aerorom_section {
+  std::unique_ptr<aerorom::SectionRom> rom;
+  aerorom_loads last{};
+};
+
+namespace {
+
+thread_local std::string t_last_error;
+
+int fail(int code, const std::string& msg) {
+  t_last_error = msg;
+  return code;
+}
+
+template <class F>
+int guarded(F&& f) {
+  try {
+    f();
+    return AEROROM_OK;
+  } catch (const aerorom::OutOfGridError& e) {
+    return fail(AEROROM_E_RANGE, e.what());
+  } catch (const aerorom::InputError& e) {
+    // a file problem when the error names a file that could not be opened/read
+    const std::string w = e.what();
+    const bool io = w.find("cannot open") != std::string::npos || w.find("not an HDF5") != std::string::npos ||
+                    w.find("does not exist") != std::string::npos || w.find("No such file") != std::string::npos;
+    return fail(io ? AEROROM_E_IO : AEROROM_E_INPUT, w);
+  } catch (const aerorom::NumericError& e) {
+    return fail(AEROROM_E_NUMERIC, e.what());
+  } catch (const aerorom::Error& e) {
+    return fail(AEROROM_E_INPUT, e.what());
+  } catch (const std::exception& e) {
+    return fail(AEROROM_E_INTERNAL, std::string("internal error: ") + e.what());
+  } catch (...) {
+    return fail(AEROROM_E_INTERNAL, "internal error: unknown exception");
+  }
+}
+
+void to_c(const aerorom::SectionLoads& l, aerorom_loads& out) {
+  out.cl = l[aerorom::Load::cl];
+  out.cm = l[aerorom::Load::cm];
+  out.cd = l[aerorom::Load::cd];
+  out.chm = l[aerorom::Load::chm];
+  out.out_of_grid = static_cast<int>(l.out_of_grid);
+}
+
+aerorom::SectionInputs from_c(const aerorom_inputs& in) {
+  return {in.U, in.alpha, in.alphadot, in.hdot, in.delta, in.deltadot};
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* aerorom_last_error(void) { return t_last_error.c_str(); }
+
+int aerorom_model_open(const char* path, aerorom_model** model) {
+  if (!path || !model) return fail(AEROROM_E_INPUT, "aerorom_model_open: null argument");
+  *model = nullptr;
+  return guarded([&] {
+    auto m = std::make_unique<aerorom_model>();
+    // missing file: say so plainly (an IO error, not a layout problem)
+    if (std::FILE* f = std::fopen(path, "rb")) std::fclose(f);
+    else throw aerorom::InputError(path, "", "cannot open the file (No such file or not readable)");
+    m->table = std::make_shared<const aerorom::ModelTable>(std::string(path));
+    *model = m.release();
+  });
+}
+
+void aerorom_model_close(aerorom_model* model) { delete model; }
+
+int aerorom_model_info(const aerorom_model* model, int* n_poles, int* n_loads, int* n_motions, double* chord_m,
+                       double* speed_of_sound_mps) {
+  if (!model) return fail(AEROROM_E_INPUT, "aerorom_model_info: null model");
+  const auto& t = *model->table;
+  if (n_poles) *n_poles = static_cast<int>(t.n_poles());
+  if (n_loads) *n_loads = static_cast<int>(t.n_loads());
+  if (n_motions) *n_motions = static_cast<int>(t.n_motions());
+  if (chord_m) *chord_m = t.data().chord_m;
+  if (speed_of_sound_mps) *speed_of_sound_mps = t.data().speed_of_sound_mps;
+  return AEROROM_OK;
+}
+
+int aerorom_section_create(const aerorom_model* model, const aerorom_section_options* options,
+                           aerorom_section** section) {
+  if (!model || !section) return fail(AEROROM_E_INPUT, "aerorom_section_create: null argument");
+  *section = nullptr;
+  return guarded([&] {
+    aerorom::SectionRom::Options o;
+    if (options) {
+      o.static_form = options->linear_static_form ? aerorom::StaticForm::linear : aerorom::StaticForm::nonlinear;
+      o.out_of_grid = options->out_of_grid_error ? aerorom::OutOfGrid::error : aerorom::OutOfGrid::clamp;
+      o.semichord_m = options->semichord_m;
+      o.speed_of_sound_mps = options->speed_of_sound_mps;
+    }
+    auto s = std::make_unique<aerorom_section>();
+    s->rom = std::make_unique<aerorom::SectionRom>(model->table, o);
+    *section = s.release();
+  });
+}
+
+void aerorom_section_destroy(aerorom_section* section) { delete section; }
+
+int aerorom_section_reset(aerorom_section* section, const aerorom_inputs* inputs) {
+  if (!section || !inputs) return fail(AEROROM_E_INPUT, "aerorom_section_reset: null argument");
+  return guarded([&] {
+    section->rom->reset(from_c(*inputs));
+    section->last = {};
+  });
+}
+
+int aerorom_section_step(aerorom_section* section, double dt, const aerorom_inputs* inputs, aerorom_loads* loads) {
+  if (!section || !inputs) return fail(AEROROM_E_INPUT, "aerorom_section_step: null argument");
+  return guarded([&] {
+    aerorom::SectionLoads l;
+    section->rom->step(dt, from_c(*inputs), l);
+    to_c(l, section->last);
+    if (loads) *loads = section->last;
+  });
+}
+
+int aerorom_section_loads(const aerorom_section* section, aerorom_loads* loads) {
+  if (!section || !loads) return fail(AEROROM_E_INPUT, "aerorom_section_loads: null argument");
+  *loads = section->last;
+  return AEROROM_OK;
+}
+
+}  // extern "C"

@@ -1,0 +1,47 @@
+// `aerorom export c81|openfast model.h5 -o FILE`: static polars (and the UA block) for downstream codes.
+#include <cstdio>
+#include <memory>
+
+#include "aerorom/error.hpp"
+#include "aerorom/export.hpp"
+#include "aerorom/model.hpp"
+#include "cli.hpp"
+
+namespace {
+struct Options {
+  std::string format, model, output;
+  aerorom::C81Options c81;
+  aerorom::OpenFastOptions openfast;
+  double delta = 0;
+};
+const bool registered = aerorom::cli::register_command(
+    "export", "Export a model table: C81 (cl, cd, cm over alpha x Mach) or an OpenFAST AeroDyn airfoil file",
+    [](CLI::App& sub, const aerorom::cli::Common& c) {
+      auto o = std::make_shared<Options>();
+      sub.add_option("format", o->format, "c81 | openfast")->required()->check(CLI::IsMember({"c81", "openfast"}));
+      sub.add_option("model", o->model, "model table (aerorom-model/1 .h5)")->required();
+      sub.add_option("-o,--output", o->output, "file to write (.c81 / .dat)")->required();
+      sub.add_option("--mach", o->openfast.mach, "openfast: Mach of the table (PCHIP between grid Machs)");
+      sub.add_option("--delta", o->delta, "control deflection to export at (a node of the static polars' delta axis)")
+          ->default_val(0.0);
+      sub.add_option("--name", o->c81.airfoil_name, "c81: airfoil name (default: the model's airfoil)");
+      sub.add_option("--reynolds", o->openfast.reynolds_millions,
+                     "openfast: Reynolds number in millions (default: from chord, Mach, sea-level air)")
+          ->default_val(0.0);
+      sub.add_option("--cd-max", o->openfast.cd_max, "openfast: flat-plate drag at 90 deg for the extrapolation")
+          ->default_val(o->openfast.cd_max);
+      sub.add_option("--step", o->openfast.step_deg, "openfast: alpha spacing outside the table's range (deg)")
+          ->default_val(o->openfast.step_deg);
+      return [o, &c]() {
+        o->c81.delta = o->openfast.delta = o->delta;
+        if (o->format == "c81") o->c81.validate();
+        else o->openfast.validate();
+        const aerorom::ModelData m = aerorom::read_model(o->model);
+        const aerorom::ExportSummary s = o->format == "c81" ? aerorom::export_c81(m, o->output, o->c81)
+                                                            : aerorom::export_openfast(m, o->output, o->openfast);
+        if (c.json) aerorom::cli::print_json(s.json());
+        else if (!c.quiet) std::printf("%s\n", s.message.c_str());
+        return 0;
+      };
+    });
+}  // namespace
