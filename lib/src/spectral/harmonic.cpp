@@ -93,18 +93,29 @@ Transient fit_transient_term(std::span<const double> t, const Window& w, std::sp
   const auto y_ = w.view(y);
   const Vec By = w.B.transpose() * y_;
   const Vec beta0 = w.ldlt.solve(By);
-  const double t0 = t[w.i0];
   const auto n = static_cast<Eigen::Index>(w.i1 - w.i0);
   Eigen::VectorXd e(n);
   auto eval = [&](double tau) {
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double x = (t[w.i0 + static_cast<std::size_t>(i)] - t0) / tau;
-      e(i) = x > 40 ? 0.0 : std::exp(-x);
+    // e_i = exp(-(t_i - t0)/tau) by the recurrence e_i = e_{i-1} exp(-dt_i/tau), one exp per
+    // change of step; cut where it falls below 1e-18 (the rest is zero to double precision).
+    Eigen::Index nz = n;
+    double ei = 1.0, dt_prev = -1.0, r = 0.0;
+    e(0) = 1.0;
+    for (Eigen::Index i = 1; i < n; ++i) {
+      const double dt = t[w.i0 + static_cast<std::size_t>(i)] - t[w.i0 + static_cast<std::size_t>(i) - 1];
+      if (dt != dt_prev) r = std::exp(-dt / tau), dt_prev = dt;
+      ei *= r;
+      if (ei < 1e-18) {
+        nz = i;
+        break;
+      }
+      e(i) = ei;
     }
-    const Vec g = w.B.transpose() * e;
-    const double d = e.squaredNorm() - g.dot(w.Ginv * g);
+    const auto eh = e.head(nz);
+    const Vec g = w.B.topRows(nz).transpose() * eh;
+    const double d = eh.squaredNorm() - g.dot(w.Ginv * g);
     if (!(d > 0)) return Transient{};
-    const double num = e.dot(y_) - g.dot(beta0);
+    const double num = eh.dot(y_.head(nz)) - g.dot(beta0);
     return Transient{num / d, tau, num * num / d};
   };
   const double r = std::log(tau_hi / tau_lo);

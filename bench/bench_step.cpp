@@ -1,0 +1,102 @@
+// ns per SectionRom step (issue 4 target <= 1 us): 6 poles, 3 loads (cl cm cd), 3 motions
+// (W0 W1 D0, microflap), seed-size grid 16 Mach x 18 alpha, PCHIP schedule lookup and static
+// polar lookup included, alpha and Mach varying every step so the schedule is exercised.
+// Usage: bench_step [steps=2000000]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <numbers>
+
+#include "aerorom/model_table.hpp"
+#include "aerorom/rom.hpp"
+
+namespace {
+
+aerorom::ModelData bench_model() {
+  using namespace aerorom;
+  ModelData m;
+  m.case_name = "bench";
+  m.control_surface = "microflap";
+  m.chord_m = 0.27;
+  m.speed_of_sound_mps = 340.3;
+  for (int i = 0; i < 16; ++i) m.mach.push_back(0.3 + 0.4 * i / 15.0);
+  for (int j = 0; j < 18; ++j) m.alpha_deg.push_back(-2 + 12.0 * j / 17.0);
+  m.loads = {Load::cl, Load::cm, Load::cd};
+  m.motions = {Motion::W0, Motion::W1, Motion::D0};
+  m.n_poles = 6;
+  const std::size_t nM = 16, nA = 18, nP = 6, nT = 8;
+  const double poles[6] = {0.01, 0.03, 0.07, 0.12, 0.2, 0.35};
+  m.poles = NdArray<double>({nM, nA, nP});
+  m.coefficients = NdArray<double>({nM, nA, nT, 3, 3});
+  for (std::size_t i = 0; i < nM; ++i)
+    for (std::size_t j = 0; j < nA; ++j) {
+      for (std::size_t p = 0; p < nP; ++p) m.poles(i, j, p) = poles[p];
+      for (std::size_t t = 0; t < nT; ++t)
+        for (std::size_t l = 0; l < 3; ++l)
+          for (std::size_t h = 0; h < 3; ++h)
+            m.coefficients(i, j, t, l, h) = std::sin(1.0 + t + 2.0 * l + 3.0 * h + 0.1 * i + 0.05 * j);
+    }
+  auto& s = m.statics;
+  s.mach = m.mach;
+  s.alpha_deg = m.alpha_deg;
+  s.delta = {0, 0.005, 0.01, 0.015};
+  s.loads = m.loads;
+  s.values = NdArray<double>({nM, nA, 4, 3});
+  for (std::size_t i = 0; i < nM; ++i)
+    for (std::size_t j = 0; j < nA; ++j)
+      for (std::size_t d = 0; d < 4; ++d)
+        for (std::size_t l = 0; l < 3; ++l)
+          s.values(i, j, d, l) = std::tanh(0.1 * s.alpha_deg[j]) * (1 + 0.1 * l) / std::sqrt(1 - s.mach[i] * s.mach[i]) + 5 * s.delta[d];
+  m.max_rel_error = NdArray<double>({nM, nA, 3, 3});
+  m.rms_rel_error = NdArray<double>({nM, nA, 3, 3});
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const long steps = argc > 1 ? std::atol(argv[1]) : 2000000;
+  auto table = std::make_shared<const aerorom::ModelTable>(bench_model());
+  aerorom::SectionRom rom(table);
+  aerorom::SectionInputs in;
+  aerorom::SectionLoads out;
+  const double dt = 1e-5, w = 2 * std::numbers::pi * 20;  // 20 Hz rotor-like pitch, 2000 steps / cycle... varied below
+  in.U = 0.5 * 340.3;
+  rom.reset(in);
+  double sink = 0;
+  auto run = [&](long n, long offset) {
+    for (long j = 0; j < n; ++j) {
+      const double t = static_cast<double>(j + offset) * dt * 50;  // 100 steps per 20 Hz cycle
+      const double c = std::cos(w * t), s = std::sin(w * t);
+      in.U = 340.3 * (0.5 + 0.15 * s);               // Mach 0.35..0.65 (rotor-like 1/rev)
+      in.alpha = (4 + 5 * c) * std::numbers::pi / 180;  // -1..9 deg, crosses alpha cells
+      in.alphadot = -5 * std::numbers::pi / 180 * w * s;
+      in.hdot = 0.5 * s;
+      in.delta = 0.0075 * (1 + std::sin(2 * w * t));
+      in.deltadot = 0.0075 * 2 * w * std::cos(2 * w * t);
+      rom.step(dt * 50, in, out);
+      sink += out.f[0];
+    }
+  };
+  run(steps / 10, 0);  // warm-up
+  const auto t0 = std::chrono::steady_clock::now();
+  run(steps, steps / 10);
+  const auto t1 = std::chrono::steady_clock::now();
+  const double ns = std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(steps);
+  // the input generation (sin/cos) is part of the loop; time it alone to report the net step cost
+  const auto t2 = std::chrono::steady_clock::now();
+  double sink2 = 0;
+  for (long j = 0; j < steps; ++j) {
+    const double t = static_cast<double>(j) * dt * 50;
+    sink2 += std::cos(w * t) + std::sin(w * t) + std::sin(2 * w * t) + std::cos(2 * w * t);
+  }
+  const auto t3 = std::chrono::steady_clock::now();
+  const double ns_inputs = std::chrono::duration<double, std::nano>(t3 - t2).count() / static_cast<double>(steps);
+  std::printf("bench_step: 6 poles, 3 loads, 3 motions, 16x18 grid, schedule + polar lookup every step\n");
+  std::printf("  %ld steps: %.1f ns/step including input generation, %.1f ns/step for the inputs alone\n", steps, ns,
+              ns_inputs);
+  std::printf("  SectionRom::step: %.1f ns/step (target <= 1000 ns)   [checksum %.6g]\n", ns - ns_inputs, sink + 1e-300 * sink2);
+  return 0;
+}
