@@ -135,6 +135,8 @@ class SectionRom {
   std::size_t nL_ = 0, nH_ = 0, nP_ = 0, nC_ = 0;  // loads, motions, poles, coefficient count
   double delta_scale_ = 1;         // polar delta per unit D0/U (plain flap: 180/pi, deg axis)
   std::vector<std::size_t> static_index_;  // model load l -> index in the statics' load list
+  bool poles_scheduled_ = false;   // per-point poles (PCHIP); grid sharing: grid_poles_
+  std::vector<double> grid_poles_;
   bool started_ = false;
   std::vector<int> motion_kind_;   // Motion enum value of each model motion
   std::vector<int> load_kind_;     // Load enum value of each model load

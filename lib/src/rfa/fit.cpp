@@ -4,7 +4,9 @@
 // Variable projection: for given poles gamma the linear coefficients c(gamma) are the
 // (constrained) least-squares solution, and Ceres minimises r(gamma) = W (y - A(gamma) c(gamma)).
 // The Jacobian is exact: Ceres autodiff (Jets) through the small dense Householder solves.
-// Poles are log-parameterised, gamma = exp(p), with Ceres bounds log(gamma_min) <= p <= log(gamma_max).
+// Poles are log-parameterised and bounded smoothly: log gamma = log gamma_min + log(gamma_max /
+// gamma_min) sigmoid(p), p unbounded (Ceres box bounds on log gamma were tried: steps projected
+// onto an active bound wreck the trust-region ratio and stall the refinement).
 #include <ceres/ceres.h>
 
 #include <Eigen/Dense>
@@ -51,6 +53,19 @@ struct Setup {
   std::vector<int> cons;   // indices into k of the equality constraints
   std::size_t E = 0;       // entries = loads x motions
   std::vector<Point> points;
+  // Pole parameterisation: log gamma = lg_min + lg_span * sigmoid(p), p unbounded, so
+  // gamma_min < gamma < gamma_max smoothly (no active-bound projections in the trust region).
+  double lg_min = 0, lg_span = 1;
+  template <class T>
+  T log_gamma(const T& p) const { return T(lg_min) + T(lg_span) / (T(1.0) + exp(-p)); }
+  double dlog_gamma(double p) const {  // d log gamma / dp
+    const double sg = 1.0 / (1.0 + std::exp(-p));
+    return lg_span * sg * (1.0 - sg);
+  }
+  double to_param(double g) const {
+    const double sg = std::clamp((std::log(g) - lg_min) / lg_span, 1e-9, 1.0 - 1e-9);
+    return std::log(sg / (1.0 - sg));
+  }
 };
 
 /// Solve the (constrained) weighted LS of one point for poles g[0..n). C: (n+1) x E, R: 2K x E
@@ -124,7 +139,7 @@ struct PointCost {
   template <class T>
   bool operator()(T const* const* par, T* res) const {
     std::vector<T> g(static_cast<std::size_t>(n));
-    for (int j = 0; j < n; ++j) g[static_cast<std::size_t>(j)] = exp(par[0][j]);
+    for (int j = 0; j < n; ++j) g[static_cast<std::size_t>(j)] = exp(S->log_gamma(par[0][j]));
     Mat<T> R;
     solve_point<T>(*S, *P, g.data(), n, nullptr, &R);
     Eigen::Map<Mat<T>>(res, R.rows(), R.cols()) = R;
@@ -147,7 +162,7 @@ class PointCostVP final : public ceres::CostFunction {
   bool Evaluate(double const* const* par, double* res, double** jac) const override {
     const int K = static_cast<int>(S_->k.size()), m = 2 * K, p = n_ + 1, E = static_cast<int>(S_->E);
     std::vector<double> g(static_cast<std::size_t>(n_));
-    for (int j = 0; j < n_; ++j) g[static_cast<std::size_t>(j)] = std::exp(par[0][j]);
+    for (int j = 0; j < n_; ++j) g[static_cast<std::size_t>(j)] = std::exp(S_->log_gamma(par[0][j]));
     Eigen::MatrixXd A(m, p), dA(m, n_);
     for (int i = 0; i < K; ++i) {
       const double k = S_->k[static_cast<std::size_t>(i)];
@@ -157,8 +172,9 @@ class PointCostVP final : public ceres::CostFunction {
         const double gj = g[static_cast<std::size_t>(j)], den = k * k + gj * gj;
         A(i, 1 + j) = k * k / den;
         A(K + i, 1 + j) = k * gj / den;
-        dA(i, j) = -2 * gj * gj * k * k / (den * den);            // g d/dg (k^2 / den)
-        dA(K + i, j) = gj * k * (k * k - gj * gj) / (den * den);  // g d/dg (k g / den)
+        const double dl = S_->dlog_gamma(par[0][j]);                   // d log g / dp
+        dA(i, j) = -2 * gj * gj * k * k / (den * den) * dl;            // g d/dg (k^2 / den)
+        dA(K + i, j) = gj * k * (k * k - gj * gj) / (den * den) * dl;  // g d/dg (k g / den)
       }
     }
     Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
@@ -193,12 +209,13 @@ class PointCostVP final : public ceres::CostFunction {
 
 /// Hinge penalty keeping consecutive poles at least min_ratio apart: w * max(0, log r - (p_{j+1} - p_j)).
 struct DistinctCost {
+  const Setup* S;
   int n;
   double log_ratio, w;
   template <class T>
   bool operator()(T const* const* par, T* res) const {
     for (int j = 0; j + 1 < n; ++j) {
-      T v = T(log_ratio) - (par[0][j + 1] - par[0][j]);
+      T v = T(log_ratio) - (S->log_gamma(par[0][j + 1]) - S->log_gamma(par[0][j]));
       res[j] = v > T(0.0) ? T(w / log_ratio) * v : T(0.0);
     }
     return true;
@@ -273,20 +290,16 @@ PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::
   }
   const int n = static_cast<int>(g0.size());
   std::vector<double> p(g0.size());
-  for (std::size_t j = 0; j < g0.size(); ++j) p[j] = std::log(g0[j]);
+  for (std::size_t j = 0; j < g0.size(); ++j) p[j] = S.to_param(g0[j]);
   ceres::Problem problem;
   for (auto* P : pts) problem.AddResidualBlock(make_point_cost(S, *P, n), nullptr, p.data());
   if (n > 1) {
     const double w = kPenaltyGain * std::sqrt(2 * r.initial_cost) + 1e-12;
     auto* cf = new ceres::DynamicAutoDiffCostFunction<DistinctCost, kStride>(
-        new DistinctCost{n, std::log(o.min_pole_ratio), w});
+        new DistinctCost{&S, n, std::log(o.min_pole_ratio), w});
     cf->AddParameterBlock(n);
     cf->SetNumResiduals(n - 1);
     problem.AddResidualBlock(cf, nullptr, p.data());
-  }
-  for (int j = 0; j < n; ++j) {
-    problem.SetParameterLowerBound(p.data(), j, std::log(o.gamma_min));
-    problem.SetParameterUpperBound(p.data(), j, std::log(o.gamma_max));
   }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
@@ -301,7 +314,7 @@ PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::
   r.iterations = static_cast<int>(sum.iterations.size()) - 1;
   r.termination = ceres::TerminationTypeToString(sum.termination_type);
   std::vector<double> g(g0.size());
-  for (std::size_t j = 0; j < g.size(); ++j) g[j] = std::exp(p[j]);
+  for (std::size_t j = 0; j < g.size(); ++j) g[j] = std::exp(S.log_gamma(p[j]));
   std::sort(g.begin(), g.end());
   double c = 0;
   bool finite = true;
@@ -332,6 +345,8 @@ Setup prepare(const Spectra& s, const FitOptions& o) {
   if (o.use_uncertainty && s.uncertainty.shape != s.Q.shape)
     throw InputError(src, "uncertainty", "shape does not match Q (needed by use_uncertainty)");
   Setup S;
+  S.lg_min = std::log(o.gamma_min);
+  S.lg_span = std::log(o.gamma_max) - S.lg_min;
   S.k.assign(s.k.begin() + 1, s.k.end());
   S.E = nl * nh;
   for (double kc : o.constrain_k) {
@@ -516,7 +531,7 @@ double jacobian_mismatch(const Spectra& s, const FitOptions& o, const std::vecto
   Setup S = prepare(s, o);
   const int n = static_cast<int>(poles.size());
   std::vector<double> p(poles.size());
-  for (std::size_t j = 0; j < p.size(); ++j) p[j] = std::log(poles[j]);
+  for (std::size_t j = 0; j < p.size(); ++j) p[j] = S.to_param(poles[j]);
   const double* par[] = {p.data()};
   double worst = 0;
   for (const auto& P : S.points) {

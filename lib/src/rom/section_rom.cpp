@@ -64,6 +64,10 @@ SectionRom::SectionRom(std::shared_ptr<const ModelTable> model, Options options)
     if (st.delta.empty()) throw InputError("model table", "statics/delta", "empty delta axis");
   }
   delta_scale_ = d.control_surface == "plain_flap" ? kRadToDeg : 1.0;
+  // grid-shared poles are one set: read once instead of a lookup per step
+  poles_scheduled_ = d.sharing == PoleSharing::point;
+  grid_poles_.assign(nP_, 0.0);
+  if (nP_ > 0) model_->poles(d.mach.front(), d.alpha_deg.front(), grid_poles_);
   const std::size_t w = nC_ + nP_;
   x_.assign(nP_ * nL_, 0.0);
   coef_prev_.assign(w, 0.0);
@@ -112,7 +116,8 @@ unsigned SectionRom::schedule(const SectionInputs& in, std::span<double> coef) {
   const double mach = in.U / a_;
   const double alpha_deg = (opt_.schedule_on_effective_alpha ? (in.alpha + in.hdot / in.U) : in.alpha) * kRadToDeg;
   const GridFlags g = model_->coefficients(mach, alpha_deg, coef.first(nC_));
-  model_->poles(mach, alpha_deg, coef.subspan(nC_, nP_));
+  if (poles_scheduled_) model_->poles(mach, alpha_deg, coef.subspan(nC_, nP_));
+  else std::copy(grid_poles_.begin(), grid_poles_.end(), coef.begin() + static_cast<std::ptrdiff_t>(nC_));
   const unsigned f = (g.mach ? kOutOfGridMach : 0u) | (g.alpha ? kOutOfGridAlpha : 0u);
   if (f != 0 && opt_.out_of_grid == OutOfGrid::error) {
     const auto& d = model_->data();
