@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 
 #include "aerorom/rfa.hpp"
 
@@ -56,7 +57,7 @@ aerorom::Spectra synthetic() {
 }
 
 struct Run {
-  double best = 1e300;
+  double best = 1e300, cpu = 1e300;  // wall and process CPU seconds (best of the repeats)
   aerorom::FitSummary sum;
 };
 
@@ -64,7 +65,9 @@ Run time_fit(const aerorom::Spectra& s, const aerorom::FitOptions& o, int repeat
   Run r;
   for (int i = 0; i < repeats; ++i) {
     auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     aerorom::fit(s, o, &r.sum);
+    r.cpu = std::min(r.cpu, static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
     r.best = std::min(r.best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   return r;
@@ -84,9 +87,14 @@ int main(int argc, char** argv) {
               "%d threads, best of %d\n",
               s.mach.size(), s.alpha_deg.size(), npts, s.k.size(), s.loads.size(), s.motions.size(), threads, repeats);
   auto report = [&](const char* what, const Run& r) {
-    std::printf("  %-28s %8.3f s  %8.3f ms/point  cost %.4g -> %.4g  max rel err %.3g -> %.3g  %d it  %s\n", what,
-                r.best, 1e3 * r.best / npts, r.sum.initial_cost, r.sum.final_cost, r.sum.initial_max_rel_error,
+    std::printf("  %-24s %7.3f s wall (%6.3f s CPU)  %7.3f ms/point  cost %.4g -> %.4g  max rel err %.3g -> %.3g  %d it  %s\n", what,
+                r.best, r.cpu, 1e3 * r.best / npts, r.sum.initial_cost, r.sum.final_cost, r.sum.initial_max_rel_error,
                 r.sum.final_max_rel_error, r.sum.iterations, r.sum.termination.c_str());
+    if (!r.sum.final_poles.empty()) {
+      std::printf("  %-24s poles", "");
+      for (double g : r.sum.final_poles.front()) std::printf(" %.4g", g);
+      std::printf("%s\n", r.sum.final_poles.size() > 1 ? " (first point)" : "");
+    }
   };
   o.refine = false;
   report("fixed Bode poles", time_fit(s, o, repeats));

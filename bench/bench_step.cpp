@@ -3,6 +3,9 @@
 // polar lookup included, alpha and Mach varying every step so the schedule is exercised.
 // Usage: bench_step [steps=2000000]
 #include <chrono>
+#include <ctime>
+#include <utility>
+#include <vector>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -62,7 +65,7 @@ int main(int argc, char** argv) {
   aerorom::SectionRom rom(table);
   aerorom::SectionInputs in;
   aerorom::SectionLoads out;
-  const double dt = 1e-5, w = 2 * std::numbers::pi * 20;  // 20 Hz rotor-like pitch, 2000 steps / cycle... varied below
+  const double dt = 1e-5, w = 2 * std::numbers::pi * 20;  // 20 Hz (1/rev-like), step dt * 50: 100 steps per cycle
   in.U = 0.5 * 340.3;
   rom.reset(in);
   double sink = 0;
@@ -80,23 +83,69 @@ int main(int argc, char** argv) {
       sink += out.f[0];
     }
   };
+  // wall and process-CPU time (CPU time is the better number on a shared, loaded machine)
+  struct Clock {
+    std::chrono::steady_clock::time_point w;
+    std::clock_t c;
+    static Clock now() { return {std::chrono::steady_clock::now(), std::clock()}; }
+  };
+  auto per_step = [&](const Clock& a, const Clock& b, long n) {
+    return std::pair{std::chrono::duration<double, std::nano>(b.w - a.w).count() / static_cast<double>(n),
+                     1e9 * static_cast<double>(b.c - a.c) / CLOCKS_PER_SEC / static_cast<double>(n)};
+  };
   run(steps / 10, 0);  // warm-up
-  const auto t0 = std::chrono::steady_clock::now();
+  auto c0 = Clock::now();
   run(steps, steps / 10);
-  const auto t1 = std::chrono::steady_clock::now();
-  const double ns = std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(steps);
-  // the input generation (sin/cos) is part of the loop; time it alone to report the net step cost
-  const auto t2 = std::chrono::steady_clock::now();
+  auto c1 = Clock::now();
+  const auto [ns_wall, ns_cpu] = per_step(c0, c1, steps);
+  // the input generation (sin/cos) alone, subtracted to report the net step cost
   double sink2 = 0;
+  c0 = Clock::now();
   for (long j = 0; j < steps; ++j) {
     const double t = static_cast<double>(j) * dt * 50;
-    sink2 += std::cos(w * t) + std::sin(w * t) + std::sin(2 * w * t) + std::cos(2 * w * t);
+    sink2 += std::cos(w * t) + std::sin(w * t) + std::sin(2 * w * t) + std::cos(2 * w * t) + std::sin(w * t) * 1e-3;
   }
-  const auto t3 = std::chrono::steady_clock::now();
-  const double ns_inputs = std::chrono::duration<double, std::nano>(t3 - t2).count() / static_cast<double>(steps);
-  std::printf("bench_step: 6 poles, 3 loads, 3 motions, 16x18 grid, schedule + polar lookup every step\n");
-  std::printf("  %ld steps: %.1f ns/step including input generation, %.1f ns/step for the inputs alone\n", steps, ns,
-              ns_inputs);
-  std::printf("  SectionRom::step: %.1f ns/step (target <= 1000 ns)   [checksum %.6g]\n", ns - ns_inputs, sink + 1e-300 * sink2);
+  c1 = Clock::now();
+  const auto [in_wall, in_cpu] = per_step(c0, c1, steps);
+  // the two table lookups of a step alone (ModelTable: coefficients over (M, alpha), static polars over (M, alpha, delta))
+  std::vector<double> coef(table->coefficient_count()), fs(table->static_count());
+  const long nq = steps / 4;
+  c0 = Clock::now();
+  for (long j = 0; j < nq; ++j) {
+    const double t = static_cast<double>(j) * dt * 50, s = std::sin(w * t);
+    table->coefficients(0.5 + 0.15 * s, 4 + 5 * std::cos(w * t), coef);
+    sink2 += coef[7];
+  }
+  c1 = Clock::now();
+  const auto [co_wall, co_cpu] = per_step(c0, c1, nq);
+  c0 = Clock::now();
+  for (long j = 0; j < nq; ++j) {
+    const double t = static_cast<double>(j) * dt * 50, s = std::sin(w * t);
+    table->static_loads(0.5 + 0.15 * s, 4 + 5 * std::cos(w * t), 0.0075 * (1 + s), fs);
+    sink2 += fs[1];
+  }
+  c1 = Clock::now();
+  const auto [st_wall, st_cpu] = per_step(c0, c1, nq);
+  // constant conditions (the section reuses the previous lookups)
+  in.U = 170;
+  in.alpha = 0.05;
+  in.alphadot = in.hdot = in.deltadot = 0;
+  in.delta = 0.005;
+  c0 = Clock::now();
+  for (long j = 0; j < steps; ++j) {
+    rom.step(dt * 50, in, out);
+    sink += out.f[1];
+  }
+  c1 = Clock::now();
+  const auto [cst_wall, cst_cpu] = per_step(c0, c1, steps);
+
+  std::printf("bench_step: 6 poles, 3 loads, 3 motions, 16x18 grid (+4 delta for the polars), %ld steps\n", steps);
+  std::printf("  ns per step                       wall     cpu\n");
+  std::printf("  SectionRom::step, varying M/alpha %7.1f %7.1f   (target <= 1000; input generation subtracted)\n",
+              ns_wall - in_wall, ns_cpu - in_cpu);
+  std::printf("    of which ModelTable::coefficients %7.1f %7.1f\n", co_wall - in_wall / 4, co_cpu - in_cpu / 4);
+  std::printf("    of which ModelTable::static_loads %7.1f %7.1f\n", st_wall - in_wall / 4, st_cpu - in_cpu / 4);
+  std::printf("  SectionRom::step, constant inputs %7.1f %7.1f   (lookups reused)\n", cst_wall, cst_cpu);
+  std::printf("  [checksum %.6g]\n", sink + 1e-300 * sink2);
   return 0;
 }

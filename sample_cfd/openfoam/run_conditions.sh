@@ -31,9 +31,12 @@ MACH=0.5
 P_INF=100000          # Pa
 T_INF=288.15          # K
 PRECURSOR_TRANSITS=20 # static precursor phase 1: impulsive start, dt <= 2.3e-4 s, Co <= 10
-SETTLE_TRANSITS=60    # phase 2 up to this many chord transits c/U: dt <= 9.2e-4 s, Co <= 50
-                      # (the lift of an impulsive start approaches its final value like
-                      # Wagner's 1/s: at 20 transits cl(4 deg) is still 2-3 % low)
+SETTLE_TRANSITS=40    # phase 2 continues to this many chord transits with the same numerics.
+                      # The lift of an impulsive start approaches its final value like
+                      # Wagner's 1/s (cl(4 deg) is still 2-3 % low at 20 transits) until the
+                      # starting vortex leaves the domain (outlet at 29 c). A larger time step
+                      # (Co 50, dt 9.2e-4 s, 4 outer correctors) was tried and gave noisy,
+                      # wrong loads (cd < 0): do not "accelerate" this phase.
 CYCLES=4
 STEPS=400             # time steps per cycle (dt = T/STEPS)
 N_OUTER=8             # PIMPLE outer correctors, oscillatory runs
@@ -185,8 +188,8 @@ run_one() (  # condition line (subshell: derived variables stay local)
       grep -q '^End' "$d/log.rhoPimpleFoam" || { log "FAILED $name phase 1, see $d/log.rhoPimpleFoam"; return 1; }
       touch "$d/PHASE1"
     fi
-    # phase 2: settle with a larger time step (steady state, time accuracy not needed)
-    write_params "$d" Euler "$END2" 1e-6 yes 50 9.2e-4 adjustable "$END2" 4
+    # phase 2: continue with the same numerics (restart from the phase 1 time directory)
+    write_params "$d" Euler "$END2" 1e-6 yes 10 2.3e-4 adjustable "$(awk -v e="$END2" 'BEGIN{printf "%.10g", e/4}')" 4
     log "start $name phase 2 (to $END2 s = $SETTLE_TRANSITS transits)"
     ( cd "$d" && foam && nice -n 19 rhoPimpleFoam > log.rhoPimpleFoam.2 2>&1 ) || true
     grep -q '^End' "$d/log.rhoPimpleFoam.2" || { log "FAILED $name phase 2, see $d/log.rhoPimpleFoam.2"; return 1; }

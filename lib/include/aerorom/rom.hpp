@@ -146,8 +146,13 @@ class SectionRom {
   std::vector<double> coef_prev_, coef_, coef_tmp_;
   std::vector<double> h_prev_, h_, dh_, hdot_, fs_;
   std::vector<double> decay_, phi_;
-  double U_prev_ = 0;
+  double U_prev_ = 0, alpha_prev_ = 0, hdot_prev_ = 0;  // inputs of the previous step
+  double ds_prev_ = -1;            // reduced-time step of decay_ / phi_ (-1: none yet)
   unsigned flags_prev_ = 0;
+  // last static-polar query (constant conditions skip the lookup)
+  bool fs_valid_ = false;
+  double fs_query_[3] = {0, 0, 0};
+  unsigned fs_flags_ = 0;
 };
 
 /// `aerorom eval`: ROM response to a recorded motion.

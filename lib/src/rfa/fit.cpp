@@ -14,7 +14,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <ctime>
 #include <fmt/format.h>
 #include <memory>
@@ -224,7 +223,7 @@ struct DistinctCost {
 
 /// Analytic VP Jacobian where it applies (no constraints, per-entry weights), autodiff otherwise.
 ceres::CostFunction* make_point_cost(const Setup& S, const Point& P, int n, bool force_autodiff = false) {
-  if (S.cons.empty() && P.uniform && !force_autodiff && !std::getenv("XX_AD")) return new PointCostVP(&S, &P, n);
+  if (S.cons.empty() && P.uniform && !force_autodiff) return new PointCostVP(&S, &P, n);
   auto* cf = new ceres::DynamicAutoDiffCostFunction<PointCost, kStride>(new PointCost{&S, &P, n});
   cf->AddParameterBlock(n);
   cf->SetNumResiduals(static_cast<int>(2 * S.k.size() * S.E));
@@ -268,6 +267,18 @@ void check_rank(const Setup& S, const std::vector<double>& g, double mach, doubl
         n, klist(g), qr.rank(), n + 1, mach, alpha, klist(S.k)));
 }
 
+/// Reports Ceres iterations of the grid refinement as progress (done = iteration, total = limit).
+struct ProgressCallback final : ceres::IterationCallback {
+  const ProgressFn* fn;
+  int total;
+  std::string label;
+  ProgressCallback(const ProgressFn* f, int t, std::string l) : fn(f), total(t), label(std::move(l)) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    (*fn)(static_cast<std::size_t>(s.iteration), static_cast<std::size_t>(total), label);
+    return ceres::SOLVER_CONTINUE;
+  }
+};
+
 struct PoleSetResult {
   std::vector<double> poles;
   double initial_cost = 0, final_cost = 0;
@@ -278,7 +289,7 @@ struct PoleSetResult {
 
 /// Refine one pole set over the given points (grid sharing: all points; point sharing: one).
 PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::vector<double> g0,
-                     const FitOptions& o, int threads) {
+                     const FitOptions& o, int threads, bool report = false) {
   PoleSetResult r;
   std::sort(g0.begin(), g0.end());
   for (auto* P : pts) r.initial_cost += data_cost(S, *P, g0);
@@ -308,7 +319,12 @@ PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::
   so.parameter_tolerance = o.parameter_tolerance;
   so.gradient_tolerance = o.gradient_tolerance;
   so.num_threads = threads;
-  so.logging_type = std::getenv("XX_LOG") ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT; so.minimizer_progress_to_stdout = std::getenv("XX_LOG");
+  so.logging_type = ceres::SILENT;
+  std::unique_ptr<ProgressCallback> cb;
+  if (report && o.progress) {
+    cb = std::make_unique<ProgressCallback>(&o.progress, o.max_iterations, fmt::format("refining {} poles", n));
+    so.callbacks.push_back(cb.get());
+  }
   ceres::Solver::Summary sum;
   ceres::Solve(so, &problem, &sum);
   r.iterations = static_cast<int>(sum.iterations.size()) - 1;
@@ -320,11 +336,13 @@ PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::
   bool finite = true;
   for (auto* P : pts) c += data_cost(S, *P, g);
   for (double v : g) finite = finite && std::isfinite(v);
-  if (finite && std::isfinite(c) && c <= r.initial_cost) {
+  int accepted = 0;  // successful steps after iteration 0
+  for (std::size_t i = 1; i < sum.iterations.size(); ++i) accepted += sum.iterations[i].step_is_successful;
+  if (accepted > 0 && finite && std::isfinite(c) && c < r.initial_cost) {
     r.poles = g;
     r.final_cost = c;
   } else {
-    r.kept_start = true;  // never end above the start
+    r.kept_start = c > r.initial_cost || !finite || !std::isfinite(c);  // never end above the start
   }
   return r;
 }
@@ -462,8 +480,7 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
   if (o.sharing == PoleSharing::grid) {
     std::vector<const Point*> pts;
     for (const auto& P : S.points) pts.push_back(&P);
-    if (o.progress) o.progress(0, 1, fmt::format("refining {} poles", n));
-    PoleSetResult r = refine(S, pts, g0, o, std::max(1, o.threads));
+    PoleSetResult r = refine(S, pts, g0, o, std::max(1, o.threads), true);
     t.initial_poles = {g0};
     t.final_poles = {r.poles};
     t.point_poles.assign(np, r.poles);
@@ -472,8 +489,14 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
     t.iterations = r.iterations;
     t.termination = r.termination;
     if (r.kept_start) t.warnings.push_back("the refinement ended above the initial cost; the initial poles were kept");
-    if (o.progress) o.progress(1, 1, fmt::format("refining {} poles", n));
+    if (o.progress) o.progress(static_cast<std::size_t>(o.max_iterations), static_cast<std::size_t>(o.max_iterations), fmt::format("refining {} poles", n));
   } else {
+    // Per-point sets start from the grid-refined set (a warm start: the grid optimum is
+    // close to every point's), then each point is refined on its own, in parallel.
+    std::vector<const Point*> all;
+    for (const auto& P : S.points) all.push_back(&P);
+    PoleSetResult gr = refine(S, all, g0, o, std::max(1, o.threads), true);
+    const double bode_cost = gr.initial_cost;
     std::vector<PoleSetResult> res(np);
     std::atomic<std::size_t> next{0}, done{0};
     std::mutex err_mu;
@@ -481,7 +504,7 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
     auto worker = [&] {
       for (std::size_t i = next++; i < np; i = next++) {
         try {
-          res[i] = refine(S, {&S.points[i]}, g0, o, 1);
+          res[i] = refine(S, {&S.points[i]}, gr.poles, o, 1);
         } catch (...) {
           std::lock_guard lk(err_mu);
           if (!err) err = std::current_exception();
@@ -502,12 +525,13 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
       t.initial_poles.push_back(g0);
       t.final_poles.push_back(r.poles);
       t.point_poles.push_back(r.poles);
-      t.initial_cost += r.initial_cost;
       t.final_cost += r.final_cost;
       t.iterations += r.iterations;
       kept += r.kept_start;
       if (std::find(terms.begin(), terms.end(), r.termination) == terms.end()) terms.push_back(r.termination);
     }
+    t.initial_cost = bode_cost;
+    t.iterations += gr.iterations;
     for (std::size_t i = 0; i < terms.size(); ++i) t.termination += (i ? "," : "") + terms[i];
     if (kept)
       t.warnings.push_back(fmt::format("at {} grid point(s) the refinement ended above the initial cost; the initial poles were kept", kept));

@@ -139,9 +139,15 @@ void SectionRom::output(std::span<const double> x, const SectionInputs& in, std:
     // a polar without a delta axis (or a model without D0) is queried at its one delta value
     const double delta = iD0_ >= 0 ? h[static_cast<std::size_t>(iD0_)] / in.U * delta_scale_ : st.delta.front();
     const double mach = in.U / a_;
-    const GridFlags g = model_->static_loads(mach, alpha_eff * kRadToDeg, delta, fs_);
-    const unsigned fs_flags = (g.mach ? kOutOfGridPolarMach : 0u) | (g.alpha ? kOutOfGridPolarAlpha : 0u) |
-                              (g.delta ? kOutOfGridPolarDelta : 0u);
+    const double aq = alpha_eff * kRadToDeg;
+    if (!(fs_valid_ && mach == fs_query_[0] && aq == fs_query_[1] && delta == fs_query_[2])) {
+      const GridFlags g = model_->static_loads(mach, aq, delta, fs_);
+      fs_flags_ = (g.mach ? kOutOfGridPolarMach : 0u) | (g.alpha ? kOutOfGridPolarAlpha : 0u) |
+                  (g.delta ? kOutOfGridPolarDelta : 0u);
+      fs_query_[0] = mach, fs_query_[1] = aq, fs_query_[2] = delta;
+      fs_valid_ = true;
+    }
+    const unsigned fs_flags = fs_flags_;
     if (fs_flags != 0 && opt_.out_of_grid == OutOfGrid::error)
       throw OutOfGridError(fmt::format("static polar query Mach {:.6g}, alpha {:.6g} deg, delta {:.6g} is outside "
                                        "the polar grid (out-of-grid policy 'error')",
@@ -169,6 +175,8 @@ void SectionRom::reset(const SectionInputs& in) {
   flags_prev_ = schedule(in, coef_prev_);
   motions(in, h_prev_);
   U_prev_ = in.U;
+  alpha_prev_ = in.alpha;
+  hdot_prev_ = in.hdot;
   std::fill(x_.begin(), x_.end(), 0.0);
   started_ = true;
 }
@@ -179,17 +187,30 @@ void SectionRom::step(double dt, const SectionInputs& in, SectionLoads& out, con
   if (!started_) reset(in);
   check_inputs(in);
   const std::size_t nL = nL_, nH = nH_, nP = nP_, nc = nC_;
-  const unsigned flags = schedule(in, coef_);
+  // same schedule point as the previous step (constant conditions): reuse its coefficients
+  const bool same_point = in.U == U_prev_ && in.alpha == alpha_prev_ &&
+                          (!opt_.schedule_on_effective_alpha || in.hdot == hdot_prev_);
+  unsigned flags;
+  if (same_point) {
+    std::copy(coef_prev_.begin(), coef_prev_.end(), coef_.begin());
+    flags = flags_prev_;
+  } else {
+    flags = schedule(in, coef_);
+  }
   motions(in, h_);
   for (std::size_t m = 0; m < nH; ++m) dh_[m] = h_[m] - h_prev_[m];
 
   // Exact lag-state update for h linear in reduced time over the step.
   const double ds = 0.5 * (U_prev_ + in.U) * dt / b_;
-  for (std::size_t n = 0; n < nP; ++n) {
-    const double g = 0.5 * (coef_prev_[nc + n] + coef_[nc + n]);
-    const double z = g * ds;
-    decay_[n] = std::exp(-z);
-    phi_[n] = z < kSmallZ ? 1.0 - 0.5 * z : -std::expm1(-z) / z;
+  // exp() factors depend on gamma ds only: constant speed, step and poles reuse them
+  if (poles_scheduled_ || ds != ds_prev_) {
+    for (std::size_t n = 0; n < nP; ++n) {
+      const double g = 0.5 * (coef_prev_[nc + n] + coef_[nc + n]);
+      const double z = g * ds;
+      decay_[n] = std::exp(-z);
+      phi_[n] = z < kSmallZ ? 1.0 - 0.5 * z : -std::expm1(-z) / z;
+    }
+    ds_prev_ = ds;
   }
   for (std::size_t n = 0; n < nP; ++n) {
     const double* Cp = coef_prev_.data() + (n + 2) * nL * nH;
@@ -210,6 +231,8 @@ void SectionRom::step(double dt, const SectionInputs& in, SectionLoads& out, con
   coef_prev_.swap(coef_);
   h_prev_.swap(h_);
   U_prev_ = in.U;
+  alpha_prev_ = in.alpha;
+  hdot_prev_ = in.hdot;
   flags_prev_ = flags;
 }
 

@@ -356,7 +356,7 @@ TEST(RomSection, ExactDiscretisationOfStepResponse) {
 // ---------------------------------------------------------------------------------------------
 // Derivative interface: RK4 on derivatives() + loads() agrees with step(), time-varying U.
 // Both converge to the continuous solution (step: second order, RK4: fourth) at this dt.
-constexpr double kDerivativeTol = 2e-6;  // relative to the cl peak-to-peak
+constexpr double kDerivativeTol = 1e-7;  // relative to the cl peak-to-peak (measured 2.3e-9)
 
 TEST(RomSection, DerivativeInterfaceMatchesStepWithVaryingSpeed) {
   auto model = std::make_shared<const ModelTable>(romtest::synthetic_model());

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Build the C and Fortran consumer examples (examples/c, examples/fortran) against the built
+# static library with gcc / gfortran directly, run them on a model table written by
+# tests/rom_model.py, and check that both print the same loads and report a bad input.
+# Env: SRC (source dir), BUILD (build dir), WORK (scratch dir).
+set -euo pipefail
+: "${SRC:?}" "${BUILD:?}" "${WORK:?}"
+rm -rf "$WORK"; mkdir -p "$WORK"; cd "$WORK"
+LIB="$BUILD/lib/libaerorom.a"
+[[ -f "$LIB" ]] || { echo "examples.sh: $LIB not found (build the library first)"; exit 1; }
+# libaerorom.a is C++ with HDF5 + fmt dependencies (the C API pulls in no Ceres code)
+LIBS=(-lstdc++ -lfmt -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5 -lm -lpthread)
+
+/usr/bin/python3 "$SRC/tests/rom_model.py" model.h5
+
+gcc -std=c99 -Wall -Wextra -Wpedantic -Werror "$SRC/examples/c/consumer.c" -I"$SRC/lib/include" "$LIB" "${LIBS[@]}" -o consumer_c
+gfortran -std=f2008 -Wall -Werror "$SRC/examples/fortran/consumer.f90" "$LIB" "${LIBS[@]}" -o consumer_f
+
+./consumer_c model.h5 > c.out
+./consumer_f model.h5 > f.out
+grep -q "model: 2 poles, 3 loads, 2 motions" c.out
+grep -q "model: 2 poles, 3 loads, 2 motions" f.out
+grep -q "negative speed -> status 2" c.out
+grep -q "negative speed -> status 2" f.out
+
+# same loads from both (30 printed steps), finite, in the grid, and really unsteady
+/usr/bin/python3 - <<'PY'
+import math
+def rows(name):
+    r = []
+    for line in open(name):
+        p = line.replace(" ", "").strip().split(",")
+        if len(p) == 6 and p[0][0].isdigit():
+            r.append([float(v) for v in p])
+    return r
+c, f = rows("c.out"), rows("f.out")
+assert len(c) == 30 and len(f) == 30, (len(c), len(f))
+for a, b in zip(c, f):
+    assert all(math.isfinite(v) for v in a), a
+    assert a[5] == 0, "out of grid"
+    for i in range(1, 5):
+        assert abs(a[i] - b[i]) <= 2e-6 * max(1.0, abs(a[i])), (a, b)
+cl = [r[2] for r in c]
+assert max(cl) - min(cl) > 0.3, cl  # 2 deg pitch amplitude: ~0.45 in cl
+PY
+
+# a missing model is an IO error with a message, exit 1
+if ./consumer_c does-not-exist.h5 2> err.txt; then echo "missing model accepted"; exit 1; fi
+grep -q "status 1" err.txt
+grep -q "does-not-exist.h5" err.txt
+echo "examples: C and Fortran consumers built and ran"

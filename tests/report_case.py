@@ -1,0 +1,35 @@
+#!/usr/bin/python3
+"""Write a small case manifest for the report/export tests: a subset of sample_cfd/naca0012_microflap
+(Mach 0.3 and 0.5, alpha 2 and 6 deg, every k and motion, the steady runs at those Machs) with
+absolute file paths, plus one multi-harmonic "general" pitch run made from two of the sample's
+pitch runs (superposed records of the same condition are NOT used: the general run is a copy of a
+pitch run with motion "general", so validate must treat it without assuming sinusoidal input).
+
+    report_case.py SRC OUT_DIR  -> OUT_DIR/case.json
+"""
+import json
+import os
+import sys
+
+src, out = sys.argv[1], sys.argv[2]
+base = os.path.join(src, "sample_cfd", "naca0012_microflap")
+with open(os.path.join(base, "case.json")) as f:
+    case = json.load(f)
+keep = []
+for r in case["runs"]:
+    if r["mach"] not in (0.3, 0.5):
+        continue
+    if r["motion"] != "steady" and r.get("alpha_deg") not in (2, 6):
+        continue
+    r = dict(r)
+    r["file"] = os.path.join(base, r["file"])
+    keep.append(r)
+gen = dict(next(r for r in keep if r["motion"] == "pitch" and r["mach"] == 0.5 and r["alpha_deg"] == 2 and r["k"] == 0.1))
+gen["motion"] = "general"
+keep.append(gen)
+case["runs"] = keep
+case["name"] = case["name"] + "-report-test"
+os.makedirs(out, exist_ok=True)
+with open(os.path.join(out, "case.json"), "w") as f:
+    json.dump(case, f, indent=1)
+print(len(keep), "runs")

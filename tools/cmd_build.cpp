@@ -1,0 +1,58 @@
+// `aerorom build CASE.json -o model.h5`: ingest + fit in one go.
+#include <cstdio>
+#include <memory>
+
+#include "aerorom/ingest.hpp"
+#include "aerorom/model.hpp"
+#include "aerorom/rfa.hpp"
+#include "cli.hpp"
+#include "fit_cli.hpp"
+
+namespace {
+struct Options {
+  std::string manifest, output, spectra_out;
+  aerorom::IngestOptions ingest;
+  aerorom::cli::FitFlags flags;
+};
+const bool registered = aerorom::cli::register_command(
+    "build", "Ingest a case's CFD runs and fit the ROM: CASE.json -> model table (aerorom-model/1)",
+    [](CLI::App& sub, const aerorom::cli::Common& c) {
+      auto o = std::make_shared<Options>();
+      sub.add_option("case", o->manifest, "case manifest (aerorom-case/1 JSON)")->required();
+      sub.add_option("-o,--output", o->output, "model table to write (.h5)")->required();
+      sub.add_option("--spectra", o->spectra_out, "Also write the intermediate spectra file here");
+      sub.add_flag("--allow-transient", o->ingest.allow_transient,
+                   "Warn instead of failing when a run's last two cycles differ by more than the tolerance");
+      sub.add_option("--cycle-tolerance", o->ingest.cycle_tolerance,
+                     "Relative cycle-to-cycle change of the load amplitude taken as periodic")
+          ->default_val(o->ingest.cycle_tolerance);
+      aerorom::cli::add_fit_flags(sub, o->flags);
+      return [o, &c]() {
+        aerorom::cli::finish_fit_flags(o->flags);
+        o->ingest.threads = o->flags.fit.threads;
+        o->ingest.validate();
+        aerorom::IngestSummary isum;
+        aerorom::Spectra s;
+        {
+          aerorom::ProgressBar bar("ingest", aerorom::cli::show_progress(c));
+          o->ingest.progress = bar.fn();
+          s = aerorom::ingest(o->manifest, o->ingest, &isum);
+          bar.finish();
+        }
+        if (!o->spectra_out.empty()) aerorom::write_spectra(o->spectra_out, s);
+        for (auto& w : isum.warnings) std::fprintf(stderr, "aerorom build: warning: %s\n", w.c_str());
+        aerorom::ProgressBar bar("fit", aerorom::cli::show_progress(c));
+        o->flags.fit.progress = bar.fn();
+        aerorom::FitSummary sum;
+        aerorom::ModelData m = aerorom::fit(s, o->flags.fit, &sum);
+        bar.finish();
+        aerorom::write_model(o->output, m);
+        if (!c.json && !c.quiet) std::printf("ingest: %s\n", isum.message.c_str());
+        aerorom::cli::print_fit_summary(
+            c, sum, s, o->output,
+            {{"ingest", {{"status", std::string(aerorom::name(isum.status))}, {"message", isum.message},
+                         {"runs", isum.runs}, {"grid_points", isum.grid_points}, {"warnings", isum.warnings}}}});
+        return 0;
+      };
+    });
+}  // namespace

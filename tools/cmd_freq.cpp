@@ -1,0 +1,109 @@
+// `aerorom freq model.h5 --mach M --alpha A --k LIST -o q.csv`: fitted Q~(ik) at any (M, alpha),
+// scheduled between grid points by PCHIP of the coefficients; --bode adds magnitude and phase.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <memory>
+#include <numbers>
+
+#include "aerorom/error.hpp"
+#include "aerorom/model.hpp"
+#include "aerorom/rfa.hpp"
+#include "cli.hpp"
+
+namespace {
+struct Options {
+  std::string model, output, klist;
+  double mach = 0, alpha = 0;
+  bool bode = false;
+};
+
+double number(const std::string& tok, const std::string& list) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(tok, &used);
+    if (used == tok.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw aerorom::InputError("command line", "--k", "\"" + tok + "\" in \"" + list +
+                                                       "\" is not a number (expected 0.02,0.05,... or start:stop:step)");
+}
+
+// "0.02,0.05,0.1" or "start:stop:step" (stop included when it falls on the step within 1e-9).
+std::vector<double> parse_k(const std::string& s) {
+  std::vector<std::string> tok;
+  const char sep = s.find(':') != std::string::npos ? ':' : ',';
+  std::size_t pos = 0;
+  while (pos <= s.size()) {
+    const std::size_t e = std::min(s.find(sep, pos), s.size());
+    tok.push_back(s.substr(pos, e - pos));
+    pos = e + 1;
+  }
+  std::vector<double> k;
+  if (sep == ':') {
+    if (tok.size() != 3) throw aerorom::InputError("command line", "--k", "\"" + s + "\": a range is start:stop:step");
+    const double a = number(tok[0], s), b = number(tok[1], s), h = number(tok[2], s);
+    if (!(h > 0) || b < a) throw aerorom::InputError("command line", "--k", "\"" + s + "\": need step > 0 and stop >= start");
+    const double n = std::floor((b - a) / h + 1e-9);
+    if (n > 1e6) throw aerorom::InputError("command line", "--k", "\"" + s + "\": more than a million frequencies");
+    for (int i = 0; i <= static_cast<int>(n); ++i) k.push_back(a + i * h);
+  } else {
+    for (auto& t : tok) k.push_back(number(t, s));
+  }
+  for (double v : k)
+    if (v < 0) throw aerorom::InputError("command line", "--k", fmt::format("k = {:g} < 0 in \"{}\"", v, s));
+  return k;
+}
+
+const bool registered = aerorom::cli::register_command(
+    "freq", "Fitted Q~(ik) of a model at any (Mach, alpha), as CSV k,load,motion,re,im (--bode: + magnitude, phase)",
+    [](CLI::App& sub, const aerorom::cli::Common& c) {
+      auto o = std::make_shared<Options>();
+      sub.add_option("model", o->model, "model table from `aerorom fit` (.h5)")->required();
+      sub.add_option("--mach", o->mach, "Mach number (scheduled by PCHIP between grid points)")->required();
+      sub.add_option("--alpha", o->alpha, "mean angle of attack, deg")->required();
+      sub.add_option("--k", o->klist, "reduced frequencies: 0.02,0.05,... or start:stop:step")->required();
+      sub.add_option("-o,--output", o->output, "CSV file to write")->required();
+      sub.add_flag("--bode", o->bode, "Bode-plot data: add columns mag (|Q~|) and phase_deg (arg Q~, degrees)");
+      return [o, &c]() {
+        const std::vector<double> k = parse_k(o->klist);
+        const aerorom::ModelData m = aerorom::read_model(o->model);
+        const aerorom::FrequencyResponse r = aerorom::frequency_response(m, o->mach, o->alpha, k);
+        const std::string tmp = o->output + ".tmp";
+        {
+          std::ofstream f(tmp);
+          if (!f) throw aerorom::InputError(o->output, "", "cannot open for writing");
+          f << (o->bode ? "k,load,motion,re,im,mag,phase_deg\n" : "k,load,motion,re,im\n");
+          for (std::size_t q = 0; q < k.size(); ++q)
+            for (std::size_t l = 0; l < r.loads.size(); ++l)
+              for (std::size_t h = 0; h < r.motions.size(); ++h) {
+                const aerorom::cplx v = r.Q(q, l, h);
+                f << fmt::format("{:.17g},{},{},{:.17g},{:.17g}", k[q], aerorom::name(r.loads[l]),
+                                 aerorom::name(r.motions[h]), v.real(), v.imag());
+                if (o->bode) f << fmt::format(",{:.17g},{:.17g}", std::abs(v), std::arg(v) * 180.0 / std::numbers::pi);
+                f << "\n";
+              }
+          f.close();
+          if (!f) {
+            std::filesystem::remove(tmp);
+            throw aerorom::InputError(o->output, "", "write failed");
+          }
+        }
+        std::filesystem::rename(tmp, o->output);
+        const std::string warn =
+            r.clamped ? fmt::format("(M, alpha) = ({:g}, {:g}) is outside the model grid; clamped to its edge", o->mach, o->alpha)
+                      : "";
+        if (c.json) {
+          aerorom::cli::print_json({{"status", r.clamped ? "warning" : "ok"}, {"output", o->output},
+                                    {"mach", o->mach}, {"alpha_deg", o->alpha}, {"k", k}, {"poles", r.poles},
+                                    {"clamped", r.clamped}, {"warnings", r.clamped ? nlohmann::json{warn} : nlohmann::json::array()}});
+        } else {
+          if (r.clamped) std::fprintf(stderr, "aerorom freq: warning: %s\n", warn.c_str());
+          if (!c.quiet) std::printf("wrote %s (%zu k x %zu loads x %zu motions)\n", o->output.c_str(), k.size(), r.loads.size(), r.motions.size());
+        }
+        return 0;
+      };
+    });
+}  // namespace

@@ -1,0 +1,81 @@
+// Fit flags shared by `aerorom fit` and `aerorom build` (binds aerorom::FitOptions), and the
+// printing of a FitSummary.
+#pragma once
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "aerorom/error.hpp"
+#include "aerorom/rfa.hpp"
+#include "cli.hpp"
+
+namespace aerorom::cli {
+
+struct FitFlags {
+  FitOptions fit;
+  std::string sharing = "grid";
+  std::string pole_list;
+  bool fixed_poles = false, no_spectra = false;
+};
+
+inline void add_fit_flags(CLI::App& sub, FitFlags& f) {
+  sub.add_option("--poles", f.fit.n_poles, "Number of lag poles (Bode-style start, then refined)")
+      ->default_val(f.fit.n_poles);
+  sub.add_option("--pole-list", f.pole_list, "Explicit initial poles, comma-separated (e.g. 0.015,0.05,0.11,0.35)");
+  sub.add_option("--pole-sharing", f.sharing, "grid: one pole set for the whole grid; point: one set per (M, alpha)")
+      ->check(CLI::IsMember({"grid", "point"}))
+      ->default_val(f.sharing);
+  sub.add_option("--target-error", f.fit.target_error,
+                 "Automatic order: the fewest poles (1..10) with max relative error <= E everywhere");
+  sub.add_option("--gamma-min", f.fit.gamma_min, "Lower pole bound (> 0 keeps the model damped)")->default_val(f.fit.gamma_min);
+  sub.add_option("--gamma-max", f.fit.gamma_max, "Upper pole bound")->default_val(f.fit.gamma_max);
+  sub.add_option("--min-pole-ratio", f.fit.min_pole_ratio, "Smallest ratio between consecutive poles")
+      ->default_val(f.fit.min_pole_ratio);
+  sub.add_option("--constrain-k", f.fit.constrain_k, "Data frequencies where Q~ = Q exactly (comma-separated)")
+      ->delimiter(',');
+  sub.add_flag("--fixed-poles", f.fixed_poles, "Do not refine the poles (fixed Bode start or --pole-list)");
+  sub.add_flag("--use-uncertainty", f.fit.use_uncertainty, "Weight every data value by 1 / its uncertainty");
+  sub.add_flag("--reduce-poles", f.fit.reduce_poles,
+               "When the data frequencies determine fewer poles than asked, reduce and warn instead of failing");
+  sub.add_option("--max-iterations", f.fit.max_iterations, "Ceres iterations")->default_val(f.fit.max_iterations);
+  sub.add_option("--threads", f.fit.threads, "Threads")->default_val(f.fit.threads);
+  sub.add_flag("--no-spectra", f.no_spectra, "Do not store the fitted spectra in the model file");
+}
+
+/// Finish binding after parsing (string flags -> options) and validate.
+inline void finish_fit_flags(FitFlags& f) {
+  f.fit.sharing = f.sharing == "point" ? PoleSharing::point : PoleSharing::grid;
+  f.fit.refine = !f.fixed_poles;
+  f.fit.keep_spectra = !f.no_spectra;
+  f.fit.pole_list.clear();
+  std::size_t pos = 0;
+  while (!f.pole_list.empty() && pos <= f.pole_list.size()) {
+    const std::size_t e = std::min(f.pole_list.find(',', pos), f.pole_list.size());
+    const std::string tok = f.pole_list.substr(pos, e - pos);
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(tok, &used);
+      if (used != tok.size()) throw std::invalid_argument(tok);
+      f.fit.pole_list.push_back(v);
+    } catch (const std::exception&) {
+      throw InputError("command line", "--pole-list", "\"" + tok + "\" is not a number (expected e.g. 0.015,0.05,0.35)");
+    }
+    pos = e + 1;
+  }
+  f.fit.validate();
+}
+
+inline void print_fit_summary(const Common& c, const FitSummary& sum, const Spectra& s, const std::string& output,
+                              nlohmann::json extra = nlohmann::json::object()) {
+  if (c.json) {
+    nlohmann::json j = sum.json(s);
+    j["output"] = output;
+    for (auto& [k, v] : extra.items()) j[k] = v;
+    print_json(j);
+    return;
+  }
+  for (auto& w : sum.warnings) std::fprintf(stderr, "aerorom: warning: %s\n", w.c_str());
+  if (!c.quiet) std::printf("%swrote %s\n", sum.text(s).c_str(), output.c_str());
+}
+
+}  // namespace aerorom::cli
