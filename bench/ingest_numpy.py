@@ -2,8 +2,10 @@
 """What a user would write instead of `aerorom ingest`: numpy loadtxt + DFT + least squares.
 
 Usage: /usr/bin/python3 bench/ingest_numpy.py CASE.json   -> prints {"seconds", "runs", "points"} as JSON.
-Only our CSV format; fundamentals by a DFT over the last two whole cycles; Q per (M, alpha, k) by
-numpy.linalg.lstsq over the runs there. No transient fit, no checks: a fair lower bound on effort.
+Only our CSV format; fundamentals by a DFT over the last two whole cycles; generalized motions
+W0, W1 (and D0 = U delta for a control surface) from the displacement amplitudes; Q per
+(M, alpha, k) by numpy.linalg.lstsq over the runs there. No transient fit, no checks: a fair lower
+bound on effort.
 """
 import json, math, os, sys, time
 import numpy as np
@@ -35,6 +37,11 @@ for r in case["runs"]:
     xa = r.get("pitch_axis_c", 0.25)
     Xa, Xy = amp(alpha), amp(y)
     H = [U * Xa - 1j * w * Xy - (xa - 0.25) * c * 1j * w * Xa, b * 1j * w * Xa]
+    if "flap_deg" in col:
+        Xd = amp(np.radians(d[:, col["flap_deg"]]))
+        H += [U * Xd, b * 1j * w * Xd]
+    elif "microflap_c" in col:
+        H += [U * amp(d[:, col["microflap_c"]])]
     F = [U * amp(d[:, col[l]]) for l in case["loads"]]
     points.setdefault((r["mach"], r["alpha_deg"], r["k"]), []).append((H, F))
     nruns += 1

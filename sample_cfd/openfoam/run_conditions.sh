@@ -84,9 +84,10 @@ add 4 plunge 0.2
 add 2 steady
 add -2 steady
 add 6 steady
-# time-step check (not in the manifest): k = 0.1 pitch at T/800 for one cycle, compared with
-# cycle 1 of the T/400 run (same initial state, so the difference is the time-step error)
-add 0 pitch 0.1 800 1 no
+# time-step check (not in the manifest): k = 0.1 pitch at T/800 for half a cycle, compared
+# with the first half cycle of the T/400 run (same initial state: the difference is the
+# time-step error, including that of the start transient)
+add 0 pitch 0.1 800 0.5 no
 
 field() { local IFS='|'; read -r -a f <<< "$1"; echo "${f[$2]}"; }
 
@@ -95,7 +96,7 @@ derive() {  # alpha motion k steps cycles -> shell assignments
   "$PY" - "$@" "$MACH" "$P_INF" "$T_INF" "$PRECURSOR_TRANSITS" "$PITCH_DEG" "$PLUNGE_EFF_DEG" "$SETTLE_TRANSITS" <<'EOF'
 import math, sys
 alpha, motion, k, steps, cycles, mach, p, T, transits, pitch, plunge, settle = sys.argv[1:]
-alpha, k, steps, cycles = float(alpha), float(k), int(steps), int(cycles)
+alpha, k, steps, cycles = float(alpha), float(k), int(steps), float(cycles)
 mach, p, T, transits = float(mach), float(p), float(T), float(transits)
 R = 8314.47 / 28.9                 # J/(kg K), OpenFOAM specie with molWeight 28.9
 gamma = 1005.0 / (1005.0 - R)      # Cp = 1005, Cv = Cp - R

@@ -71,9 +71,19 @@ class PchipGrid {
   void eval(const Query& q, std::size_t first, std::size_t count, double* out) const;
 
  private:
+  /// Slope rule of one node of an axis, in terms of two node differences of the values g:
+  /// a = g[k + a1] - g[k + a0] and b = g[k + b1] - g[k + b0] (offsets from the node k), with the
+  /// axis geometry folded into c[] at construction (see pchip.cpp: PchipGrid::rule_for).
+  struct NodeRule {
+    enum Kind : unsigned char { linear, end, interior } kind = linear;
+    signed char a0 = 0, a1 = 1, b0 = 0, b1 = 1;
+    double c[3] = {1, 0, 0};
+  };
+  static NodeRule rule_for(const std::vector<double>& x, const std::vector<double>& inv_h, std::size_t k);
   void nested(const Query& q, std::size_t d, std::size_t base, std::size_t e0, std::size_t ne, double* out) const;
   std::vector<std::vector<double>> axes_;
-  std::vector<std::vector<double>> inv_h_;  // 1 / (x[i+1] - x[i]) per axis
+  std::vector<std::vector<double>> inv_h_;    // 1 / (x[i+1] - x[i]) per axis
+  std::vector<std::vector<NodeRule>> rules_;  // per axis, per node (axes with >= 2 nodes)
   std::size_t width_ = 0;
   std::vector<double> values_;  // [nodes][width]
   std::vector<double> slopes_;  // innermost-axis slopes, same layout

@@ -1,6 +1,7 @@
 // Time histories of one CFD run, in design §3 conventions whatever the source format, and the
 // generalized motions W0, W1, D0, D1 derived from them.
 #pragma once
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,6 +54,22 @@ struct GeneralizedMotions {
   std::vector<std::vector<double>> h;  // h[i] = samples of motions[i]
 };
 GeneralizedMotions generalized_motions(const TimeHistory& th, const Case& c, double pitch_axis_c);
+
+/// The design §3 kinematics, owned here and used both per sample (generalized_motions) and on
+/// complex amplitudes (ingest): each generalized motion is linear in the recorded displacement
+/// signals q = (alpha_deg, plunge_c, delta in file units: flap deg / microflap fraction of c) and
+/// their rates,  h_j = U * position[j] . q + rate[j] . dq/dt.
+struct MotionKinematics {
+  std::vector<Motion> motions;                  // W0, W1[, D0[, D1]] as the case's control surface gives
+  std::vector<std::array<double, 3>> position;  // per motion: coefficient of U q (rad per deg, 1, ...)
+  std::vector<std::array<double, 3>> rate;      // per motion: coefficient of dq/dt (m per unit of q)
+};
+MotionKinematics motion_kinematics(const Case& c, double pitch_axis_c);
+
+/// Complex amplitudes of the generalized motions from the complex amplitudes X of
+/// (alpha_deg, plunge_c, delta) at frequency omega (rad/s) and speed U (m/s), with exact rates
+/// i omega X (no finite-difference error). One value per k.motions entry.
+std::vector<cplx> motion_amplitudes(const MotionKinematics& k, const std::array<cplx, 3>& X, double omega, double U);
 
 /// d f / d t, second order on a non-uniform grid (central inside, one-sided at both ends).
 /// Needs at least 3 samples and strictly increasing t.

@@ -43,6 +43,42 @@ std::vector<double> time_derivative(const std::vector<double>& t, const std::vec
 // and its DOWNWARD velocity is
 //   hdot = -dz_c4/dt = -c d(plunge_c)/dt - (x_a - 0.25) c alphadot.
 // So pitch about x_a equals pitch about c/4 plus a plunge (x_a - 0.25) alpha (fraction of c).
+// With q = (alpha_deg, plunge_c, delta):
+//   W0 = U alpha + hdot:  position (rad/deg, 0, 0), rate (-(x_a - 0.25) c rad/deg, -c, 0)
+//   W1 = b alphadot:      rate (b rad/deg, 0, 0)
+//   D0 = U delta:         position (0, 0, s)       s = rad/deg (plain flap) or 1 (microflap: height/c)
+//   D1 = b deltadot:      rate (0, 0, b s)         (plain flap only)
+MotionKinematics motion_kinematics(const Case& c, double pitch_axis_c) {
+  if (!(c.chord_m > 0) || !(c.speed_of_sound_mps > 0)) throw Error("case chord and speed of sound must be > 0");
+  constexpr double kDegToRad = std::numbers::pi / 180.0;
+  const double chord = c.chord_m, b = chord / 2;
+  MotionKinematics k;
+  k.motions = {Motion::W0, Motion::W1};
+  k.position = {{kDegToRad, 0, 0}, {0, 0, 0}};
+  k.rate = {{-(pitch_axis_c - 0.25) * chord * kDegToRad, -chord, 0}, {b * kDegToRad, 0, 0}};
+  if (c.control_surface != "none") {
+    const bool flap = c.control_surface == "plain_flap";
+    const double s = flap ? kDegToRad : 1.0;
+    k.motions.push_back(Motion::D0);
+    k.position.push_back({0, 0, s});
+    k.rate.push_back({0, 0, 0});
+    if (flap) {
+      k.motions.push_back(Motion::D1);
+      k.position.push_back({0, 0, 0});
+      k.rate.push_back({0, 0, b * s});
+    }
+  }
+  return k;
+}
+
+std::vector<cplx> motion_amplitudes(const MotionKinematics& k, const std::array<cplx, 3>& X, double omega, double U) {
+  const cplx iw(0, omega);
+  std::vector<cplx> h(k.motions.size());
+  for (std::size_t j = 0; j < h.size(); ++j)
+    for (std::size_t d = 0; d < 3; ++d) h[j] += (U * k.position[j][d] + iw * k.rate[j][d]) * X[d];
+  return h;
+}
+
 GeneralizedMotions generalized_motions(const TimeHistory& th, const Case& c, double pitch_axis_c) {
   const std::size_t n = th.time_s.size();
   auto check = [&](const std::vector<double>& v, const char* what) {
@@ -54,43 +90,30 @@ GeneralizedMotions generalized_motions(const TimeHistory& th, const Case& c, dou
   check(th.mach, "mach");
   if (!(c.chord_m > 0) || !(c.speed_of_sound_mps > 0))
     throw Error(fmt::format("{}: case chord and speed of sound must be > 0", th.file));
-  const double chord = c.chord_m, b = chord / 2;
-  constexpr double kDegToRad = std::numbers::pi / 180.0;
+  const MotionKinematics k = motion_kinematics(c, pitch_axis_c);
+  const bool has_delta = k.motions.size() > 2;
+  if (has_delta) check(th.delta, "delta");
 
   GeneralizedMotions g;
   g.U.resize(n);
   for (std::size_t i = 0; i < n; ++i) g.U[i] = th.mach[i] * c.speed_of_sound_mps;
-
-  std::vector<double> alpha(n);
-  for (std::size_t i = 0; i < n; ++i) alpha[i] = th.alpha_deg[i] * kDegToRad;
-  const std::vector<double> alphadot = time_derivative(th.time_s, alpha);
-  const std::vector<double> plungedot = time_derivative(th.time_s, th.plunge_c);
-
-  std::vector<double> w0(n), w1(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double hdot = -chord * plungedot[i] - (pitch_axis_c - 0.25) * chord * alphadot[i];
-    w0[i] = g.U[i] * alpha[i] + hdot;
-    w1[i] = b * alphadot[i];
+  const std::array<const std::vector<double>*, 3> q{&th.alpha_deg, &th.plunge_c, &th.delta};
+  std::array<std::vector<double>, 3> qdot;
+  for (std::size_t d = 0; d < 3; ++d) {
+    bool needed = false;
+    for (const auto& r : k.rate) needed = needed || r[d] != 0;
+    if (needed) qdot[d] = time_derivative(th.time_s, *q[d]);
   }
-  g.motions = {Motion::W0, Motion::W1};
-  g.h = {std::move(w0), std::move(w1)};
-
-  if (c.control_surface != "none") {
-    check(th.delta, "delta");
-    // Plain flap: delta in rad (file: deg). Microflap: deployment height over chord, as is.
-    const double scale = c.control_surface == "plain_flap" ? kDegToRad : 1.0;
-    std::vector<double> delta(n), d0(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      delta[i] = th.delta[i] * scale;
-      d0[i] = g.U[i] * delta[i];
-    }
-    g.motions.push_back(Motion::D0);
-    g.h.push_back(std::move(d0));
-    if (c.control_surface == "plain_flap") {
-      std::vector<double> d1 = time_derivative(th.time_s, delta);
-      for (auto& v : d1) v *= b;
-      g.motions.push_back(Motion::D1);
-      g.h.push_back(std::move(d1));
+  g.motions = k.motions;
+  g.h.assign(k.motions.size(), std::vector<double>(n, 0.0));
+  for (std::size_t j = 0; j < k.motions.size(); ++j) {
+    auto& h = g.h[j];
+    for (std::size_t d = 0; d < 3; ++d) {
+      const double p = k.position[j][d], r = k.rate[j][d];
+      if (p != 0)
+        for (std::size_t i = 0; i < n; ++i) h[i] += g.U[i] * (p * (*q[d])[i]);
+      if (r != 0)
+        for (std::size_t i = 0; i < n; ++i) h[i] += r * qdot[d][i];
     }
   }
   return g;

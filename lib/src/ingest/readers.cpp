@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cerrno>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
+#include <memory>
 #include <numbers>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <fast_float/fast_float.h>
 #include <fmt/format.h>
@@ -27,19 +31,36 @@ bool TimeHistory::has(Load l) const { return std::find(loads.begin(), loads.end(
 
 namespace {
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the file (missing or unreadable)");
-  std::error_code ec;
-  auto size = std::filesystem::file_size(path, ec);
-  std::string s;
-  if (!ec) {
-    s.resize(size);
-    in.read(s.data(), static_cast<std::streamsize>(size));
-    s.resize(static_cast<std::size_t>(in.gcount()));
+// The file's bytes in a per-thread buffer that is reused from call to call: no zero-fill and no
+// allocation (so no fresh pages to fault in) once it has grown to the largest file. Each reader
+// parses the text into its own vectors before returning, and a thread reads one file at a time,
+// so the view is valid for as long as it is used.
+std::string_view read_file(const std::string& path) {
+  struct Fd {
+    int fd;
+    ~Fd() {
+      if (fd >= 0) ::close(fd);
+    }
+  } f{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  struct stat st {};
+  if (f.fd < 0 || ::fstat(f.fd, &st) != 0) throw InputError(path, "", "cannot open the file (missing or unreadable)");
+  thread_local std::unique_ptr<char[]> buf;
+  thread_local std::size_t cap = 0;
+  const auto size = static_cast<std::size_t>(std::max<off_t>(st.st_size, 0));
+  if (cap < size) {
+    cap = std::max(size, 2 * cap);
+    buf.reset(new char[cap]);  // default-initialised: not zero-filled
   }
-  if (s.empty()) throw InputError(path, "", "empty file; expected a header line and data rows");
-  return s;
+  std::size_t got = 0;
+  while (got < size) {
+    const ssize_t r = ::read(f.fd, buf.get() + got, size - got);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) throw InputError(path, "", "cannot read the file (unreadable or a directory)");
+    if (r == 0) break;  // shrank while being read
+    got += static_cast<std::size_t>(r);
+  }
+  if (got == 0) throw InputError(path, "", "empty file; expected a header line and data rows");
+  return {buf.get(), got};
 }
 
 bool blank(char ch) { return ch == ' ' || ch == '\t' || ch == '\r'; }
@@ -221,7 +242,7 @@ std::size_t need(const std::string& file, const Table& t, std::string_view col, 
 // Loads are optional here (a motion-only file is valid for `eval`); read_run requires the case's
 // loads. '#' lines are comments. Unknown columns are an error (typos would otherwise be lost).
 TimeHistory read_csv_history(const std::string& path, const std::string& control_surface) {
-  const std::string text = read_file(path);
+  const std::string_view text = read_file(path);
   Lines ln{text};
   std::string_view l;
   bool got = false;
@@ -304,7 +325,7 @@ TimeHistory read_csv_history(const std::string& path, const std::string& control
 // negated. In general cm_noseup = sign(p . (e_l x e_d)) * Cm; a pitchAxis not normal to the
 // lift-drag plane is an error.
 TimeHistory read_openfoam(const std::string& path) {
-  const std::string text = read_file(path);
+  const std::string_view text = read_file(path);
   Lines ln{text};
   std::string_view l, last_hash;
   std::size_t last_hash_line = 0;
@@ -425,7 +446,7 @@ TimeHistory read_openfoam(const std::string& path) {
 // rotation about +z moves the leading edge (-x) to -y, i.e. nose DOWN, so cm = -CMz. SU2 takes
 // CMz about REF_ORIGIN_MOMENT (not in the file): the run's moment_ref_c says where.
 TimeHistory read_su2_history(const std::string& path, std::optional<double> time_step_s) {
-  const std::string text = read_file(path);
+  const std::string_view text = read_file(path);
   Lines ln{text};
   std::string_view l;
   bool got = false;
@@ -475,7 +496,7 @@ TimeHistory read_su2_history(const std::string& path, std::optional<double> time
 // ---------------------------------------------------------------------------------------------
 // Polar CSV: header then rows, columns alpha_deg, cl, cm, cd (any order), optional chm.
 Polar read_polar_csv(const std::string& path) {
-  const std::string text = read_file(path);
+  const std::string_view text = read_file(path);
   Lines ln{text};
   std::string_view l;
   bool got = false;

@@ -646,6 +646,10 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
     check_n(n);
     best = run_order(S, n, start, o);
   }
+  if (best.termination.find("NO_CONVERGENCE") != std::string::npos)
+    best.warnings.push_back(fmt::format("the pole refinement stopped at the iteration limit (max_iterations = {}) before "
+                                        "converging: the poles improve on the start but may not be optimal",
+                                        o.max_iterations));
   for (std::size_t i = 0; i < S.points.size(); ++i)
     check_rank(S, best.point_poles[i], s.mach[S.points[i].iM], s.alpha_deg[S.points[i].iA]);
 

@@ -133,6 +133,9 @@ PchipGrid::PchipGrid(std::vector<std::vector<double>> axes, std::size_t width, s
   for (std::size_t d = 0; d < axes_.size(); ++d) {
     check_axis(axes_[d], fmt::format("grid axis {}", d).c_str());
     inv_h_.push_back(inverse_widths(axes_[d]));
+    rules_.emplace_back();
+    if (axes_[d].size() >= 2)
+      for (std::size_t k = 0; k < axes_[d].size(); ++k) rules_[d].push_back(rule_for(axes_[d], inv_h_[d], k));
     nodes *= axes_[d].size();
   }
   if (values_.size() != nodes * width_)
@@ -165,50 +168,109 @@ PchipGrid::Query PchipGrid::locate(std::span<const double> q) const {
 }
 
 namespace {
-/// How the slope at one node of an outer axis follows from the window values g[]: the two
-/// divided differences del0 = (g[b0] - g[a0]) inv0, del1 = (g[b1] - g[a1]) inv1 and the rule.
-struct SlopeRule {
-  enum Kind { linear, end, interior } kind = linear;
-  std::size_t a0 = 0, b0 = 0, a1 = 0, b1 = 0;  // window indices
-  double h0 = 1, h1 = 1, inv0 = 1, inv1 = 1;
-  double apply(const double* const* g, std::size_t e) const {
-    const double del0 = (g[b0][e] - g[a0][e]) * inv0;
-    if (kind == linear) return del0;
-    const double del1 = (g[b1][e] - g[a1][e]) * inv1;
-    return kind == end ? end_slope(h0, h1, del0, del1) : interior_slope(h0, h1, del0, del1);
-  }
-};
+#if defined(__GNUC__) || defined(__clang__)
+#define AEROROM_RESTRICT __restrict__
+#else
+#define AEROROM_RESTRICT
+#endif
 
-/// The rule for node k of axis x (n >= 2) with the window starting at node lo (mirrors node_slope).
-SlopeRule slope_rule(const std::vector<double>& x, const std::vector<double>& inv_h, std::size_t k, std::size_t lo) {
+constexpr std::size_t kChunk = 128;  // elements evaluated together (stack work arrays per outer axis)
+
+/// R3.26 for ne elements: out = w0 y0 + w1 y1 + w2 d0 + w3 d1 (same association as pchip_eval).
+inline void hermite(const double* w, const double* AEROROM_RESTRICT y0, const double* AEROROM_RESTRICT y1,
+                    const double* AEROROM_RESTRICT d0, const double* AEROROM_RESTRICT d1, std::size_t ne,
+                    double* AEROROM_RESTRICT out) {
+  const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
+  for (std::size_t e = 0; e < ne; ++e) out[e] = w0 * y0[e] + w1 * y1[e] + w2 * d0[e] + w3 * d1[e];
+}
+}  // namespace
+
+/// Node k of axis x (n >= 2 nodes), mirroring node_slope with the geometry folded in:
+///  linear (n = 2):   d = a c0,                          a = g1 - g0, c0 = 1/h0;
+///  interior:         d = c0 a b / (c1 b + c2 a) if a b > 0 else 0, a = g_k - g_{k-1}, b = g_{k+1} - g_k,
+///                    i.e. (w1 + w2) del0 del1 / (w1 del1 + w2 del0) with del = a/h0, b/h1:
+///                    c0 = (w1 + w2)/(h0 h1), c1 = w1/h1 >= 2, c2 = w2/h0 >= 2 (the denominator never
+///                    vanishes when a b != 0);
+///  end:              d = c0 a - c1 b  (= ((2 h0 + h1) del0 - h0 del1)/(h0 + h1), a over the end interval,
+///                    b over its neighbour), 0 unless sign(d) = sign(a), limited to 3 del0 = c2 a
+///                    when sign(a) != sign(b).
+PchipGrid::NodeRule PchipGrid::rule_for(const std::vector<double>& x, const std::vector<double>& inv_h,
+                                        std::size_t k) {
   const std::size_t n = x.size();
-  SlopeRule r;
-  auto set = [&](std::size_t a0, std::size_t b0, std::size_t i0, std::size_t a1, std::size_t b1, std::size_t i1) {
-    r.a0 = a0 - lo, r.b0 = b0 - lo, r.a1 = a1 - lo, r.b1 = b1 - lo;
-    r.h0 = x[i0 + 1] - x[i0], r.h1 = x[i1 + 1] - x[i1], r.inv0 = inv_h[i0], r.inv1 = inv_h[i1];
-  };
+  NodeRule r;
   if (n == 2) {
-    r.kind = SlopeRule::linear;
-    set(0, 1, 0, 0, 1, 0);
-  } else if (k == 0) {
-    r.kind = SlopeRule::end;
-    set(0, 1, 0, 1, 2, 1);
-  } else if (k == n - 1) {
-    r.kind = SlopeRule::end;
-    set(n - 2, n - 1, n - 2, n - 3, n - 2, n - 3);
-  } else {
-    r.kind = SlopeRule::interior;
-    set(k - 1, k, k - 1, k, k + 1, k);
+    r.kind = NodeRule::linear;
+    r.a0 = static_cast<signed char>(-static_cast<int>(k)), r.a1 = static_cast<signed char>(1 - static_cast<int>(k));
+    r.c[0] = inv_h[0];
+    return r;
   }
+  if (k == 0 || k == n - 1) {
+    // end interval (i0, i0 + 1) and its neighbour (i1, i1 + 1); a, b over them in the axis direction
+    // used by end_slope (the left end forwards, the right end backwards from the end node).
+    const std::size_t i0 = k == 0 ? 0 : n - 2, i1 = k == 0 ? 1 : n - 3;
+    const double h0 = x[i0 + 1] - x[i0], h1 = x[i1 + 1] - x[i1];
+    r.kind = NodeRule::end;
+    if (k == 0) {
+      r.a0 = 0, r.a1 = 1, r.b0 = 1, r.b1 = 2;
+    } else {
+      r.a0 = -1, r.a1 = 0, r.b0 = -2, r.b1 = -1;
+    }
+    r.c[0] = (2 * h0 + h1) * inv_h[i0] / (h0 + h1);
+    r.c[1] = h0 * inv_h[i1] / (h0 + h1);
+    r.c[2] = 3 * inv_h[i0];
+    return r;
+  }
+  const double h0 = x[k] - x[k - 1], h1 = x[k + 1] - x[k];
+  const double w1 = 2 * h1 + h0, w2 = h1 + 2 * h0;
+  r.kind = NodeRule::interior;
+  r.a0 = -1, r.a1 = 0, r.b0 = 0, r.b1 = 1;
+  r.c[0] = (w1 + w2) * inv_h[k - 1] * inv_h[k];
+  r.c[1] = w1 * inv_h[k];
+  r.c[2] = w2 * inv_h[k - 1];
   return r;
 }
-constexpr std::size_t kChunk = 64;  // elements evaluated together (stack work arrays)
+
+namespace {
+/// Slopes at one node for ne elements; g[j] = values at node k + j - kw of the window (kw = k's
+/// window index). Branch-free loops over the elements (they vectorise).
+template <class Rule>
+void node_slopes(const Rule& r, const double* const* g, std::size_t kw, std::size_t ne, double* AEROROM_RESTRICT s) {
+  const double* AEROROM_RESTRICT ga0 = g[static_cast<std::ptrdiff_t>(kw) + r.a0];
+  const double* AEROROM_RESTRICT ga1 = g[static_cast<std::ptrdiff_t>(kw) + r.a1];
+  const double c0 = r.c[0], c1 = r.c[1], c2 = r.c[2];
+  switch (r.kind) {
+    case Rule::linear:
+      for (std::size_t e = 0; e < ne; ++e) s[e] = (ga1[e] - ga0[e]) * c0;
+      return;
+    case Rule::interior: {
+      // interior rules always have b0 = a1 (the node itself): b = g_{k+1} - g_k
+      const double* AEROROM_RESTRICT gb1 = g[static_cast<std::ptrdiff_t>(kw) + r.b1];
+      for (std::size_t e = 0; e < ne; ++e) {
+        const double a = ga1[e] - ga0[e], b = gb1[e] - ga1[e], ab = a * b;
+        const double v = c0 * ab / (c1 * b + c2 * a);
+        s[e] = ab > 0 ? v : 0.0;
+      }
+      return;
+    }
+    case Rule::end: {
+      const double* AEROROM_RESTRICT gb0 = g[static_cast<std::ptrdiff_t>(kw) + r.b0];
+      const double* AEROROM_RESTRICT gb1 = g[static_cast<std::ptrdiff_t>(kw) + r.b1];
+      for (std::size_t e = 0; e < ne; ++e) {
+        const double a = ga1[e] - ga0[e], b = gb1[e] - gb0[e];
+        const double d = c0 * a - c1 * b, lim = c2 * a;
+        const bool keep = d * a > 0, opposite = !(a * b > 0);
+        const double v = opposite && std::abs(d) > std::abs(lim) ? lim : d;
+        s[e] = keep ? v : 0.0;
+      }
+      return;
+    }
+  }
+}
 }  // namespace
 
 void PchipGrid::nested(const Query& q, std::size_t d, std::size_t base, std::size_t e0, std::size_t ne,
                        double* out) const {
-  const auto& x = axes_[d];
-  const std::size_t n = x.size(), off = base * n;
+  const std::size_t n = axes_[d].size(), off = base * n;
   const AxisPos& p = q.pos[d];
   const double* w = q.w[d].w;
   if (d + 1 == axes_.size()) {  // innermost: precomputed slopes
@@ -217,24 +279,21 @@ void PchipGrid::nested(const Query& q, std::size_t d, std::size_t base, std::siz
       std::copy(ya, ya + ne, out);
       return;
     }
-    const double* yb = ya + width_;
     const double* da = slopes_.data() + (off + p.i) * width_ + e0;
-    const double* db = da + width_;
-    for (std::size_t e = 0; e < ne; ++e) out[e] = w[0] * ya[e] + w[1] * yb[e] + w[2] * da[e] + w[3] * db[e];
+    hermite(w, ya, ya + width_, da, da + width_, ne, out);
     return;
   }
   if (n == 1 || p.s == 0) return nested(q, d + 1, off + p.i, e0, ne, out);
   if (p.s == p.h) return nested(q, d + 1, off + p.i + 1, e0, ne, out);
   // window [lo, hi] of at most 4 nodes holds every value the slopes at i and i+1 need
   const std::size_t i = p.i, lo = i > 0 ? i - 1 : 0, hi = std::min(i + 2, n - 1);
-  double win[4][kChunk];
+  alignas(64) double win[4][kChunk];
+  alignas(64) double s0[kChunk], s1[kChunk];
   const double* g[4] = {win[0], win[1], win[2], win[3]};
   for (std::size_t j = lo; j <= hi; ++j) nested(q, d + 1, off + j, e0, ne, win[j - lo]);
-  const SlopeRule r0 = slope_rule(x, inv_h_[d], i, lo), r1 = slope_rule(x, inv_h_[d], i + 1, lo);
-  const double* y0 = win[i - lo];
-  const double* y1 = win[i + 1 - lo];
-  for (std::size_t e = 0; e < ne; ++e)
-    out[e] = w[0] * y0[e] + w[1] * y1[e] + w[2] * r0.apply(g, e) + w[3] * r1.apply(g, e);
+  node_slopes(rules_[d][i], g, i - lo, ne, s0);
+  node_slopes(rules_[d][i + 1], g, i + 1 - lo, ne, s1);
+  hermite(w, win[i - lo], win[i + 1 - lo], s0, s1, ne, out);
 }
 
 void PchipGrid::eval(const Query& q, std::size_t first, std::size_t count, double* out) const {

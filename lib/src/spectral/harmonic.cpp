@@ -32,46 +32,104 @@ constexpr int kTauRefine = 8;
 // Samples per cycle needed for 5 harmonics with some redundancy.
 constexpr int kMinSamplesPerCycle = 4 * kP;
 
+// Phase factors and decay factors are formed by recurrences on the median step h, with the
+// deviation of each sample from the uniform grid corrected by a cubic Taylor term (exact to
+// ~x^4/24 < 5e-18 for |x| <= kSmallArg) and an exact std:: call at every kResync-th sample, so the
+// rounding drift of the recurrence stays at ~kResync ulps. Samples further off the uniform grid
+// (non-uniform steps) use the exact call.
+constexpr double kSmallArg = 1e-4;
+constexpr std::size_t kResync = 64;
+// Decay factors below this are zero to double precision next to the O(1) start of the transient.
+constexpr double kDecayCut = 1e-18;
+
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, kP>;
 using Vec = Eigen::Matrix<double, kP, 1>;
 using Gram = Eigen::Matrix<double, kP, kP>;
 
-// Basis rows [1, cos wt, sin wt, ..., cos 5wt, sin 5wt] for samples [i0, i1).
-Mat basis(std::span<const double> t, std::size_t i0, std::size_t i1, double w) {
+// Basis rows [1, cos wt, sin wt, ..., cos 5wt, sin 5wt] for samples [i0, i1); h = median step.
+Mat basis(std::span<const double> t, std::size_t i0, std::size_t i1, double w, double h) {
   Mat B(static_cast<Eigen::Index>(i1 - i0), kP);
+  const cplx rot = std::polar(1.0, w * h);
+  cplx p;
+  std::size_t ia = i0;
   for (std::size_t i = i0; i < i1; ++i) {
+    cplx z1;
+    if ((i - i0) % kResync == 0) {
+      ia = i;
+      p = z1 = std::polar(1.0, w * t[i]);
+    } else {
+      p *= rot;
+      const double x = w * ((t[i] - t[ia]) - static_cast<double>(i - ia) * h);
+      if (std::abs(x) <= kSmallArg) z1 = p * cplx(1 - 0.5 * x * x, x - x * x * x / 6);
+      else z1 = std::polar(1.0, w * t[i]);
+    }
     const auto r = static_cast<Eigen::Index>(i - i0);
-    const double c1 = std::cos(w * t[i]), s1 = std::sin(w * t[i]);
-    double c = c1, s = s1;
+    const double c1 = z1.real(), s1 = z1.imag();
+    double c = c1, sn = s1;
     B(r, 0) = 1.0;
     for (int n = 1; n <= kHarmonics; ++n) {
       B(r, 2 * n - 1) = c;
-      B(r, 2 * n) = s;
-      const double cn = c * c1 - s * s1, sn = s * c1 + c * s1;
+      B(r, 2 * n) = sn;
+      const double cn = c * c1 - sn * s1, snn = sn * c1 + c * s1;
       c = cn;
-      s = sn;
+      sn = snn;
     }
   }
   return B;
 }
 
+// e_i = exp(-(t_i - t_0)/tau) for i in [0, n) of t (same recurrence scheme as the basis); returns
+// the count before the first factor below kDecayCut (the rest is zero to double precision).
+Eigen::Index decay(std::span<const double> t, Eigen::Index n, double h, double tau, Eigen::VectorXd& e) {
+  e.resize(n);
+  if (n == 0) return 0;
+  const double r = std::exp(-h / tau);
+  double p = 1.0;
+  std::size_t ia = 0;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    double ei;
+    if (i % kResync == 0) {
+      ia = i;
+      p = ei = std::exp(-(t[i] - t[0]) / tau);
+    } else {
+      p *= r;
+      const double x = ((t[i] - t[ia]) - static_cast<double>(i - ia) * h) / tau;
+      if (std::abs(x) <= kSmallArg) ei = p * (1 - x + 0.5 * x * x - x * x * x / 6);
+      else ei = std::exp(-(t[i] - t[0]) / tau);
+    }
+    if (ei < kDecayCut) return k;
+    e(k) = ei;
+  }
+  return n;
+}
+
+// A window [i0, i1) of the record: its rows of the whole-record basis and its Gram matrix.
 struct Window {
   std::size_t i0 = 0, i1 = 0;
-  Mat B;
+  const Mat* B = nullptr;  // whole-record basis (rows 0..N)
+  Gram G;
   Eigen::LDLT<Gram> ldlt;
   Gram Ginv;
-  void build(std::span<const double> t, std::size_t a, std::size_t b, double w) {
-    i0 = a;
-    i1 = b;
-    B = basis(t, a, b, w);
-    Gram G = B.transpose() * B;
+  auto rows() const { return B->middleRows(static_cast<Eigen::Index>(i0), static_cast<Eigen::Index>(i1 - i0)); }
+  void factor() {
     ldlt.compute(G);
     Ginv = ldlt.solve(Gram::Identity());
+  }
+  void build(const Mat& whole, std::size_t a, std::size_t b) {
+    i0 = a;
+    i1 = b;
+    B = &whole;
+    G.setZero();
+    G.selfadjointView<Eigen::Lower>().rankUpdate(rows().transpose());
+    G = G.selfadjointView<Eigen::Lower>();
+    factor();
   }
   Eigen::Map<const Eigen::VectorXd> view(std::span<const double> y) const {
     return {y.data() + i0, static_cast<Eigen::Index>(i1 - i0)};
   }
-  Vec solve(std::span<const double> y) const { return ldlt.solve(B.transpose() * view(y)); }
+  Vec By(std::span<const double> y) const { return rows().transpose() * view(y); }
+  Vec solve(std::span<const double> y) const { return ldlt.solve(By(y)); }
 };
 
 cplx fundamental(const Vec& beta, int n = 1) { return {beta(2 * n - 1), -beta(2 * n)}; }
@@ -87,59 +145,66 @@ struct Transient {
   double c = 0, tau = 0, drss = 0;
 };
 
-// Best c * exp(-(t - t0)/tau) added to the harmonic basis over the whole record.
-Transient fit_transient_term(std::span<const double> t, const Window& w, std::span<const double> y,
-                             double tau_lo, double tau_hi) {
-  const auto y_ = w.view(y);
-  const Vec By = w.B.transpose() * y_;
-  const Vec beta0 = w.ldlt.solve(By);
+// Best c * exp(-(t - t0)/tau) added to the harmonic basis over the whole record, for each of the
+// signals ys: a log-spaced tau grid (its decay vectors shared by all signals), then a
+// golden-section refinement per signal.
+std::vector<Transient> fit_transient_terms(std::span<const double> t, const Window& w,
+                                           const std::vector<std::span<const double>>& ys, double h, double tau_lo,
+                                           double tau_hi) {
+  const std::size_t S = ys.size();
+  std::vector<Vec> beta0(S);
+  for (std::size_t s = 0; s < S; ++s) beta0[s] = w.solve(ys[s]);
   const auto n = static_cast<Eigen::Index>(w.i1 - w.i0);
-  Eigen::VectorXd e(n);
-  auto eval = [&](double tau) {
-    // e_i = exp(-(t_i - t0)/tau) by the recurrence e_i = e_{i-1} exp(-dt_i/tau), one exp per
-    // change of step; cut where it falls below 1e-18 (the rest is zero to double precision).
-    Eigen::Index nz = n;
-    double ei = 1.0, dt_prev = -1.0, r = 0.0;
-    e(0) = 1.0;
-    for (Eigen::Index i = 1; i < n; ++i) {
-      const double dt = t[w.i0 + static_cast<std::size_t>(i)] - t[w.i0 + static_cast<std::size_t>(i) - 1];
-      if (dt != dt_prev) r = std::exp(-dt / tau), dt_prev = dt;
-      ei *= r;
-      if (ei < 1e-18) {
-        nz = i;
-        break;
-      }
-      e(i) = ei;
-    }
-    const auto eh = e.head(nz);
-    const Vec g = w.B.topRows(nz).transpose() * eh;
-    const double d = eh.squaredNorm() - g.dot(w.Ginv * g);
-    if (!(d > 0)) return Transient{};
-    const double num = eh.dot(y_.head(nz)) - g.dot(beta0);
-    return Transient{num / d, tau, num * num / d};
+  Eigen::VectorXd e;
+  // Terms of one tau independent of the signal: the decay vector, its basis projection and the
+  // Schur complement d = e.e - g' G^-1 g.
+  struct Basis1 {
+    Eigen::Index nz = 0;
+    Vec g;
+    double d = 0;
+  };
+  auto prepare = [&](double tau) {
+    Basis1 b;
+    b.nz = decay(t.subspan(w.i0), n, h, tau, e);
+    const auto eh = e.head(b.nz);
+    b.g = w.rows().topRows(b.nz).transpose() * eh;
+    b.d = eh.squaredNorm() - b.g.dot(w.Ginv * b.g);
+    return b;
+  };
+  auto eval = [&](const Basis1& b, double tau, std::size_t s) {
+    if (!(b.d > 0)) return Transient{};
+    const double num = e.head(b.nz).dot(w.view(ys[s]).head(b.nz)) - b.g.dot(beta0[s]);
+    return Transient{num / b.d, tau, num * num / b.d};
   };
   const double r = std::log(tau_hi / tau_lo);
-  Transient best;
-  int ib = 0;
+  std::vector<Transient> best(S);
+  std::vector<int> ib(S, 0);
   for (int k = 0; k < kTauGrid; ++k) {
-    auto tr = eval(tau_lo * std::exp(r * k / (kTauGrid - 1)));
-    if (tr.drss > best.drss) best = tr, ib = k;
-  }
-  // golden section in log tau on the bracket around the best grid value
-  double a = std::log(tau_lo) + r * std::max(ib - 1, 0) / (kTauGrid - 1);
-  double b = std::log(tau_lo) + r * std::min(ib + 1, kTauGrid - 1) / (kTauGrid - 1);
-  constexpr double g = 0.6180339887498949;
-  double x1 = b - g * (b - a), x2 = a + g * (b - a);
-  Transient f1 = eval(std::exp(x1)), f2 = eval(std::exp(x2));
-  for (int it = 0; it < kTauRefine; ++it) {
-    if (f1.drss > f2.drss) {
-      b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = eval(std::exp(x1));
-    } else {
-      a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = eval(std::exp(x2));
+    const double tau = tau_lo * std::exp(r * k / (kTauGrid - 1));
+    const Basis1 b = prepare(tau);
+    for (std::size_t s = 0; s < S; ++s) {
+      auto tr = eval(b, tau, s);
+      if (tr.drss > best[s].drss) best[s] = tr, ib[s] = k;
     }
   }
-  for (const auto& f : {f1, f2})
-    if (f.drss > best.drss) best = f;
+  auto eval1 = [&](double tau, std::size_t s) { return eval(prepare(tau), tau, s); };
+  for (std::size_t s = 0; s < S; ++s) {
+    // golden section in log tau on the bracket around the best grid value
+    double a = std::log(tau_lo) + r * std::max(ib[s] - 1, 0) / (kTauGrid - 1);
+    double b = std::log(tau_lo) + r * std::min(ib[s] + 1, kTauGrid - 1) / (kTauGrid - 1);
+    constexpr double g = 0.6180339887498949;
+    double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    Transient f1 = eval1(std::exp(x1), s), f2 = eval1(std::exp(x2), s);
+    for (int it = 0; it < kTauRefine; ++it) {
+      if (f1.drss > f2.drss) {
+        b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = eval1(std::exp(x1), s);
+      } else {
+        a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = eval1(std::exp(x2), s);
+      }
+    }
+    for (const auto& f : {f1, f2})
+      if (f.drss > best[s].drss) best[s] = f;
+  }
   return best;
 }
 
@@ -150,7 +215,7 @@ HarmonicFit fit_harmonics(std::span<const double> t, std::span<const double> y, 
   if (t.size() != y.size() || t.size() < static_cast<std::size_t>(kP))
     throw Error("fit_harmonics: need equally long t and y with at least 11 samples");
   const int p = 1 + 2 * nh;
-  Mat B = basis(t, 0, t.size(), omega);
+  Mat B = basis(t, 0, t.size(), omega, median_step(t));
   Eigen::MatrixXd Bp = B.leftCols(p);
   Eigen::Map<const Eigen::VectorXd> yv(y.data(), static_cast<Eigen::Index>(y.size()));
   Eigen::VectorXd beta = Bp.colPivHouseholderQr().solve(yv);
@@ -199,9 +264,11 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
                                    "5 harmonics",
                                    j + 1, n, kMinSamplesPerCycle));
   }
+  // One basis over the whole record; every window below is a block of its rows.
+  const Mat B = basis(t, 0, N, omega, dt);
   std::vector<Window> cyc(static_cast<std::size_t>(Nc));
   for (int j = 0; j < Nc; ++j)
-    cyc[static_cast<std::size_t>(j)].build(t, edge[static_cast<std::size_t>(j) + 1], edge[static_cast<std::size_t>(j)], omega);
+    cyc[static_cast<std::size_t>(j)].build(B, edge[static_cast<std::size_t>(j) + 1], edge[static_cast<std::size_t>(j)]);
 
   const std::size_t L = loads.size();
   auto cycle_X = [&](std::span<const double> y) {
@@ -251,30 +318,40 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
       for (int j = 0; j + 1 < m_raw; ++j) w_ = std::max(w_, c[static_cast<std::size_t>(j)]);
       return w_;
     };
-    Window whole;
-    bool built = false;
+    std::vector<std::size_t> cand;
     for (std::size_t l = 0; l < L; ++l) {
       const double change = std::abs(cx[l][0] - cx[l][static_cast<std::size_t>(Nc) - 1]) / sc[l];
-      if (change <= opt.cycle_tolerance * kTransientGate) continue;
-      if (!built) whole.build(t, 0, N, omega), built = true;
-      auto tr = fit_transient_term(t, whole, loads[l], T / 20, span);
-      const auto n = static_cast<double>(N);
-      const Vec beta0 = whole.solve(loads[l]);
-      const double rss0 = (whole.view(loads[l]) - whole.B * beta0).squaredNorm();
-      const double rss1 = std::max(rss0 - tr.drss, 0.0);
-      const double var1 = rss1 / std::max(n - kP - 2, 1.0);
-      if (!(tr.drss > kTransientF * var1) || !(tr.drss > 1e-24 * n * sc[l] * sc[l])) continue;
-      std::vector<double> y(loads[l].begin(), loads[l].end());
-      for (std::size_t i = 0; i < N; ++i) y[i] -= tr.c * std::exp(-(t[i] - t[0]) / tr.tau);
-      auto X = cycle_X(y);
-      if (worst(changes(X, sc[l])) > kTransientKeepSlack * worst(changes(cx[l], sc[l])) + 1e-12) continue;
-      cleaned[l] = std::move(y);
-      lsig[l] = cleaned[l];
-      cx[l] = std::move(X);
-      la[l].transient_removed = true;
-      la[l].transient_amplitude = tr.c;
-      la[l].transient_tau = tr.tau;
-      ra.transient_fitted = true;
+      if (change > opt.cycle_tolerance * kTransientGate) cand.push_back(l);
+    }
+    if (!cand.empty()) {
+      Window whole;
+      whole.build(B, 0, N);
+      std::vector<std::span<const double>> ys;
+      for (auto l : cand) ys.push_back(loads[l]);
+      const auto trs = fit_transient_terms(t, whole, ys, dt, T / 20, span);
+      Eigen::VectorXd e;
+      for (std::size_t q = 0; q < cand.size(); ++q) {
+        const std::size_t l = cand[q];
+        const Transient& tr = trs[q];
+        const auto n = static_cast<double>(N);
+        const Vec beta0 = whole.solve(loads[l]);
+        const double rss0 = (whole.view(loads[l]) - whole.rows() * beta0).squaredNorm();
+        const double rss1 = std::max(rss0 - tr.drss, 0.0);
+        const double var1 = rss1 / std::max(n - kP - 2, 1.0);
+        if (!(tr.drss > kTransientF * var1) || !(tr.drss > 1e-24 * n * sc[l] * sc[l])) continue;
+        std::vector<double> y(loads[l].begin(), loads[l].end());
+        const auto nz = static_cast<std::size_t>(decay(t, static_cast<Eigen::Index>(N), dt, tr.tau, e));
+        for (std::size_t i = 0; i < nz; ++i) y[i] -= tr.c * e(static_cast<Eigen::Index>(i));
+        auto X = cycle_X(y);
+        if (worst(changes(X, sc[l])) > kTransientKeepSlack * worst(changes(cx[l], sc[l])) + 1e-12) continue;
+        cleaned[l] = std::move(y);
+        lsig[l] = cleaned[l];
+        cx[l] = std::move(X);
+        la[l].transient_removed = true;
+        la[l].transient_amplitude = tr.c;
+        la[l].transient_tau = tr.tau;
+        ra.transient_fitted = true;
+      }
     }
   }
 
@@ -303,14 +380,20 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
   }
   ra.cycles_used = m;
 
+  // The kept window is the union of the last m cycles: its Gram matrix and B'y are their sums.
   Window kept;
-  kept.build(t, edge[static_cast<std::size_t>(m)], N, omega);
+  kept.i0 = edge[static_cast<std::size_t>(m)];
+  kept.i1 = N;
+  kept.B = &B;
+  kept.G.setZero();
+  for (int j = 0; j < m; ++j) kept.G += cyc[static_cast<std::size_t>(j)].G;
+  kept.factor();
   const double nk = static_cast<double>(N - edge[static_cast<std::size_t>(m)]);
   auto amplitude = [&](std::span<const double> y, const std::vector<cplx>* percycle, SignalAmplitude a) {
-    const Vec beta = kept.solve(y);
+    const Vec beta = kept.ldlt.solve(kept.By(y));
     a.mean = beta(0);
     for (int n = 1; n <= kHarmonics; ++n) a.X[static_cast<std::size_t>(n) - 1] = fundamental(beta, n);
-    const double rss = (kept.view(y) - kept.B * beta).squaredNorm();
+    const double rss = (kept.view(y) - kept.rows() * beta).squaredNorm();
     a.residual_rms = std::sqrt(rss / nk);
     const double var = rss / std::max(nk - kP, 1.0);
     a.sigma_fit = std::sqrt(var * (kept.Ginv(1, 1) + kept.Ginv(2, 2)));

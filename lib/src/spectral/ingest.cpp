@@ -42,9 +42,6 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kSteadyTail = 0.10;
 // Two axis values closer than this (relative, floor 1) are the same grid coordinate.
 constexpr double kAxisTol = 1e-9;
-// Exact-rate and sampled-rate motion amplitudes must agree to this fraction of the largest motion
-// amplitude (the sampled rates are second-order finite differences: far below this at >= 20 steps/cycle).
-constexpr double kMotionAgree = 2e-2;
 
 bool same(double a, double b) { return std::abs(a - b) <= kAxisTol * std::max(1.0, std::max(std::abs(a), std::abs(b))); }
 void add_axis(std::vector<double>& ax, double v) {
@@ -169,45 +166,42 @@ Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, Inges
             if (!run.k || !(*run.k > 0))
               throw InputError(c.manifest_path, fmt::format("runs[{}].k", run.index),
                                "an oscillatory run needs a reduced frequency k > 0");
-            GeneralizedMotions gm = generalized_motions(th, c, run.pitch_axis_c);
+            const MotionKinematics kin = motion_kinematics(c, run.pitch_axis_c);
             rr.oscillatory = true;
             rr.U = run.mach * c.speed_of_sound_mps;
             const double omega = 2 * *run.k * rr.U / c.chord_m;
-            // Motion fundamentals from the displacement signals with exact rates (i omega X): the
-            // sampled rates of generalized_motions carry an O((omega dt)^2) scale error, which the
-            // separation of W1 (~ k W0) amplifies by 1/k. The sampled W's are fitted too and must agree.
-            std::vector<double> alpha(th.alpha_deg.size()), delta(th.delta.size());
-            const double dscale = c.control_surface == "plain_flap" ? kDeg : 1.0;
-            for (std::size_t j = 0; j < alpha.size(); ++j) alpha[j] = th.alpha_deg[j] * kDeg;
-            for (std::size_t j = 0; j < delta.size(); ++j) delta[j] = th.delta[j] * dscale;
-            std::vector<std::span<const double>> msig(gm.h.begin(), gm.h.end());
-            msig.emplace_back(alpha);
-            msig.emplace_back(th.plunge_c);
-            if (!delta.empty()) msig.emplace_back(delta);
+            // Generalized-motion amplitudes from the displacement signals' amplitudes with exact
+            // rates (i n omega X, motion_amplitudes): sampled finite-difference rates carry an
+            // O((omega dt)^2) scale error, which the separation of W1 (~ k W0) amplifies by 1/k.
+            const bool has_delta = kin.motions.size() > 2;
+            std::vector<std::span<const double>> msig{th.alpha_deg, th.plunge_c};
+            if (has_delta) msig.emplace_back(th.delta);
             rr.ra = spectral::analyze_run(run.path, th.time_s, omega, msig, lsig, ho);
-            rr.motions = gm.motions;
-            const std::size_t nmo = gm.motions.size();
-            const cplx iw(0, omega);
-            const cplx Xa = rr.ra.motions[nmo].X[0], Xy = rr.ra.motions[nmo + 1].X[0];
-            const cplx Xd = delta.empty() ? cplx{} : rr.ra.motions[nmo + 2].X[0];
-            const double chord = c.chord_m, b = chord / 2;
-            double hmax = 0;
-            for (std::size_t j = 0; j < nmo; ++j) hmax = std::max(hmax, std::abs(rr.ra.motions[j].X[0]));
-            for (std::size_t j = 0; j < nmo; ++j) {
-              cplx h;
-              switch (gm.motions[j]) {
-                case Motion::W0: h = rr.U * Xa - chord * iw * Xy - (run.pitch_axis_c - 0.25) * chord * iw * Xa; break;
-                case Motion::W1: h = b * iw * Xa; break;
-                case Motion::D0: h = rr.U * Xd; break;
-                case Motion::D1: h = b * iw * Xd; break;
-              }
-              if (std::abs(h - rr.ra.motions[j].X[0]) > kMotionAgree * hmax)
-                throw Error(fmt::format("{}: internal inconsistency: {} amplitude from the displacement signals {} differs "
-                                        "from the sampled generalized motion {}",
-                                        run.path, name(gm.motions[j]), std::abs(h), std::abs(rr.ra.motions[j].X[0])));
-              rr.ra.motions[j].X[0] = h;
+            rr.motions = kin.motions;
+            const std::size_t nmo = kin.motions.size();
+            std::vector<spectral::SignalAmplitude> wm(nmo);
+            auto q_of = [&](auto get) {
+              std::array<cplx, 3> X{};
+              for (std::size_t d = 0; d < msig.size(); ++d) X[d] = get(rr.ra.motions[d]);
+              return X;
+            };
+            const auto mean = motion_amplitudes(kin, q_of([](const spectral::SignalAmplitude& a) { return cplx(a.mean); }), 0.0, rr.U);
+            for (int n = 1; n <= spectral::kHarmonics; ++n) {
+              const auto un = static_cast<std::size_t>(n - 1);
+              const auto h = motion_amplitudes(kin, q_of([&](const spectral::SignalAmplitude& a) { return a.X[un]; }),
+                                               n * omega, rr.U);
+              for (std::size_t j = 0; j < nmo; ++j) wm[j].X[un] = h[j];
             }
-            rr.ra.motions.resize(nmo);
+            // 1-sigma of each generalized motion's fundamental, propagated from the displacement fits.
+            for (std::size_t j = 0; j < nmo; ++j) {
+              wm[j].mean = mean[j].real();
+              double v = 0;
+              for (std::size_t d = 0; d < msig.size(); ++d)
+                v += std::norm(rr.U * kin.position[j][d] + cplx(0, omega) * kin.rate[j][d]) *
+                     std::pow(rr.ra.motions[d].sigma, 2);
+              wm[j].sigma = wm[j].sigma_fit = std::sqrt(v);
+            }
+            rr.ra.motions = std::move(wm);
           }
         }
       } catch (...) {
