@@ -10,18 +10,14 @@
 #include <cstdlib>
 #include <ctime>
 
+#include "aerorom/theory.hpp"
 #include "aerorom/rfa.hpp"
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 using aerorom::cplx;
 
-cplx theodorsen(double k) {
-  if (k == 0) return 1.0;
-  const cplx h0(std::cyl_bessel_j(0.0, k), -std::cyl_neumann(0.0, k));
-  const cplx h1(std::cyl_bessel_j(1.0, k), -std::cyl_neumann(1.0, k));
-  return h1 / (h1 + cplx(0, 1) * h0);
-}
+using aerorom::theodorsen;
 
 aerorom::Spectra synthetic() {
   using namespace aerorom;

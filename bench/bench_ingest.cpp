@@ -33,11 +33,11 @@ std::string load_average() {
   return a.empty() ? "?" : a;
 }
 // CPU seconds (user + system) of this process (RUSAGE_SELF) or of its waited-for children.
-double cpu(int who) {
+double cpu(int who, bool sys_only = false) {
   rusage u{};
   getrusage(who, &u);
   auto sec = [](timeval v) { return static_cast<double>(v.tv_sec) + 1e-6 * static_cast<double>(v.tv_usec); };
-  return sec(u.ru_utime) + sec(u.ru_stime);
+  return sys_only ? sec(u.ru_stime) : sec(u.ru_utime) + sec(u.ru_stime);
 }
 
 // Synthetic grid: nM Mach x nA alpha x 10 k x (pitch, plunge), 4 cycles x 400 steps, start
@@ -114,9 +114,9 @@ int main(int argc, char** argv) {
   const std::string cat = fmt::format("xargs -0 -a '{}' cat > /dev/null", list.string());
   std::system(cat.c_str());  // warm the page cache: every tool below reads from memory
   auto t0 = Clock::now();
-  double c0 = cpu(RUSAGE_CHILDREN);
+  double c0 = cpu(RUSAGE_CHILDREN), s0 = cpu(RUSAGE_CHILDREN, true);
   std::system(cat.c_str());
-  const double t_cat = since(t0), c_cat = cpu(RUSAGE_CHILDREN) - c0;
+  const double t_cat = since(t0), c_cat = cpu(RUSAGE_CHILDREN) - c0, s_cat = cpu(RUSAGE_CHILDREN, true) - s0;
 
   aerorom::IngestOptions opt;
   opt.threads = threads;
@@ -124,13 +124,14 @@ int main(int argc, char** argv) {
   try {
     t0 = Clock::now();
     c0 = cpu(RUSAGE_SELF);
+    s0 = cpu(RUSAGE_SELF, true);
     auto s = aerorom::ingest(manifest, opt, &sum);
     (void)s;
   } catch (const aerorom::Error& e) {
     std::fprintf(stderr, "ingest failed: %s\n", e.what());
     return 1;
   }
-  const double t_ing = since(t0), c_ing = cpu(RUSAGE_SELF) - c0;
+  const double t_ing = since(t0), c_ing = cpu(RUSAGE_SELF) - c0, s_ing = cpu(RUSAGE_SELF, true) - s0;
   const unsigned nt = threads > 0 ? static_cast<unsigned>(threads) : std::max(1u, std::thread::hardware_concurrency());
   const double mb = static_cast<double>(sum.bytes_read) / 1e6;
   // On a shared machine wall time includes waiting for the CPU; CPU time does not. "Idle" is the
@@ -139,10 +140,10 @@ int main(int argc, char** argv) {
   std::printf("case        %s\n", manifest.c_str());
   std::printf("data        %.1f MB in %zu runs, %zu grid points; %u threads; load average at start %s\n", mb, sum.runs,
               sum.grid_points, nt, load_average().c_str());
-  std::printf("%-10s %8s %9s %9s %10s %10s\n", "", "wall s", "MB/s", "CPU s", "MB/CPU-s", "idle MB/s");
-  std::printf("%-10s %8.3f %9.0f %9.3f %10.0f %10s\n", "cat", t_cat, mb / t_cat, c_cat, mb / c_cat, "");
-  std::printf("%-10s %8.3f %9.0f %9.3f %10.0f %10.0f   %.0f runs/s wall, %.0f runs/s idle (target >= 300 MB/s on 2 cores)\n",
-              "ingest", t_ing, mb / t_ing, c_ing, mb / c_ing, mb * nt / c_ing, static_cast<double>(sum.runs) / t_ing,
+  std::printf("%-10s %8s %9s %9s %8s %10s %10s\n", "", "wall s", "MB/s", "CPU s", "of sys", "MB/CPU-s", "idle MB/s");
+  std::printf("%-10s %8.3f %9.0f %9.3f %8.3f %10.0f %10s\n", "cat", t_cat, mb / t_cat, c_cat, s_cat, mb / c_cat, "");
+  std::printf("%-10s %8.3f %9.0f %9.3f %8.3f %10.0f %10.0f   %.0f runs/s wall, %.0f runs/s idle (target >= 300 MB/s on 2 cores)\n",
+              "ingest", t_ing, mb / t_ing, c_ing, s_ing, mb / c_ing, mb * nt / c_ing, static_cast<double>(sum.runs) / t_ing,
               static_cast<double>(sum.runs) * nt / c_ing);
   if (numpy) {
     const auto out = fs::temp_directory_path() / "aerorom_bench_numpy.json";
@@ -150,15 +151,16 @@ int main(int argc, char** argv) {
     const std::string script = fmt::format("{}/bench/ingest_numpy.py", src ? src : ".");
     t0 = Clock::now();
     c0 = cpu(RUSAGE_CHILDREN);
+    s0 = cpu(RUSAGE_CHILDREN, true);
     const int rc = std::system(fmt::format("/usr/bin/python3 '{}' '{}' > '{}'", script, manifest, out.string()).c_str());
-    const double t_np = since(t0), c_np = cpu(RUSAGE_CHILDREN) - c0;
+    const double t_np = since(t0), c_np = cpu(RUSAGE_CHILDREN) - c0, s_np = cpu(RUSAGE_CHILDREN, true) - s0;
     if (rc != 0) {
       std::printf("numpy       failed (exit %d; run from the source dir or set AEROROM_SOURCE_DIR)\n", rc);
     } else {
       // numpy runs on one core: its idle wall time is its CPU time.
-      std::printf("%-10s %8.3f %9.0f %9.3f %10.0f %10.0f   ingest faster by %.1fx wall, %.1fx per CPU-s, %.1fx idle "
+      std::printf("%-10s %8.3f %9.0f %9.3f %8.3f %10.0f %10.0f   ingest faster by %.1fx wall, %.1fx per CPU-s, %.1fx idle "
                   "(target >= 3x)\n",
-                  "numpy", t_np, mb / t_np, c_np, mb / c_np, mb / c_np, t_np / t_ing, c_np / c_ing, c_np / (c_ing / nt));
+                  "numpy", t_np, mb / t_np, c_np, s_np, mb / c_np, mb / c_np, t_np / t_ing, c_np / c_ing, c_np / (c_ing / nt));
     }
   }
   return 0;

@@ -78,17 +78,39 @@ def harmonics(t, x, omega, period, ncyc):
     return out
 
 
+def dt_check(a, c):
+    """T/800 over the first half cycle against the T/400 run (same initial state)."""
+    f800 = os.path.join(HERE, "runs", "M0.50_a00_k0.10_pitch_dt800", "coefficient.dat")
+    f400 = os.path.join(HERE, "runs", "M0.50_a00_k0.10_pitch", "coefficient.dat")
+    if not (os.path.isfile(f800) and os.path.isfile(f400)):
+        return
+    A, B = read_coef(f400), read_coef(f800)
+    omega = 2 * 0.1 * 0.5 * a / c
+    T = 2 * math.pi / omega
+    m = A["t"] <= B["t"][-1] + 1e-9
+    t = A["t"][m]
+    print()
+    print(f"Time-step check, k = 0.1 pitch, first {B['t'][-1] / T:.2f} cycle, T/400 vs T/800:")
+    print("| load | max abs difference | relative to the load's range | half-cycle 1st harmonic T/400 | T/800 |")
+    print("|---|---|---|---|---|")
+    for load in ("cl", "cm", "cd"):
+        x4, x8 = A[load][m], np.interp(t, B["t"], B[load])
+        d = np.abs(x4 - x8).max()
+        h4 = 2 * np.mean(x4 * np.exp(-1j * omega * t)) / (-1j)
+        h8 = 2 * np.mean(x8 * np.exp(-1j * omega * t)) / (-1j)
+        if load == "cd":  # responds at 2 omega: no first harmonic to compare
+            print(f"| {load} | {d:.2e} | {100 * d / np.ptp(x4):.2f} % | - | - |")
+            continue
+        print(f"| {load} | {d:.2e} | {100 * d / np.ptp(x4):.2f} % | {abs(h4):.5f} at {math.degrees(np.angle(h4)):.2f} deg "
+              f"| {abs(h8):.5f} at {math.degrees(np.angle(h8)):.2f} deg |")
+
+
 def main():
     md = "--markdown" in sys.argv
     case = json.load(open(os.path.join(HERE, "case.json")))
     a = case["speed_of_sound_mps"]
     c = case["chord_m"]
     runs = list(case["runs"])
-    # the time-step check run is not in the manifest
-    dtcheck = os.path.join(HERE, "runs", "M0.50_a00_k0.10_pitch_dt800", "coefficient.dat")
-    if os.path.isfile(dtcheck):
-        runs.append({"file": os.path.relpath(dtcheck, HERE), "mach": 0.5, "alpha_deg": 0.0,
-                     "k": 0.1, "motion": "pitch", "amplitude_deg": 1.0})
     print("| run | cycle | cl/deg | cl phase | cm/deg | cm phase | d|cl| vs prev |")
     print("|---|---|---|---|---|---|---|")
     summary = []
@@ -130,6 +152,7 @@ def main():
         print(f"| {name} | Theodorsen/beta | {abs(th_cl) * math.pi / 180:.5f} | "
               f"{math.degrees(np.angle(th_cl)):.2f} | {abs(th_cm) * math.pi / 180:.5f} | "
               f"{math.degrees(np.angle(th_cm)):.2f} | CFD/theory {abs(h) / abs(th_cl):.3f} |")
+    dt_check(a, c)
     if summary:
         print()
         print("| steady run | alpha | cl | cm | cd | cl peak-to-peak, last 2 transits | transits |")

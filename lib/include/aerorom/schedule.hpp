@@ -80,7 +80,7 @@ class PchipGrid {
     double c[3] = {1, 0, 0};
   };
   static NodeRule rule_for(const std::vector<double>& x, const std::vector<double>& inv_h, std::size_t k);
-  void nested(const Query& q, std::size_t d, std::size_t base, std::size_t e0, std::size_t ne, double* out) const;
+  void eval_chunk(const Query& q, std::size_t e0, std::size_t ne, double* out) const;
   std::vector<std::vector<double>> axes_;
   std::vector<std::vector<double>> inv_h_;    // 1 / (x[i+1] - x[i]) per axis
   std::vector<std::vector<NodeRule>> rules_;  // per axis, per node (axes with >= 2 nodes)

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <random>
 
+#include "aerorom/theory.hpp"
 #include "aerorom/error.hpp"
 #include "aerorom/rfa.hpp"
 
@@ -43,19 +44,9 @@ Spectra empty_spectra(std::vector<double> mach, std::vector<double> alpha, std::
   return s;
 }
 
-// Theodorsen's function with Hankel functions of the 2nd kind (design §3).
-cplx theodorsen(double k) {
-  if (k == 0) return 1.0;
-  const cplx h0(std::cyl_bessel_j(0.0, k), -std::cyl_neumann(0.0, k));
-  const cplx h1(std::cyl_bessel_j(1.0, k), -std::cyl_neumann(1.0, k));
-  return h1 / (h1 + cplx(0, 1) * h0);
-}
-
 // Thin-airfoil Q (design §3): rows cl, cm; columns W0, W1.
 cplx thin_airfoil(double k, int load, int motion) {
-  const cplx ik(0, k), C = theodorsen(k);
-  if (load == 0) return motion == 0 ? 2 * kPi * C + kPi * ik : 2 * kPi * C + kPi / 2 * ik;
-  return motion == 0 ? -kPi / 4 * ik : -kPi / 4 - 3 * kPi / 16 * ik;
+  return thin_airfoil_q(k, static_cast<Load>(load), static_cast<Motion>(motion));
 }
 
 Spectra theodorsen_spectra(std::vector<double> k) {

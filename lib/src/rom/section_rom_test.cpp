@@ -11,6 +11,7 @@
 #include <numbers>
 #include <vector>
 
+#include "aerorom/theory.hpp"
 #include "aerorom/rom.hpp"
 #include "rom/rom_test_models.hpp"
 
@@ -197,15 +198,10 @@ TEST(RomSection, SteadyNonlinearPolarExactAtPolarNodes) {
 // ---------------------------------------------------------------------------------------------
 // (c) Exact thin-airfoil data (design §3): fit Theodorsen Q with fixed poles, then a multi-
 // harmonic pitch motion at frequencies not used in the fit.
-cd theodorsen_C(double k) {
-  const cd H0(std::cyl_bessel_j(0.0, k), -std::cyl_neumann(0.0, k));
-  const cd H1(std::cyl_bessel_j(1.0, k), -std::cyl_neumann(1.0, k));
-  return H1 / (H1 + cd(0, 1) * H0);
-}
 // Q[load][motion], loads (cl, cm), motions (W0, W1)
 std::array<std::array<cd, 2>, 2> theodorsen_Q(double k) {
-  const cd C = k == 0 ? cd(1, 0) : theodorsen_C(k), ik(0, k);
-  return {{{2 * kPi * C + kPi * ik, 2 * kPi * C + kPi / 2 * ik}, {-kPi / 4 * ik, -kPi / 4 - 3 * kPi / 16 * ik}}};
+  return {{{thin_airfoil_q(k, Load::cl, Motion::W0), thin_airfoil_q(k, Load::cl, Motion::W1)},
+           {thin_airfoil_q(k, Load::cm, Motion::W0), thin_airfoil_q(k, Load::cm, Motion::W1)}}};
 }
 
 ModelData theodorsen_model(std::vector<double> poles) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "aerorom/error.hpp"
 #include "aerorom/schedule.hpp"
@@ -174,7 +175,9 @@ namespace {
 #define AEROROM_RESTRICT
 #endif
 
-constexpr std::size_t kChunk = 128;  // elements evaluated together (stack work arrays per outer axis)
+constexpr std::size_t kChunk = 128;  // elements evaluated together (stack work arrays)
+constexpr std::size_t kWindow = 4;   // nodes per outer-axis window
+constexpr double kTiny = std::numeric_limits<double>::min();  // smallest normal double
 
 /// R3.26 for ne elements: out = w0 y0 + w1 y1 + w2 d0 + w3 d1 (same association as pchip_eval).
 inline void hermite(const double* w, const double* AEROROM_RESTRICT y0, const double* AEROROM_RESTRICT y1,
@@ -247,8 +250,13 @@ void node_slopes(const Rule& r, const double* const* g, std::size_t kw, std::siz
       const double* AEROROM_RESTRICT gb1 = g[static_cast<std::ptrdiff_t>(kw) + r.b1];
       for (std::size_t e = 0; e < ne; ++e) {
         const double a = ga1[e] - ga0[e], b = gb1[e] - ga1[e], ab = a * b;
-        const double v = c0 * ab / (c1 * b + c2 * a);
-        s[e] = ab > 0 ? v : 0.0;
+        // 0 unless a, b have the same strict sign (a b > 0). Written without a branch around the
+        // division so that the loop vectorises: with a b > 0, |c1 b + c2 a| = c1|b| + c2|a| >=
+        // 2(|a| + |b|) >= 4 sqrt(a b) >> DBL_MIN, so the max() never changes a kept value and
+        // makes the division well-defined otherwise (numerator 0: slope 0).
+        const double num = c0 * (ab > 0 ? ab : 0.0);
+        const double mag = c1 * std::abs(b) + c2 * std::abs(a);
+        s[e] = std::copysign(num / (mag > kTiny ? mag : kTiny), a);
       }
       return;
     }
@@ -258,8 +266,8 @@ void node_slopes(const Rule& r, const double* const* g, std::size_t kw, std::siz
       for (std::size_t e = 0; e < ne; ++e) {
         const double a = ga1[e] - ga0[e], b = gb1[e] - gb0[e];
         const double d = c0 * a - c1 * b, lim = c2 * a;
-        const bool keep = d * a > 0, opposite = !(a * b > 0);
-        const double v = opposite && std::abs(d) > std::abs(lim) ? lim : d;
+        const bool keep = d * a > 0, limit = !(a * b > 0) & (std::abs(d) > std::abs(lim));
+        const double v = limit ? lim : d;
         s[e] = keep ? v : 0.0;
       }
       return;
@@ -268,38 +276,75 @@ void node_slopes(const Rule& r, const double* const* g, std::size_t kw, std::siz
 }
 }  // namespace
 
-void PchipGrid::nested(const Query& q, std::size_t d, std::size_t base, std::size_t e0, std::size_t ne,
-                       double* out) const {
-  const std::size_t n = axes_[d].size(), off = base * n;
-  const AxisPos& p = q.pos[d];
-  const double* w = q.w[d].w;
-  if (d + 1 == axes_.size()) {  // innermost: precomputed slopes
-    const double* ya = values_.data() + (off + p.i) * width_ + e0;
+// The nested evaluation (innermost axis first, then outwards) without recursion: every outer
+// axis d contributes a window of nw[d] <= 4 nodes (1 when the query sits on a node), the
+// innermost interpolation runs once per combination of window nodes, then each outer axis
+// is reduced in turn, innermost-but-one first. The work buffer keeps the window index of the
+// axis being reduced outermost, so one reduction handles all combinations of the axes outside
+// it in a single contiguous (vectorised) pass: for 3 axes the innermost results are stored
+// [j1][j0][e], the axis-1 reduction turns them into [j0][e], the axis-0 one into [e].
+void PchipGrid::eval_chunk(const Query& q, std::size_t e0, std::size_t ne, double* out) const {
+  const std::size_t D = axes_.size(), last = D - 1;
+  std::size_t lo[kMaxDims] = {}, nw[kMaxDims] = {1, 1, 1};
+  for (std::size_t d = 0; d < last; ++d) {
+    const std::size_t n = axes_[d].size();
+    const AxisPos& p = q.pos[d];
     if (n == 1 || p.s == 0) {
-      std::copy(ya, ya + ne, out);
+      lo[d] = p.i;
+    } else if (p.s == p.h) {
+      lo[d] = p.i + 1;
+    } else {  // window [lo, hi] holds every value the slopes at i and i+1 need
+      lo[d] = p.i > 0 ? p.i - 1 : 0;
+      nw[d] = std::min(p.i + 2, n - 1) - lo[d] + 1;
+    }
+  }
+  // innermost axis: precomputed slopes
+  const std::size_t ni = axes_[last].size();
+  const AxisPos& pi = q.pos[last];
+  const double* wi = q.w[last].w;
+  const bool on_node = ni == 1 || pi.s == 0;
+  auto inner = [&](std::size_t line, double* dst) {
+    const std::size_t at = (line * ni + pi.i) * width_ + e0;
+    const double* ya = values_.data() + at;
+    if (on_node) {
+      std::copy(ya, ya + ne, dst);
       return;
     }
-    const double* da = slopes_.data() + (off + p.i) * width_ + e0;
-    hermite(w, ya, ya + width_, da, da + width_, ne, out);
-    return;
+    const double* da = slopes_.data() + at;
+    hermite(wi, ya, ya + width_, da, da + width_, ne, dst);
+  };
+  if (D == 1) return inner(0, out);
+  alignas(64) double buf[kWindow * kWindow * kChunk];  // innermost results
+  alignas(64) double mid[kWindow * kChunk];            // after the axis-1 reduction (3 axes)
+  alignas(64) double s0[kWindow * kChunk], s1[kWindow * kChunk];
+  // reduce axis d: rows of `len` values, one per window node, from src into dst (or, for a
+  // single-node window, the result is row 0 itself)
+  auto reduce = [&](std::size_t d, const double* src, std::size_t len, double* dst) -> const double* {
+    if (nw[d] == 1) return src;
+    const std::size_t i = q.pos[d].i, k0 = i - lo[d];
+    const double* g[kWindow] = {src, src + len, src + 2 * len, src + 3 * len};
+    node_slopes(rules_[d][i], g, k0, len, s0);
+    node_slopes(rules_[d][i + 1], g, k0 + 1, len, s1);
+    hermite(q.w[d].w, g[k0], g[k0 + 1], s0, s1, len, dst);
+    return dst;
+  };
+  const double* r;
+  if (D == 2) {
+    for (std::size_t j0 = 0; j0 < nw[0]; ++j0) inner(lo[0] + j0, buf + j0 * ne);
+    r = reduce(0, buf, ne, out);
+  } else {
+    const std::size_t n1 = axes_[1].size();
+    for (std::size_t j0 = 0; j0 < nw[0]; ++j0)
+      for (std::size_t j1 = 0; j1 < nw[1]; ++j1) inner((lo[0] + j0) * n1 + lo[1] + j1, buf + (j1 * nw[0] + j0) * ne);
+    r = reduce(0, reduce(1, buf, nw[0] * ne, mid), ne, out);
   }
-  if (n == 1 || p.s == 0) return nested(q, d + 1, off + p.i, e0, ne, out);
-  if (p.s == p.h) return nested(q, d + 1, off + p.i + 1, e0, ne, out);
-  // window [lo, hi] of at most 4 nodes holds every value the slopes at i and i+1 need
-  const std::size_t i = p.i, lo = i > 0 ? i - 1 : 0, hi = std::min(i + 2, n - 1);
-  alignas(64) double win[4][kChunk];
-  alignas(64) double s0[kChunk], s1[kChunk];
-  const double* g[4] = {win[0], win[1], win[2], win[3]};
-  for (std::size_t j = lo; j <= hi; ++j) nested(q, d + 1, off + j, e0, ne, win[j - lo]);
-  node_slopes(rules_[d][i], g, i - lo, ne, s0);
-  node_slopes(rules_[d][i + 1], g, i + 1 - lo, ne, s1);
-  hermite(w, win[i - lo], win[i + 1 - lo], s0, s1, ne, out);
+  if (r != out) std::copy(r, r + ne, out);
 }
 
 void PchipGrid::eval(const Query& q, std::size_t first, std::size_t count, double* out) const {
   if (first + count > width_)
     throw Error(fmt::format("PCHIP grid: values {}..{} requested, {} per node", first, first + count, width_));
-  for (std::size_t e = 0; e < count; e += kChunk) nested(q, 0, 0, first + e, std::min(kChunk, count - e), out + e);
+  for (std::size_t e = 0; e < count; e += kChunk) eval_chunk(q, first + e, std::min(kChunk, count - e), out + e);
 }
 
 double PchipGrid::eval(const Query& q, std::size_t e) const {

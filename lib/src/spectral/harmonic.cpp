@@ -46,9 +46,11 @@ using Mat = Eigen::Matrix<double, Eigen::Dynamic, kP>;
 using Vec = Eigen::Matrix<double, kP, 1>;
 using Gram = Eigen::Matrix<double, kP, kP>;
 
-// Basis rows [1, cos wt, sin wt, ..., cos 5wt, sin 5wt] for samples [i0, i1); h = median step.
-Mat basis(std::span<const double> t, std::size_t i0, std::size_t i1, double w, double h) {
-  Mat B(static_cast<Eigen::Index>(i1 - i0), kP);
+using MatMap = Eigen::Map<Mat>;
+
+// Basis rows [1, cos wt, sin wt, ..., cos 5wt, sin 5wt] for samples [i0, i1) of t into B
+// (i1 - i0 rows); h = median step.
+void fill_basis(std::span<const double> t, std::size_t i0, std::size_t i1, double w, double h, MatMap B) {
   const cplx rot = std::polar(1.0, w * h);
   cplx p;
   std::size_t ia = i0;
@@ -75,6 +77,10 @@ Mat basis(std::span<const double> t, std::size_t i0, std::size_t i1, double w, d
       sn = snn;
     }
   }
+}
+Mat basis(std::span<const double> t, std::size_t i0, std::size_t i1, double w, double h) {
+  Mat B(static_cast<Eigen::Index>(i1 - i0), kP);
+  fill_basis(t, i0, i1, w, h, MatMap(B.data(), B.rows(), kP));
   return B;
 }
 
@@ -107,7 +113,7 @@ Eigen::Index decay(std::span<const double> t, Eigen::Index n, double h, double t
 // A window [i0, i1) of the record: its rows of the whole-record basis and its Gram matrix.
 struct Window {
   std::size_t i0 = 0, i1 = 0;
-  const Mat* B = nullptr;  // whole-record basis (rows 0..N)
+  const MatMap* B = nullptr;  // whole-record basis (rows 0..N)
   Gram G;
   Eigen::LDLT<Gram> ldlt;
   Gram Ginv;
@@ -116,7 +122,7 @@ struct Window {
     ldlt.compute(G);
     Ginv = ldlt.solve(Gram::Identity());
   }
-  void build(const Mat& whole, std::size_t a, std::size_t b) {
+  void build(const MatMap& whole, std::size_t a, std::size_t b) {
     i0 = a;
     i1 = b;
     B = &whole;
@@ -264,8 +270,13 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
                                    "5 harmonics",
                                    j + 1, n, kMinSamplesPerCycle));
   }
-  // One basis over the whole record; every window below is a block of its rows.
-  const Mat B = basis(t, 0, N, omega, dt);
+  // One basis over the whole record; every window below is a block of its rows. Its storage
+  // (N x 11 doubles, above malloc's mmap threshold for long records) is reused per thread, so
+  // runs after the first fault in no fresh pages.
+  thread_local std::vector<double> basis_store;
+  if (basis_store.size() < N * kP) basis_store.resize(std::max(N * kP, 2 * basis_store.size()));
+  const MatMap B(basis_store.data(), static_cast<Eigen::Index>(N), kP);
+  fill_basis(t, 0, N, omega, dt, B);
   std::vector<Window> cyc(static_cast<std::size_t>(Nc));
   for (int j = 0; j < Nc; ++j)
     cyc[static_cast<std::size_t>(j)].build(B, edge[static_cast<std::size_t>(j) + 1], edge[static_cast<std::size_t>(j)]);

@@ -1,5 +1,6 @@
 // ingest() end to end on CSV files: exact thin-airfoil theory with start transients and noise;
 // spectra file round trip; inspect_spectra.
+#include "aerorom/theory.hpp"
 #include "aerorom/ingest.hpp"
 
 #include <fmt/format.h>
@@ -22,15 +23,10 @@ constexpr double kPi = std::numbers::pi;
 // Acceptance (issue 2): every Q entry within 1e-3 of max|Q| at each k in 0.02..0.2.
 constexpr double kTheodorsenTol = 1e-3;
 
-cplx theodorsen(double k) {
-  const cplx H1(std::cyl_bessel_j(1.0, k), -std::cyl_neumann(1.0, k));
-  const cplx H0(std::cyl_bessel_j(0.0, k), -std::cyl_neumann(0.0, k));
-  return H1 / (H1 + cplx(0, 1) * H0);
-}
 // [load cl, cm][motion W0, W1]
 std::array<std::array<cplx, 2>, 2> thin_airfoil(double k) {
-  const cplx C = theodorsen(k), ik(0, k);
-  return {{{2 * kPi * C + kPi * ik, 2 * kPi * C + kPi / 2 * ik}, {-kPi / 4 * ik, -kPi / 4 - 3 * kPi / 16 * ik}}};
+  return {{{thin_airfoil_q(k, Load::cl, Motion::W0), thin_airfoil_q(k, Load::cl, Motion::W1)},
+           {thin_airfoil_q(k, Load::cm, Motion::W0), thin_airfoil_q(k, Load::cm, Motion::W1)}}};
 }
 
 struct Case {

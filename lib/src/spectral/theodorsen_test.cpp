@@ -6,6 +6,7 @@
 #include <numbers>
 #include <random>
 
+#include "aerorom/theory.hpp"
 #include "aerorom/error.hpp"
 #include "spectral/assemble.hpp"
 #include "spectral/harmonic.hpp"
@@ -18,15 +19,10 @@ constexpr double kPi = std::numbers::pi;
 // Acceptance: every Q entry within 1e-3 of max|Q| at each k (noise 1e-5 in cl, start transient).
 constexpr double kTheodorsenTol = 1e-3;
 
-cplx theodorsen(double k) {
-  const cplx H1(std::cyl_bessel_j(1.0, k), -std::cyl_neumann(1.0, k));
-  const cplx H0(std::cyl_bessel_j(0.0, k), -std::cyl_neumann(0.0, k));
-  return H1 / (H1 + cplx(0, 1) * H0);
-}
 // Q[load][motion], loads (cl, cm), motions (W0, W1).
 std::array<cplx, 4> thin_airfoil(double k) {
-  const cplx C = theodorsen(k), ik(0, k);
-  return {2 * kPi * C + kPi * ik, 2 * kPi * C + kPi / 2 * ik, -kPi / 4 * ik, -kPi / 4 - 3 * kPi / 16 * ik};
+  return {thin_airfoil_q(k, Load::cl, Motion::W0), thin_airfoil_q(k, Load::cl, Motion::W1),
+          thin_airfoil_q(k, Load::cm, Motion::W0), thin_airfoil_q(k, Load::cm, Motion::W1)};
 }
 
 struct Synth {
