@@ -138,7 +138,33 @@ void parse_rows(const std::string& file, Lines& ln, bool whitespace, bool skip_h
   for (auto& c : t.cols) c.reserve(est);
   t.lines.reserve(est);
   std::string_view l;
+  std::vector<double> row(nc);
   while (ln.next(l)) {
+    if (!whitespace && nc > 0) {
+      // Fast path for the common comma-separated row: every cell a number directly followed by
+      // ',' (the last one by the line end), all finite. Anything else (spaces, '\r', blank or
+      // '#' lines, bad cells) falls through to the general loop, which re-reads the line and
+      // reports the problem.
+      const char* p = l.data();
+      const char* const end = l.data() + l.size();
+      std::size_t c = 0;
+      bool finite = true;
+      for (; c < nc; ++c) {
+        const auto r = fast_float::from_chars(p, end, row[c]);
+        if (r.ec != std::errc() || r.ptr == p) break;
+        finite = finite && std::isfinite(row[c]);
+        p = r.ptr;
+        if (c + 1 < nc) {
+          if (p == end || *p != ',') break;
+          ++p;
+        }
+      }
+      if (c == nc && p == end && finite) {
+        for (std::size_t k = 0; k < nc; ++k) t.cols[k].push_back(row[k]);
+        t.lines.push_back(ln.line);
+        continue;
+      }
+    }
     if (is_blank_line(l)) continue;
     if (skip_hash) {
       std::size_t i = 0;

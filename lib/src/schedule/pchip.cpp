@@ -10,6 +10,25 @@
 #include "aerorom/error.hpp"
 #include "aerorom/schedule.hpp"
 
+#if defined(__GNUC__) || defined(__clang__)
+#define AEROROM_RESTRICT __restrict__
+#define AEROROM_INLINE inline __attribute__((always_inline))
+#define AEROROM_LAMBDA_INLINE __attribute__((always_inline))
+#else
+#define AEROROM_RESTRICT
+#define AEROROM_INLINE inline
+#define AEROROM_LAMBDA_INLINE
+#endif
+// The grid evaluation is compiled twice with GCC on x86-64 Linux, for the baseline ISA and for
+// x86-64-v3 (AVX2 + FMA: 4 doubles per vector instead of 2), picked at load time by the CPU
+// (ifunc). The kernels are always inlined so that each version gets them in its own ISA.
+// FMA contraction changes the results only by rounding (the tests compare at 1e-12).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define AEROROM_MULTIVERSION __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define AEROROM_MULTIVERSION
+#endif
+
 namespace aerorom {
 namespace {
 
@@ -81,7 +100,9 @@ std::vector<double> pchip_slopes(std::span<const double> x, std::span<const doub
   return d;
 }
 
-AxisPos locate(std::span<const double> x, double q) {
+namespace {
+// the bodies of locate() and hermite_weights(), inlined into PchipGrid::locate (per-query path)
+AEROROM_INLINE AxisPos locate_impl(std::span<const double> x, double q) {
   AxisPos p;
   const std::size_t n = x.size();
   if (n == 0) throw Error("PCHIP: locate on an empty axis");
@@ -111,11 +132,16 @@ AxisPos locate(std::span<const double> x, double q) {
   return p;
 }
 
-HermiteWeights hermite_weights(const AxisPos& p) {
+AEROROM_INLINE HermiteWeights weights_impl(const AxisPos& p) {
   // R3.26 in t = s / h: exact 1/0 weights at t = 0 and t = 1.
   const double t = p.s / p.h, u = 1.0 - t;
   return {{u * u * (1 + 2 * t), t * t * (3 - 2 * t), p.h * t * u * u, -p.h * t * t * u}};
 }
+}  // namespace
+
+AxisPos locate(std::span<const double> x, double q) { return locate_impl(x, q); }
+
+HermiteWeights hermite_weights(const AxisPos& p) { return weights_impl(p); }
 
 double pchip_eval(std::span<const double> x, std::span<const double> y, double q) {
   const auto d = pchip_slopes(x, y);
@@ -161,26 +187,21 @@ PchipGrid::Query PchipGrid::locate(std::span<const double> q) const {
   if (q.size() < axes_.size()) throw Error(fmt::format("PCHIP grid: {} coordinates for {} axes", q.size(), axes_.size()));
   Query r;
   for (std::size_t d = 0; d < axes_.size(); ++d) {
-    r.pos[d] = aerorom::locate(axes_[d], q[d]);
-    r.w[d] = hermite_weights(r.pos[d]);
+    r.pos[d] = locate_impl(axes_[d], q[d]);
+    r.w[d] = weights_impl(r.pos[d]);
     if (r.pos[d].clamped) r.clamped |= 1u << d;
   }
   return r;
 }
 
 namespace {
-#if defined(__GNUC__) || defined(__clang__)
-#define AEROROM_RESTRICT __restrict__
-#else
-#define AEROROM_RESTRICT
-#endif
 
 constexpr std::size_t kChunk = 128;  // elements evaluated together (stack work arrays)
 constexpr std::size_t kWindow = 4;   // nodes per outer-axis window
 constexpr double kTiny = std::numeric_limits<double>::min();  // smallest normal double
 
 /// R3.26 for ne elements: out = w0 y0 + w1 y1 + w2 d0 + w3 d1 (same association as pchip_eval).
-inline void hermite(const double* w, const double* AEROROM_RESTRICT y0, const double* AEROROM_RESTRICT y1,
+AEROROM_INLINE void hermite(const double* w, const double* AEROROM_RESTRICT y0, const double* AEROROM_RESTRICT y1,
                     const double* AEROROM_RESTRICT d0, const double* AEROROM_RESTRICT d1, std::size_t ne,
                     double* AEROROM_RESTRICT out) {
   const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
@@ -237,7 +258,8 @@ namespace {
 /// Slopes at one node for ne elements; g[j] = values at node k + j - kw of the window (kw = k's
 /// window index). Branch-free loops over the elements (they vectorise).
 template <class Rule>
-void node_slopes(const Rule& r, const double* const* g, std::size_t kw, std::size_t ne, double* AEROROM_RESTRICT s) {
+AEROROM_INLINE void node_slopes(const Rule& r, const double* const* g, std::size_t kw, std::size_t ne,
+                                double* AEROROM_RESTRICT s) {
   const double* AEROROM_RESTRICT ga0 = g[static_cast<std::ptrdiff_t>(kw) + r.a0];
   const double* AEROROM_RESTRICT ga1 = g[static_cast<std::ptrdiff_t>(kw) + r.a1];
   const double c0 = r.c[0], c1 = r.c[1], c2 = r.c[2];
@@ -283,7 +305,7 @@ void node_slopes(const Rule& r, const double* const* g, std::size_t kw, std::siz
 // axis being reduced outermost, so one reduction handles all combinations of the axes outside
 // it in a single contiguous (vectorised) pass: for 3 axes the innermost results are stored
 // [j1][j0][e], the axis-1 reduction turns them into [j0][e], the axis-0 one into [e].
-void PchipGrid::eval_chunk(const Query& q, std::size_t e0, std::size_t ne, double* out) const {
+AEROROM_MULTIVERSION void PchipGrid::eval_chunk(const Query& q, std::size_t e0, std::size_t ne, double* out) const {
   const std::size_t D = axes_.size(), last = D - 1;
   std::size_t lo[kMaxDims] = {}, nw[kMaxDims] = {1, 1, 1};
   for (std::size_t d = 0; d < last; ++d) {
@@ -303,7 +325,7 @@ void PchipGrid::eval_chunk(const Query& q, std::size_t e0, std::size_t ne, doubl
   const AxisPos& pi = q.pos[last];
   const double* wi = q.w[last].w;
   const bool on_node = ni == 1 || pi.s == 0;
-  auto inner = [&](std::size_t line, double* dst) {
+  auto inner = [&](std::size_t line, double* dst) AEROROM_LAMBDA_INLINE {
     const std::size_t at = (line * ni + pi.i) * width_ + e0;
     const double* ya = values_.data() + at;
     if (on_node) {
@@ -319,7 +341,8 @@ void PchipGrid::eval_chunk(const Query& q, std::size_t e0, std::size_t ne, doubl
   alignas(64) double s0[kWindow * kChunk], s1[kWindow * kChunk];
   // reduce axis d: rows of `len` values, one per window node, from src into dst (or, for a
   // single-node window, the result is row 0 itself)
-  auto reduce = [&](std::size_t d, const double* src, std::size_t len, double* dst) -> const double* {
+  auto reduce = [&](std::size_t d, const double* src, std::size_t len,
+                    double* dst) AEROROM_LAMBDA_INLINE -> const double* {
     if (nw[d] == 1) return src;
     const std::size_t i = q.pos[d].i, k0 = i - lo[d];
     const double* g[kWindow] = {src, src + len, src + 2 * len, src + 3 * len};

@@ -255,3 +255,52 @@ TEST(SchedulePchipGrid, StaysInsideCellRangeAndClampsWithFlags) {
   EXPECT_EQ(one.locate(q1).clamped, 0u);
   EXPECT_EQ(one.locate(q2).clamped, 0b10u);
 }
+
+namespace {
+/// Independent reference: nested 1-D pchip_eval over full lines (last axis first), element e.
+double nested_pchip(const std::vector<std::vector<double>>& axes, const std::vector<double>& v, std::size_t width,
+                    std::size_t e, const std::vector<double>& q, std::size_t d = 0, std::size_t base = 0) {
+  const auto& x = axes[d];
+  std::vector<double> line(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k)
+    line[k] = d + 1 == axes.size() ? v[(base * x.size() + k) * width + e]
+                                   : nested_pchip(axes, v, width, e, q, d + 1, base * x.size() + k);
+  return pchip_eval(x, line, q[d]);
+}
+}  // namespace
+
+// The vectorised window evaluation against the nested reference on every rule it has: end,
+// interior and two-node (linear) axes as outer axes, a single-node axis, queries on nodes,
+// between them and outside (clamped), and a width that spans more than one evaluation chunk.
+TEST(SchedulePchipGrid, WindowEvaluationMatchesNestedReferenceForAllAxisKinds) {
+  std::mt19937 rng(33);
+  std::normal_distribution<double> nd;
+  std::uniform_real_distribution<double> u(-0.2, 1.2);
+  const std::vector<std::vector<std::size_t>> shapes{{2, 5, 3}, {6, 2, 4}, {4, 1, 5}, {7, 3}, {2, 2}, {5}};
+  constexpr std::size_t kWide = 131;  // > one 128-value chunk
+  for (const auto& shape : shapes) {
+    std::vector<std::vector<double>> axes;
+    std::size_t nodes = 1;
+    for (std::size_t n : shape) {
+      axes.push_back(random_axis(rng, n));
+      nodes *= n;
+    }
+    std::vector<double> v(nodes * kWide);
+    for (auto& e : v) e = nd(rng);
+    // some flat and monotone stretches so that zero slopes and limited end slopes occur
+    for (std::size_t i = 0; i < v.size(); i += 7) v[i] = 0.5;
+    const PchipGrid g(axes, kWide, v);
+    std::vector<double> out(kWide);
+    for (int n = 0; n < 60; ++n) {
+      std::vector<double> q(axes.size());
+      for (std::size_t d = 0; d < axes.size(); ++d) {
+        const auto& x = axes[d];
+        // every third coordinate on a node, else anywhere in (and a little beyond) the range
+        q[d] = n % 3 == 0 ? x[static_cast<std::size_t>(n) % x.size()] : x.front() + u(rng) * (x.back() - x.front());
+      }
+      g.eval(g.locate(q), out);
+      for (std::size_t e = 0; e < kWide; e += 5)
+        ASSERT_NEAR(out[e], nested_pchip(axes, v, kWide, e, q), kRoundTol) << "shape " << shape.size() << " e " << e;
+    }
+  }
+}

@@ -84,31 +84,57 @@ Mat basis(std::span<const double> t, std::size_t i0, std::size_t i1, double w, d
   return B;
 }
 
-// e_i = exp(-(t_i - t_0)/tau) for i in [0, n) of t (same recurrence scheme as the basis); returns
-// the count before the first factor below kDecayCut (the rest is zero to double precision).
-Eigen::Index decay(std::span<const double> t, Eigen::Index n, double h, double tau, Eigen::VectorXd& e) {
-  e.resize(n);
-  if (n == 0) return 0;
-  const double r = std::exp(-h / tau);
-  double p = 1.0;
-  std::size_t ia = 0;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    double ei;
-    if (i % kResync == 0) {
-      ia = i;
-      p = ei = std::exp(-(t[i] - t[0]) / tau);
-    } else {
-      p *= r;
-      const double x = ((t[i] - t[ia]) - static_cast<double>(i - ia) * h) / tau;
-      if (std::abs(x) <= kSmallArg) ei = p * (1 - x + 0.5 * x * x - x * x * x / 6);
-      else ei = std::exp(-(t[i] - t[0]) / tau);
+// Decay factors e_i = exp(-(t_i - t_0)/tau) on one record, for many tau. Each block of kResync
+// samples starts at an anchor a with an exact exp; inside it e_i = e_a r^(i-a) exp(-x_i), r =
+// exp(-h/tau), with x_i = dev_i / tau and dev_i = (t_i - t_a) - (i - a) h the sample's offset from
+// the uniform grid (written once per record; cubic Taylor term for exp(-x_i)). Samples with
+// |dev_i| > kSmallArg tau_min (non-uniform steps) take the exact exp.
+struct DecayGrid {
+  std::span<const double> t;
+  double h = 0;
+  std::vector<double> dev;
+  std::vector<std::size_t> far;  // samples that need the exact exp
+  DecayGrid(std::span<const double> t_, double h_, double tau_min) : t(t_), h(h_), dev(t_.size()) {
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const std::size_t a = i - i % kResync;
+      dev[i] = (t[i] - t[a]) - static_cast<double>(i - a) * h;
+      if (std::abs(dev[i]) > kSmallArg * tau_min) far.push_back(i);
     }
-    if (ei < kDecayCut) return k;
-    e(k) = ei;
   }
-  return n;
-}
+  // Fills e(0..n) and returns the count before the first factor below kDecayCut (the rest is zero
+  // to double precision).
+  Eigen::Index operator()(Eigen::Index n, double tau, Eigen::VectorXd& e) const {
+    e.resize(n);
+    const double inv = 1 / tau, r = std::exp(-h * inv);
+    std::array<double, kResync> rk;
+    rk[0] = 1;
+    for (std::size_t k = 1; k < kResync; ++k) rk[k] = rk[k - 1] * r;
+    const auto N = static_cast<std::size_t>(n);
+    std::size_t end = N;
+    for (std::size_t a = 0; a < N; a += kResync) {
+      const double ea = std::exp(-(t[a] - t[0]) * inv);
+      if (ea < kDecayCut) {
+        end = a;
+        break;
+      }
+      const std::size_t m = std::min(kResync, N - a);
+      double* ep = e.data() + a;
+      const double* dp = dev.data() + a;
+      for (std::size_t k = 0; k < m; ++k) {
+        const double x = dp[k] * inv;
+        ep[k] = ea * rk[k] * (1 - x * (1 - x * (0.5 - x * (1.0 / 6))));
+      }
+    }
+    for (std::size_t i : far) {
+      if (i >= end) break;
+      e(static_cast<Eigen::Index>(i)) = std::exp(-(t[i] - t[0]) * inv);
+    }
+    // factors fall with i: the cut is the first one below kDecayCut
+    std::size_t lo = end >= kResync ? end - kResync : 0;
+    while (lo < end && e(static_cast<Eigen::Index>(lo)) >= kDecayCut) ++lo;
+    return static_cast<Eigen::Index>(lo);
+  }
+};
 
 // A window [i0, i1) of the record: its rows of the whole-record basis and its Gram matrix.
 struct Window {
@@ -122,14 +148,16 @@ struct Window {
     ldlt.compute(G);
     Ginv = ldlt.solve(Gram::Identity());
   }
-  void build(const MatMap& whole, std::size_t a, std::size_t b) {
+  void build(const MatMap& whole, std::size_t a, std::size_t b, bool factorize = true) {
     i0 = a;
     i1 = b;
     B = &whole;
     G.setZero();
-    G.selfadjointView<Eigen::Lower>().rankUpdate(rows().transpose());
-    G = G.selfadjointView<Eigen::Lower>();
-    factor();
+    if (b > a) {
+      G.selfadjointView<Eigen::Lower>().rankUpdate(rows().transpose());
+      G = G.selfadjointView<Eigen::Lower>();
+    }
+    if (factorize) factor();
   }
   Eigen::Map<const Eigen::VectorXd> view(std::span<const double> y) const {
     return {y.data() + i0, static_cast<Eigen::Index>(i1 - i0)};
@@ -153,10 +181,9 @@ struct Transient {
 
 // Best c * exp(-(t - t0)/tau) added to the harmonic basis over the whole record, for each of the
 // signals ys: a log-spaced tau grid (its decay vectors shared by all signals), then a
-// golden-section refinement per signal.
-std::vector<Transient> fit_transient_terms(std::span<const double> t, const Window& w,
-                                           const std::vector<std::span<const double>>& ys, double h, double tau_lo,
-                                           double tau_hi) {
+// golden-section refinement per signal (evaluations at a tau already visited are reused).
+std::vector<Transient> fit_transient_terms(const DecayGrid& decay, const Window& w,
+                                           const std::vector<std::span<const double>>& ys, double tau_lo, double tau_hi) {
   const std::size_t S = ys.size();
   std::vector<Vec> beta0(S);
   for (std::size_t s = 0; s < S; ++s) beta0[s] = w.solve(ys[s]);
@@ -171,7 +198,7 @@ std::vector<Transient> fit_transient_terms(std::span<const double> t, const Wind
   };
   auto prepare = [&](double tau) {
     Basis1 b;
-    b.nz = decay(t.subspan(w.i0), n, h, tau, e);
+    b.nz = decay(n, tau, e);
     const auto eh = e.head(b.nz);
     b.g = w.rows().topRows(b.nz).transpose() * eh;
     b.d = eh.squaredNorm() - b.g.dot(w.Ginv * b.g);
@@ -193,7 +220,18 @@ std::vector<Transient> fit_transient_terms(std::span<const double> t, const Wind
       if (tr.drss > best[s].drss) best[s] = tr, ib[s] = k;
     }
   }
-  auto eval1 = [&](double tau, std::size_t s) { return eval(prepare(tau), tau, s); };
+  // Golden-section evaluations, memoised by tau for every signal at once: signals whose transients
+  // share a decay time (cl, cm, cd of one run) walk the same path and share the decay vectors.
+  std::vector<std::pair<double, std::vector<Transient>>> memo;
+  auto eval1 = [&](double tau, std::size_t s) {
+    for (const auto& [tm, trs] : memo)
+      if (tm == tau) return trs[s];
+    const Basis1 b = prepare(tau);
+    std::vector<Transient> trs(S);
+    for (std::size_t q = 0; q < S; ++q) trs[q] = eval(b, tau, q);
+    memo.emplace_back(tau, std::move(trs));
+    return memo.back().second[s];
+  };
   for (std::size_t s = 0; s < S; ++s) {
     // golden section in log tau on the bracket around the best grid value
     double a = std::log(tau_lo) + r * std::max(ib[s] - 1, 0) / (kTauGrid - 1);
@@ -335,11 +373,16 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
       if (change > opt.cycle_tolerance * kTransientGate) cand.push_back(l);
     }
     if (!cand.empty()) {
+      // Whole record = the partial cycle at the start + every whole cycle: Gram matrices add.
       Window whole;
-      whole.build(B, 0, N);
+      whole.build(B, 0, edge[static_cast<std::size_t>(Nc)], false);
+      whole.i1 = N;
+      for (const auto& cw : cyc) whole.G += cw.G;
+      whole.factor();
       std::vector<std::span<const double>> ys;
       for (auto l : cand) ys.push_back(loads[l]);
-      const auto trs = fit_transient_terms(t, whole, ys, dt, T / 20, span);
+      const DecayGrid decay(t, dt, T / 20);
+      const auto trs = fit_transient_terms(decay, whole, ys, T / 20, span);
       Eigen::VectorXd e;
       for (std::size_t q = 0; q < cand.size(); ++q) {
         const std::size_t l = cand[q];
@@ -351,7 +394,7 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
         const double var1 = rss1 / std::max(n - kP - 2, 1.0);
         if (!(tr.drss > kTransientF * var1) || !(tr.drss > 1e-24 * n * sc[l] * sc[l])) continue;
         std::vector<double> y(loads[l].begin(), loads[l].end());
-        const auto nz = static_cast<std::size_t>(decay(t, static_cast<Eigen::Index>(N), dt, tr.tau, e));
+        const auto nz = static_cast<std::size_t>(decay(static_cast<Eigen::Index>(N), tr.tau, e));
         for (std::size_t i = 0; i < nz; ++i) y[i] -= tr.c * e(static_cast<Eigen::Index>(i));
         auto X = cycle_X(y);
         if (worst(changes(X, sc[l])) > kTransientKeepSlack * worst(changes(cx[l], sc[l])) + 1e-12) continue;
