@@ -133,8 +133,11 @@ struct Table {
 void parse_rows(const std::string& file, Lines& ln, bool whitespace, bool skip_hash, Table& t) {
   const std::size_t nc = t.names.size();
   t.cols.assign(nc, {});
-  const std::size_t est = static_cast<std::size_t>(std::count(ln.text.begin() + static_cast<std::ptrdiff_t>(ln.pos),
-                                                               ln.text.end(), '\n')) + 1;
+  // Row count for the reservations: newlines after the header (memchr: vectorised by libc).
+  std::size_t est = 1;
+  for (const char *q = ln.text.data() + std::min(ln.pos, ln.text.size()), *e = ln.text.data() + ln.text.size();
+       (q = static_cast<const char*>(std::memchr(q, '\n', static_cast<std::size_t>(e - q)))) != nullptr; ++q)
+    ++est;
   for (auto& c : t.cols) c.reserve(est);
   t.lines.reserve(est);
   std::string_view l;

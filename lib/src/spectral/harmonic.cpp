@@ -220,8 +220,8 @@ std::vector<Transient> fit_transient_terms(const DecayGrid& decay, const Window&
       if (tr.drss > best[s].drss) best[s] = tr, ib[s] = k;
     }
   }
-  // Golden-section evaluations, memoised by tau for every signal at once: signals whose transients
-  // share a decay time (cl, cm, cd of one run) walk the same path and share the decay vectors.
+  // Golden-section evaluations, memoised by tau for every signal at once: signals whose
+  // refinements visit the same tau share its decay vector.
   std::vector<std::pair<double, std::vector<Transient>>> memo;
   auto eval1 = [&](double tau, std::size_t s) {
     for (const auto& [tm, trs] : memo)

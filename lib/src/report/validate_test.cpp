@@ -1,0 +1,298 @@
+// validate: metrics on exact signals, and end to end on CFD records that ARE the exact periodic
+// response of a known Roger model (sinusoidal pitch, multi-harmonic "general" motion, plunge,
+// varying Mach), so the ROM must reproduce them to its time-discretisation error.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "aerorom/case.hpp"
+#include "aerorom/error.hpp"
+#include "aerorom/report.hpp"
+
+namespace aerorom {
+namespace {
+namespace fs = std::filesystem;
+constexpr double kPi = std::numbers::pi;
+
+TEST(ReportMetrics, HarmonicFitRecoversExactAmplitudes) {
+  const double w = 3.7;
+  std::vector<double> t, y;
+  for (int i = 0; i < 500; ++i) {
+    t.push_back(1.3 + 0.011 * i + 1e-4 * std::sin(i));  // non-uniform, not starting at 0
+    y.push_back(0.4 + 1.5 * std::cos(w * t.back() - 0.3) + 0.2 * std::sin(3 * w * t.back()));
+  }
+  const auto f = harmonic_fit(t, y, w, 5);
+  constexpr double kExact = 1e-10;  // exact model: round-off of the QR solve only
+  EXPECT_NEAR(f.mean, 0.4, kExact);
+  // y = Re(X e^{iwt}): 1.5 cos(wt - 0.3) -> X = 1.5 e^{-0.3 i}; 0.2 sin(3wt) -> X3 = -0.2 i.
+  EXPECT_NEAR(std::abs(f.X[0] - std::polar(1.5, -0.3)), 0.0, kExact);
+  EXPECT_NEAR(std::abs(f.X[2] - cplx(0, -0.2)), 0.0, kExact);
+  EXPECT_NEAR(f.residual_rms, 0.0, kExact);
+}
+
+TEST(ReportMetrics, CompareSignalsKnownErrors) {
+  const double w = 2 * kPi;
+  std::vector<double> t, c, r;
+  for (int i = 0; i <= 400; ++i) {
+    t.push_back(i / 200.0);  // two whole periods
+    c.push_back(1.0 + 0.5 * std::sin(w * t.back()));
+    r.push_back(1.01 + 0.55 * std::sin(w * t.back() - 2 * kPi / 180));  // +0.01, +10 % amp, 2 deg lag
+  }
+  const LoadMetrics m = compare_signals(t, c, r, w);
+  constexpr double kTol = 1e-9;
+  EXPECT_NEAR(m.mean_error, 0.01, kTol);
+  EXPECT_NEAR(*m.amplitude_error_pct, 100 * 0.05 / 1.0, kTol);  // p2p of CFD = 1.0
+  EXPECT_NEAR(*m.phase_error_deg, -2.0, kTol);
+  EXPECT_NEAR(m.cfd_p2p, 1.0, 1e-4);  // sampled peak (401 samples per 2 periods: exact at the quarter points)
+  EXPECT_GT(*m.nrmse_pct, 0.0);
+  EXPECT_GT(m.max_error, 0.01);
+  // Steady: no fundamental, no percentages when the CFD does not move.
+  const std::vector<double> flat(t.size(), 0.3), flat2(t.size(), 0.31);
+  const LoadMetrics s = compare_signals(t, flat, flat2, 0);
+  EXPECT_FALSE(s.phase_error_deg);
+  EXPECT_FALSE(s.nrmse_pct);
+  EXPECT_NEAR(s.mean_error, 0.01, kTol);
+}
+
+TEST(ReportMetrics, LastCyclesWindow) {
+  std::vector<double> t;
+  for (int i = 0; i <= 1600; ++i) t.push_back(i * 0.01);  // 4 periods of 4 s
+  const Window w = last_cycles(t, 4.0, 2);
+  EXPECT_EQ(w.cycles, 2);
+  EXPECT_EQ(w.begin, 800u);
+  EXPECT_EQ(w.end, 1601u);
+  const Window w9 = last_cycles(t, 4.0, 9);
+  EXPECT_EQ(w9.cycles, 4);
+  EXPECT_EQ(w9.begin, 0u);
+  const Window ws = last_cycles(t, 0, 2, 0.25);
+  EXPECT_EQ(ws.begin, 400u);
+}
+
+TEST(ReportMetrics, MissingGnuplotIsAClearError) {
+  try {
+    find_gnuplot("/nonexistent/gnuplot");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("apt-get install gnuplot-nox"), std::string::npos);
+  }
+}
+
+// ----------------------------------------------------------------------- end to end
+// One-pole Roger model, the same at every grid point (no scheduling effects):
+// Q_l,W0 = a_l (1 - A s/(s + g)), Q_l,W1 = a_l (1/2 + c1 s) with s = ik.
+constexpr double kG = 0.3, kA = 0.5, kC1 = 0.25;
+const double kSlope[3] = {2 * kPi, -0.3, 0.05};  // cl, cm, cd per radian of W0/U
+const double kChord = 0.27, kSound = 340.3;
+
+cplx q_exact(std::size_t l, std::size_t w, double k, double gamma = kG) {
+  const cplx s(0, k);
+  return w == 0 ? kSlope[l] * (1.0 - kA * s / (s + gamma)) : kSlope[l] * (0.5 + kC1 * s);
+}
+
+ModelData make_model(double gamma = kG) {
+  ModelData m;
+  m.case_name = "validate-test";
+  m.airfoil = "flat";
+  m.chord_m = kChord;
+  m.speed_of_sound_mps = kSound;
+  m.mach = {0.3, 0.5, 0.7};
+  m.alpha_deg = {-5, 0, 5, 10};
+  m.loads = {Load::cl, Load::cm, Load::cd};
+  m.motions = {Motion::W0, Motion::W1};
+  m.n_poles = 1;
+  const std::size_t nM = 3, nA = 4;
+  m.poles = NdArray<double>({nM, nA, 1}, gamma);
+  m.coefficients = NdArray<double>({nM, nA, 3, 3, 2});
+  m.max_rel_error = NdArray<double>({nM, nA, 3, 2});
+  m.rms_rel_error = NdArray<double>({nM, nA, 3, 2});
+  for (std::size_t i = 0; i < nM; ++i)
+    for (std::size_t a = 0; a < nA; ++a)
+      for (std::size_t l = 0; l < 3; ++l) {
+        m.coefficients(i, a, 0, l, 0) = kSlope[l];
+        m.coefficients(i, a, 2, l, 0) = -kA * kSlope[l];
+        m.coefficients(i, a, 0, l, 1) = 0.5 * kSlope[l];
+        m.coefficients(i, a, 1, l, 1) = kC1 * kSlope[l];
+        for (std::size_t w = 0; w < 2; ++w) m.max_rel_error(i, a, l, w) = 1e-4 * double(1 + i + a + l + w);
+      }
+  StaticPolars& s = m.statics;
+  s.mach = m.mach;
+  s.alpha_deg = m.alpha_deg;
+  s.delta = {0};
+  s.loads = m.loads;
+  s.values = NdArray<double>({nM, nA, 1, 3});
+  for (std::size_t i = 0; i < nM; ++i)
+    for (std::size_t a = 0; a < nA; ++a)
+      for (std::size_t l = 0; l < 3; ++l) s.values(i, a, 0, l) = kSlope[l] * m.alpha_deg[a] * kPi / 180;
+  Spectra sp;
+  sp.mach = m.mach;
+  sp.alpha_deg = m.alpha_deg;
+  sp.k = {0, 0.05, 0.1, 0.2};
+  sp.loads = m.loads;
+  sp.motions = m.motions;
+  sp.Q = NdArray<cplx>({nM, nA, 4, 3, 2});
+  for (std::size_t i = 0; i < nM; ++i)
+    for (std::size_t a = 0; a < nA; ++a)
+      for (std::size_t k = 0; k < 4; ++k)
+        for (std::size_t l = 0; l < 3; ++l)
+          for (std::size_t w = 0; w < 2; ++w) sp.Q(i, a, k, l, w) = q_exact(l, w, sp.k[k], gamma);
+  m.spectra = sp;
+  return m;
+}
+
+// Pitch about c/4, alpha(t) = mean + sum_j amp_j sin(j_n omega t): exact periodic response of the
+// model (superposition over the harmonics; the linear model's mean is slope * mean alpha).
+void write_pitch_run(const fs::path& p, double M, double mean_deg, double k,
+                     const std::vector<std::pair<int, double>>& harmonics, int cycles, int steps, double gamma = kG) {
+  const double U = M * kSound, b = kChord / 2, w = 2 * k * U / kChord;
+  std::ofstream f(p);
+  f << "time_s, alpha_deg, plunge_c, cl, cm, cd\n";
+  const int n = cycles * steps;
+  for (int i = 0; i <= n; ++i) {
+    const double t = i * (2 * kPi / w) / steps;
+    double alpha = mean_deg;
+    double load[3];
+    for (std::size_t l = 0; l < 3; ++l) load[l] = kSlope[l] * mean_deg * kPi / 180;
+    for (auto [j, amp] : harmonics) {
+      const double wj = j * w, kj = j * k;
+      alpha += amp * std::sin(wj * t);
+      // alpha_j = amp sin(wj t) = Re(-i amp e^{i wj t}) (rad): W0 = U alpha, W1 = b alphadot.
+      const cplx ah = cplx(0, -amp * kPi / 180);
+      for (std::size_t l = 0; l < 3; ++l) {
+        const cplx F = (q_exact(l, 0, kj, gamma) * U + q_exact(l, 1, kj, gamma) * b * cplx(0, wj)) * ah / U;
+        load[l] += std::real(F * std::exp(cplx(0, wj * t)));
+      }
+    }
+    f << fmt::format("{:.12e}, {:.12f}, 0, {:.12e}, {:.12e}, {:.12e}\n", t, alpha, load[0], load[1], load[2]);
+  }
+}
+
+TEST(ReportValidate, RomMatchesExactResponseAndWritesReport) {
+  const fs::path dir = fs::temp_directory_path() / fmt::format("aerorom_validate_test_{}", ::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir / "runs");
+  write_pitch_run(dir / "runs/pitch.csv", 0.5, 2.0, 0.1, {{1, 1.0}}, 5, 400);
+  write_pitch_run(dir / "runs/general.csv", 0.3, 4.0, 0.05, {{1, 1.0}, {2, 0.4}, {3, 0.2}}, 5, 800);
+  {  // varying freestream: Mach column (smoke: must run, stay finite, inside the grid)
+    std::ofstream f(dir / "runs/mach.csv");
+    f << "time_s, alpha_deg, plunge_c, cl, cm, cd, mach\n";
+    for (int i = 0; i <= 2000; ++i) {
+      const double t = i * 1e-4, M = 0.5 + 0.1 * std::sin(40 * t), a = 3 + std::sin(200 * t);
+      f << fmt::format("{:.9e}, {:.9f}, 0, {:.9e}, {:.9e}, {:.9e}, {:.9f}\n", t, a, kSlope[0] * a * kPi / 180,
+                       kSlope[1] * a * kPi / 180, kSlope[2] * a * kPi / 180, M);
+    }
+  }
+  {
+    std::ofstream f(dir / "case.json");
+    f << R"({"format": "aerorom-case/1", "name": "validate-test", "airfoil": "flat", "chord_m": 0.27,
+      "speed_of_sound_mps": 340.3, "loads": ["cl", "cm", "cd"], "runs": [
+      {"file": "runs/pitch.csv", "mach": 0.5, "alpha_deg": 2, "k": 0.1, "motion": "pitch"},
+      {"file": "runs/general.csv", "mach": 0.3, "alpha_deg": 4, "k": 0.05, "motion": "general"},
+      {"file": "runs/mach.csv", "mach": 0.5, "alpha_deg": 3, "motion": "general"}]})";
+  }
+  const Case c = load_case((dir / "case.json").string());
+  ValidateOptions o;
+  o.output_dir = (dir / "report").string();
+  o.rom.static_form = StaticForm::linear;  // exact superposition of the harmonics
+  o.plots = true;
+  o.bode_points = 2;
+  std::size_t calls = 0;
+  const ValidateReport r = validate(make_model(), c, o, [&](std::size_t, std::size_t, const std::string&) { ++calls; });
+  EXPECT_GE(calls, c.runs.size());
+  ASSERT_EQ(r.runs.size(), 3u);
+  // Step h linear in reduced time per sample: O((omega dt)^2) ~ (2 pi / 400)^2 = 2.5e-4 relative
+  // of the response at most; the record itself is exact (measured: ~1e-3 %, ~1e-3 deg).
+  constexpr double kPctTol = 0.01;    // amplitude error and NRMSE, % of peak-to-peak
+  constexpr double kPhaseTol = 0.01;  // deg
+  for (int ir = 0; ir < 2; ++ir) {
+    const RunReport& run = r.runs[std::size_t(ir)];
+    EXPECT_EQ(run.cycles_compared, 2);
+    ASSERT_EQ(run.loads.size(), 3u);
+    for (std::size_t l = 0; l < 3; ++l) {
+      const auto& m = run.metrics[l];
+      ASSERT_TRUE(m.amplitude_error_pct && m.phase_error_deg && m.nrmse_pct) << run.file << " " << run.loads[l];
+      EXPECT_LT(std::abs(*m.amplitude_error_pct), kPctTol) << run.file << " " << run.loads[l];
+      EXPECT_LT(std::abs(*m.phase_error_deg), kPhaseTol) << run.file << " " << run.loads[l];
+      EXPECT_LT(*m.nrmse_pct, kPctTol) << run.file << " " << run.loads[l];
+      EXPECT_LT(std::abs(m.mean_error), 1e-3 * m.cfd_p2p) << run.file << " " << run.loads[l];
+      std::printf("  %s %s: amplitude %.2e %%, phase %.2e deg, NRMSE %.2e %%, mean %.2e\n", run.file.c_str(),
+                  run.loads[l].c_str(), *m.amplitude_error_pct, *m.phase_error_deg, *m.nrmse_pct, m.mean_error);
+    }
+  }
+  EXPECT_EQ(r.runs[2].out_of_grid_samples, 0u);
+  EXPECT_FALSE(r.runs[2].metrics[0].phase_error_deg);  // no k: no fundamental
+  for (const auto& m : r.runs[2].metrics) EXPECT_TRUE(std::isfinite(m.max_error));
+  // Files: metrics.json shaped as documented, plots in both formats, index.html referencing them.
+  std::ifstream jf(dir / "report/metrics.json");
+  const auto j = nlohmann::json::parse(jf);
+  ASSERT_EQ(j["runs"].size(), 3u);
+  for (const char* key : {"mean_error", "amplitude_error_pct", "phase_error_deg", "nrmse_pct", "max_error"})
+    EXPECT_TRUE(j["runs"][0]["loads"]["cl"].contains(key)) << key;
+  EXPECT_EQ(j["runs"][1]["motion"], "general");
+  EXPECT_FALSE(r.plots.empty());
+  for (const auto& p : r.plots) {
+    EXPECT_GT(fs::file_size(dir / "report" / (p + ".svg")), 1000u) << p;
+    EXPECT_GT(fs::file_size(dir / "report" / (p + ".png")), 1000u) << p;
+  }
+  std::ifstream hf(dir / "report/index.html");
+  const std::string html((std::istreambuf_iterator<char>(hf)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("plots/error_map.svg"), std::string::npos);
+  EXPECT_NE(html.find("plots/run_000_time.svg"), std::string::npos);
+  EXPECT_NE(html.find("runs/general.csv"), std::string::npos);
+  if (!std::getenv("AEROROM_KEEP_TEST_REPORT")) fs::remove_all(dir);
+}
+
+// A lag pole far below the run's frequency (gamma 0.002, k 0.2: the state decays by e^{-0.06} per
+// cycle) would carry its start-at-rest transient through the whole record; validate starts
+// oscillatory runs in the ROM's periodic state, so the exact periodic response is reproduced.
+TEST(ReportValidate, SlowPoleStartsPeriodic) {
+  constexpr double kSlowGamma = 0.002;
+  const fs::path dir = fs::temp_directory_path() / fmt::format("aerorom_validate_slow_{}", ::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir / "runs");
+  write_pitch_run(dir / "runs/pitch.csv", 0.5, 2.0, 0.2, {{1, 1.0}}, 4, 400, kSlowGamma);
+  {
+    std::ofstream f(dir / "case.json");
+    f << R"({"format": "aerorom-case/1", "name": "validate-slow", "airfoil": "flat", "chord_m": 0.27,
+      "speed_of_sound_mps": 340.3, "loads": ["cl", "cm", "cd"], "runs": [
+      {"file": "runs/pitch.csv", "mach": 0.5, "alpha_deg": 2, "k": 0.2, "motion": "pitch"}]})";
+  }
+  const Case c = load_case((dir / "case.json").string());
+  ValidateOptions o;
+  o.output_dir = (dir / "report").string();
+  o.rom.static_form = StaticForm::linear;
+  o.plots = false;
+  const ValidateReport r = validate(make_model(kSlowGamma), c, o, nullptr);
+  ASSERT_EQ(r.runs.size(), 1u);
+  // Started at rest the mean error would be ~ kA a_l |alpha(0) - mean| e^{-gamma s} ~ 1 % of the
+  // peak-to-peak (measured before the periodic start: 0.5 % .. 3 %); the periodic start leaves
+  // the O((omega dt)^2) stepping error only (as in RomMatchesExactResponseAndWritesReport).
+  constexpr double kPctTol = 0.01;       // NRMSE, % of peak-to-peak
+  constexpr double kMeanTol = 1e-4;      // mean error, fraction of peak-to-peak
+  for (std::size_t l = 0; l < 3; ++l) {
+    const auto& m = r.runs[0].metrics[l];
+    ASSERT_TRUE(m.nrmse_pct);
+    EXPECT_LT(*m.nrmse_pct, kPctTol) << r.runs[0].loads[l];
+    EXPECT_LT(std::abs(m.mean_error), kMeanTol * m.cfd_p2p) << r.runs[0].loads[l];
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ReportValidate, OptionsValidated) {
+  ValidateOptions o;
+  o.cycles = 0;
+  EXPECT_THROW(o.validate(), InputError);
+  o = {};
+  o.output_dir.clear();
+  EXPECT_THROW(o.validate(), InputError);
+}
+
+}  // namespace
+}  // namespace aerorom
