@@ -16,6 +16,14 @@ LIBS=(-lstdc++ -lfmt -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5 -lm -lpthrea
 gcc -std=c99 -Wall -Wextra -Wpedantic -Werror "$SRC/examples/c/consumer.c" -I"$SRC/lib/include" "$LIB" "${LIBS[@]}" -o consumer_c
 gfortran -std=f2008 -Wall -Werror "$SRC/examples/fortran/consumer.f90" "$LIB" "${LIBS[@]}" -o consumer_f
 
+# the same consumers linked against the shared library (what most downstream codes do)
+SO_DIR="$BUILD/lib"
+[[ -f "$SO_DIR/libaerorom.so" ]] || { echo "examples.sh: $SO_DIR/libaerorom.so not found"; exit 1; }
+gcc -std=c99 -Wall -Werror "$SRC/examples/c/consumer.c" -I"$SRC/lib/include" -L"$SO_DIR" -laerorom -lm -Wl,-rpath,"$SO_DIR" -o consumer_c_so
+gfortran -std=f2008 -Wall -Werror "$SRC/examples/fortran/consumer.f90" -L"$SO_DIR" -laerorom -Wl,-rpath,"$SO_DIR" -o consumer_f_so
+./consumer_c_so model.h5 > c_so.out
+./consumer_f_so model.h5 > f_so.out
+
 ./consumer_c model.h5 > c.out
 ./consumer_f model.h5 > f.out
 grep -q "model: 2 poles, 3 loads, 2 motions" c.out
@@ -43,6 +51,9 @@ for a, b in zip(c, f):
 cl = [r[2] for r in c]
 assert max(cl) - min(cl) > 0.3, cl  # 2 deg pitch amplitude: ~0.45 in cl
 PY
+
+cmp c.out c_so.out || { echo "shared-library C consumer differs from the static one"; exit 1; }
+cmp f.out f_so.out || { echo "shared-library Fortran consumer differs from the static one"; exit 1; }
 
 # a missing model is an IO error with a message, exit 1
 if ./consumer_c does-not-exist.h5 2> err.txt; then echo "missing model accepted"; exit 1; fi
