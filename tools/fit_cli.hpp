@@ -19,16 +19,22 @@ struct FitFlags {
 };
 
 inline void add_fit_flags(CLI::App& sub, FitFlags& f) {
-  sub.add_option("--poles", f.fit.n_poles, "Number of lag poles (Bode-style start, then refined)")
-      ->default_val(f.fit.n_poles);
+  // No default_val: n_poles stays 0 ("default 6, capped to what the data determine") unless given.
+  sub.add_option("--poles", f.fit.n_poles,
+                 "Number of lag poles (Bode-style start, then refined); n poles need n + 1 data frequencies. "
+                 "Default: 6, capped to K - 1 for K data frequencies (a warning says so)")
+      ->check(CLI::Range(1, 30));
   sub.add_option("--pole-list", f.pole_list, "Explicit initial poles, comma-separated (e.g. 0.015,0.05,0.11,0.35)");
   sub.add_option("--pole-sharing", f.sharing, "grid: one pole set for the whole grid; point: one set per (M, alpha)")
       ->check(CLI::IsMember({"grid", "point"}))
       ->default_val(f.sharing);
   sub.add_option("--target-error", f.fit.target_error,
                  "Automatic order: the fewest poles (1..10) with max relative error <= E everywhere");
-  sub.add_option("--gamma-min", f.fit.gamma_min, "Lower pole bound (> 0 keeps the model damped)")->default_val(f.fit.gamma_min);
-  sub.add_option("--gamma-max", f.fit.gamma_max, "Upper pole bound")->default_val(f.fit.gamma_max);
+  sub.add_option("--gamma-min", f.fit.gamma_min,
+                 "Lower pole bound (> 0 keeps the model damped). Default: kmin / 8 of the data band")
+      ->check(CLI::PositiveNumber);
+  sub.add_option("--gamma-max", f.fit.gamma_max, "Upper pole bound. Default: 10 kmax of the data band")
+      ->check(CLI::PositiveNumber);
   sub.add_option("--min-pole-ratio", f.fit.min_pole_ratio, "Smallest ratio between consecutive poles")
       ->default_val(f.fit.min_pole_ratio);
   sub.add_option("--constrain-k", f.fit.constrain_k, "Data frequencies where Q~ = Q exactly (comma-separated)")

@@ -29,21 +29,33 @@ cplx roger_eval(double k, std::span<const double> poles, std::span<const double>
 std::vector<double> bode_poles(int n, double kmin, double kmax);
 
 struct FitOptions {
+  // Used when n_poles = 0 (no --poles / --pole-list / --target-error given).
+  static constexpr int kDefaultPoles = 6;
   // Number of lag poles (ignored when pole_list is given or target_error > 0).
-  int n_poles = 6;
+  //   0 (default): kDefaultPoles, capped to what the data determine (a warning says so);
+  //   n > 0: exactly n; more than the data determine is an error (or reduced, reduce_poles).
+  // What the data determine: n poles need at least n + 1 data frequencies k > 0, i.e.
+  // n <= K - 1 for K data frequencies. C0 is imposed (Q(0)) and C1 takes one frequency; each
+  // lag term ik / (ik + gamma) then needs a data frequency of its own to separate its pole
+  // (counting linear unknowns only, n <= 2K - 1, lets three poles sit on four frequencies with
+  // coefficients ~1e9 that cancel at the data and nowhere else).
+  int n_poles = 0;
   // Explicit initial poles (reduced-frequency units), e.g. from --pole-list; empty = Bode start.
   std::vector<double> pole_list;
   // grid: one pole set for the whole (M, alpha) grid (one state layout, smooth schedule);
   // point: one pole set per grid point, shared by its (load, motion) entries.
   PoleSharing sharing = PoleSharing::grid;
-  // > 0: automatic order, the smallest n in 1..max_auto_poles whose max relative error
-  // (|Q~ - Q| / max_k |Q_ij| over data k) is <= target_error everywhere.
+  // > 0: automatic order, the smallest n in 1..min(max_auto_poles, K - 1) whose max relative
+  // error (|Q~ - Q| / max_k |Q_ij| over data k) is <= target_error everywhere.
   double target_error = 0;
   int max_auto_poles = 10;
-  // Pole bounds. gamma_min > 0 keeps every lag state damped; gamma_max = 10 is 50x above the
-  // usual band top (0.2) — poles pushed there act as a second C1-like term.
-  double gamma_min = 1e-3;
-  double gamma_max = 10.0;
+  // Pole bounds; 0 = automatic, relative to the data band [kmin, kmax] (k > 0):
+  //   gamma_min = kmin / 8 (poles far below the band have settling times ~1/gamma semichords
+  //     the data carry no information about; R3.2.2 warns against poles too close to 0),
+  //   gamma_max = 10 kmax (poles above act as a second C1-like term).
+  // For data on 0.02..0.2: [0.0025, 2]. A value > 0 is an explicit override (--gamma-min/max).
+  double gamma_min = 0;
+  double gamma_max = 0;
   // Poles are kept distinct: consecutive (sorted) poles must differ by at least this ratio;
   // the refinement adds a hinge penalty when they come closer (coalescing poles make the
   // least-squares matrix singular).
@@ -56,7 +68,8 @@ struct FitOptions {
   // Extra equality constraints: Q~(ik) = Q(ik) exactly at these data frequencies (k > 0, each
   // must be one of the spectra's k within 1e-9). Q~(0) = Q(0) (C0) is always imposed.
   std::vector<double> constrain_k;
-  // More poles than the data determine: error (false) or reduce to the maximum and warn (true).
+  // An explicit n_poles / pole_list with more poles than the data determine (n > K - 1): error
+  // (false) or reduce to K - 1 and warn (true). The default (n_poles = 0) is always capped.
   bool reduce_poles = false;
   // Ceres settings.
   int max_iterations = 200;
@@ -86,6 +99,7 @@ struct FitSummary {
   int iterations = 0;          // Ceres iterations (summed over pole sets)
   int n_poles = 0;
   bool auto_order = false;
+  double gamma_min = 0, gamma_max = 0;  // pole bounds used (automatic ones resolved)
   std::vector<std::pair<int, double>> order_trials;  // (n_poles, max relative error) tried
   double initial_cost = 0;     // 0.5 sum (weighted residual)^2 with the initial (Bode) poles
   double final_cost = 0;       // same with the final poles (never above initial_cost)
@@ -103,8 +117,11 @@ struct FitSummary {
   std::string text(const Spectra& s) const;
 };
 
-/// Fit Roger's form to the spectra. Throws InputError / NumericError (e.g. more poles than the
-/// data frequencies determine), fills *summary when given.
+/// Largest number of lag poles K data frequencies (k > 0) determine: K - 1 (see FitOptions::n_poles).
+int max_poles_for(std::size_t n_data_frequencies);
+
+/// Fit Roger's form to the spectra. Throws InputError / NumericError (e.g. an explicit pole count
+/// above what the data frequencies determine), fills *summary when given.
 ModelData fit(const Spectra& spectra, const FitOptions& options, FitSummary* summary);
 
 /// Fitted Q~(ik) of a model at any (M, alpha): coefficients (and poles) scheduled by tensor

@@ -2,20 +2,25 @@
 // section in time, with time-varying freestream (reduced-time formulation), and `eval`
 // (ROM response to a recorded motion file).
 //
-// State space. Per pole n, a lag-state vector x_n (one entry per load):
-//   x_n' = -(U/b) gamma_n x_n + C_{n+1} hdot,
-//   U f  = C0 h + C1 (b/U) hdot + sum_n x_n,
+// State space (output-scheduled form, design §4). Per pole n, a lag-state vector x_n (one entry
+// per MOTION: the motions lagged by the pole, no coefficients):
+//   x_n' = -(U/b) gamma_n x_n + hdot,
+//   U f  = C0 h + C1 (b/U) hdot + sum_n C_{n+1} x_n,
 // with h = (W0, W1[, D0[, D1]]) (design §3) and every coefficient (and pole) scheduled by PCHIP at
-// the instantaneous (M = U/a, alpha). In the default nonlinear static form the C0 columns of the
+// the instantaneous (M = U/a, alpha). At fixed coefficients this is the reference's form
+// x_n' = -(U/b) gamma_n x_n + C_{n+1} hdot, U f = ... + sum_n x_n (R3.18-3.19; same Q~), but with
+// scheduled coefficients the input-scheduled product C_{n+1}(alpha(t)) hdot has a rectified mean
+// that slow lag states amplify by 1/gamma_n; here the coefficients only weight the output. In the default nonlinear static form the C0 columns of the
 // static motions W0 and D0 are replaced by U f_s(M, W0/U, D0/U) (static polars, PCHIP), so
 // constant inputs give exactly the static polar values and the linearisation about a grid point
 // is the fitted Q~ (when the fit imposed C0 = Q(0) from the polar slopes, as aerorom's fit does).
 //
 // Discretisation of step(dt): h is taken linear in reduced time over the step (hdot constant),
 // for which the diagonal lag states have the exact exponential solution
-//   x_n(s+ds) = e^{-gamma_n ds} x_n(s) + (1 - e^{-gamma_n ds}) / (gamma_n ds) * Cbar_{n+1} dh,
-// ds = (U_prev + U) dt / (2b) (trapezoid of the reduced-time integral), Cbar = mean of the
-// coefficients at both ends of the step. Constant U and coefficients: exact for that hold.
+//   x_n(s+ds) = e^{-gamma_n ds} x_n(s) + (1 - e^{-gamma_n ds}) / (gamma_n ds) * dh,
+// ds = (U_prev + U) dt / (2b) (trapezoid of the reduced-time integral). Grid-shared poles are
+// constant, so the step is exact for that hold at any schedule; with per-point poles
+// (PoleSharing::point) gamma_n is the mean of its values at both ends of the step.
 //
 // Out-of-grid policy (Options::out_of_grid): `clamp` (default) evaluates the schedule at the
 // nearest grid edge (ModelTable's clamp) and sets SectionLoads::out_of_grid bits; `error` throws
@@ -110,14 +115,14 @@ class SectionRom {
   void step(double dt, const SectionInputs& in, SectionLoads& out, const SectionAccelerations* acc = nullptr);
 
   // Derivative interface (the solver integrates the states itself). State vector layout:
-  // x[n * n_loads + l], pole n, load l (model load order).
-  std::size_t n_states() const { return model_->n_poles() * model_->n_loads(); }
+  // x[n * n_motions + m], pole n, motion m (model motion order).
+  std::size_t n_states() const { return model_->n_poles() * model_->n_motions(); }
   std::span<const double> states() const { return x_; }
   void set_states(std::span<const double> x);
-  /// xdot = -(U/b) gamma x + E hdot at the inputs. Allocation-free.
+  /// xdot_n = -(U/b) gamma_n x_n + hdot at the inputs. Allocation-free.
   void derivatives(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc,
                    std::span<double> xdot);
-  /// Loads for states x at the inputs (U f = C0 h + C1 (b/U) hdot + sum x). Allocation-free.
+  /// Loads for states x at the inputs (U f = C0 h + C1 (b/U) hdot + sum_n C_{n+1} x_n). Allocation-free.
   void loads(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc,
              SectionLoads& out);
 

@@ -33,6 +33,8 @@ constexpr double kZeroScale = 1e-12;        // entry scale below this x the poin
 constexpr double kRankTol = 1e-11;          // relative column-pivoted-QR rank threshold (scaled columns)
 constexpr double kPenaltyGain = 10.0;       // pole-distinctness penalty, x sqrt(2 initial cost)
 constexpr int kStride = 6;                  // Jet width of the dynamic autodiff
+constexpr double kAutoGammaMinFactor = 1.0 / 8;  // automatic gamma_min = kmin / 8 (FitOptions)
+constexpr double kAutoGammaMaxFactor = 10.0;     // automatic gamma_max = 10 kmax
 
 template <class T>
 using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
@@ -52,6 +54,7 @@ struct Setup {
   std::vector<int> cons;   // indices into k of the equality constraints
   std::size_t E = 0;       // entries = loads x motions
   std::vector<Point> points;
+  double gmin = 0, gmax = 0;  // pole bounds (automatic ones resolved from the data band)
   // Pole parameterisation: log gamma = lg_min + lg_span * sigmoid(p), p unbounded, so
   // gamma_min < gamma < gamma_max smoothly (no active-bound projections in the trust region).
   double lg_min = 0, lg_span = 1;
@@ -363,9 +366,16 @@ Setup prepare(const Spectra& s, const FitOptions& o) {
   if (o.use_uncertainty && s.uncertainty.shape != s.Q.shape)
     throw InputError(src, "uncertainty", "shape does not match Q (needed by use_uncertainty)");
   Setup S;
-  S.lg_min = std::log(o.gamma_min);
-  S.lg_span = std::log(o.gamma_max) - S.lg_min;
   S.k.assign(s.k.begin() + 1, s.k.end());
+  S.gmin = o.gamma_min > 0 ? o.gamma_min : kAutoGammaMinFactor * S.k.front();
+  S.gmax = o.gamma_max > 0 ? o.gamma_max : kAutoGammaMaxFactor * S.k.back();
+  if (!(S.gmax > S.gmin))
+    throw Error(fmt::format("fit options: gamma_min/gamma_max: need gamma_min < gamma_max, got {:g} ({}) and {:g} ({}); "
+                            "the automatic bounds are kmin / 8 and 10 kmax of the data band {:g}..{:g}",
+                            S.gmin, o.gamma_min > 0 ? "given" : "automatic", S.gmax, o.gamma_max > 0 ? "given" : "automatic",
+                            S.k.front(), S.k.back()));
+  S.lg_min = std::log(S.gmin);
+  S.lg_span = std::log(S.gmax) - S.lg_min;
   S.E = nl * nh;
   for (double kc : o.constrain_k) {
     auto it = std::find_if(S.k.begin(), S.k.end(), [&](double v) { return std::abs(v - kc) <= kKMatchTol; });
@@ -427,13 +437,16 @@ Setup prepare(const Spectra& s, const FitOptions& o) {
   return S;
 }
 
-/// Largest number of poles the data determine: unknowns per entry C1 + n <= 2 K rows.
-int max_poles(const Setup& S) { return 2 * static_cast<int>(S.k.size()) - 1; }
+/// Largest number of poles the data determine (FitOptions::n_poles): n + 1 <= K.
+int max_poles(const Setup& S) { return max_poles_for(S.k.size()); }
 
 std::string too_many(int n, const Setup& S) {
-  const int need = (n + 2) / 2;  // ceil((n + 1) / 2)
+  if (max_poles(S) < 1)
+    return fmt::format("{} poles need at least {} data frequencies (k > 0); the spectra have {} (k = {}): a Roger fit "
+                       "with lag poles needs at least 2",
+                       n, n + 1, S.k.size(), klist(S.k));
   return fmt::format("{} poles need at least {} data frequencies (k > 0); the spectra have {} (k = {}): use --poles <= {}",
-                     n, need, S.k.size(), klist(S.k), max_poles(S));
+                     n, n + 1, S.k.size(), klist(S.k), max_poles(S));
 }
 
 struct Trial {
@@ -466,7 +479,7 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
   t.n = n;
   const double kmin = S.k.front(), kmax = S.k.back();
   std::vector<double> g0 = start.empty() ? bode_poles(n, kmin, kmax) : start;
-  for (double& v : g0) v = std::clamp(v, o.gamma_min, o.gamma_max);
+  for (double& v : g0) v = std::clamp(v, S.gmin, S.gmax);
   std::sort(g0.begin(), g0.end());
   for (std::size_t j = 1; j < g0.size(); ++j)
     if (g0[j] < g0[j - 1] * o.min_pole_ratio) {
@@ -576,16 +589,20 @@ double jacobian_mismatch(const Spectra& s, const FitOptions& o, const std::vecto
 
 void FitOptions::validate() const {
   auto bad = [](const std::string& field, const std::string& problem) { throw Error("fit options: " + field + ": " + problem); };
-  if (pole_list.empty() && target_error <= 0 && (n_poles < 1 || n_poles > 30)) bad("n_poles", fmt::format("must be in 1..30 (got {})", n_poles));
+  if (pole_list.empty() && target_error <= 0 && (n_poles < 0 || n_poles > 30))
+    bad("n_poles", fmt::format("must be in 1..30, or 0 for the default {} capped to the data (got {})", kDefaultPoles, n_poles));
   if (!pole_list.empty() && target_error > 0) bad("pole_list", "cannot be combined with target_error (automatic order)");
   if (!(target_error >= 0) || !std::isfinite(target_error)) bad("target_error", "must be a finite number >= 0");
   if (max_auto_poles < 1 || max_auto_poles > 30) bad("max_auto_poles", "must be in 1..30");
-  if (!(gamma_min > 0) || !(gamma_max > gamma_min) || !std::isfinite(gamma_max))
-    bad("gamma_min/gamma_max", fmt::format("need 0 < gamma_min < gamma_max (got {:g}, {:g})", gamma_min, gamma_max));
+  if (!(gamma_min >= 0) || !std::isfinite(gamma_min))
+    bad("gamma_min", fmt::format("must be > 0, or 0 for automatic (kmin / 8); got {:g}", gamma_min));
+  if (!(gamma_max >= 0) || !std::isfinite(gamma_max))
+    bad("gamma_max", fmt::format("must be > 0, or 0 for automatic (10 kmax); got {:g}", gamma_max));
+  if (gamma_min > 0 && gamma_max > 0 && !(gamma_max > gamma_min))
+    bad("gamma_min/gamma_max", fmt::format("need gamma_min < gamma_max (got {:g}, {:g})", gamma_min, gamma_max));
   if (!(min_pole_ratio > 1)) bad("min_pole_ratio", "must be > 1");
   for (double g : pole_list)
-    if (!(g >= gamma_min && g <= gamma_max))
-      bad("pole_list", fmt::format("pole {:g} is outside [gamma_min, gamma_max] = [{:g}, {:g}]", g, gamma_min, gamma_max));
+    if (!(g > 0) || !std::isfinite(g)) bad("pole_list", fmt::format("poles must be finite and > 0 (got {:g})", g));
   for (double k : constrain_k)
     if (!(k > 0)) bad("constrain_k", fmt::format("constraint frequencies must be > 0 (k = 0 is always imposed); got {:g}", k));
   if (max_iterations < 0) bad("max_iterations", "must be >= 0");
@@ -601,11 +618,24 @@ nlohmann::json FitOptions::json() const {
           {"reduce_poles", reduce_poles}, {"max_iterations", max_iterations}};
 }
 
+int max_poles_for(std::size_t n_data_frequencies) { return static_cast<int>(n_data_frequencies) - 1; }
+
 ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
   const auto t0 = std::chrono::steady_clock::now();
   o.validate();
   Setup S = prepare(s, o);
+  for (double g : o.pole_list)
+    if (!(g >= S.gmin && g <= S.gmax))
+      throw Error(fmt::format("fit options: pole_list: pole {:g} is outside [gamma_min, gamma_max] = [{:g}, {:g}]{}", g,
+                              S.gmin, S.gmax,
+                              o.gamma_min > 0 && o.gamma_max > 0
+                                  ? ""
+                                  : fmt::format(" (automatic bounds kmin / 8, 10 kmax of the data band {:g}..{:g}; "
+                                                "set --gamma-min / --gamma-max to widen them)",
+                                                S.k.front(), S.k.back())));
   FitSummary sum;
+  sum.gamma_min = S.gmin;
+  sum.gamma_max = S.gmax;
   const int nmax = max_poles(S);
   const int ncons = 2 * static_cast<int>(S.cons.size());
   auto check_n = [&](int n) {
@@ -635,10 +665,17 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
                                          o.target_error, top, sum.order_trials.back().second, best.n,
                                          top < o.max_auto_poles ? "the data frequencies allow no more poles" : "raise max_auto_poles"));
   } else {
-    int n = o.pole_list.empty() ? o.n_poles : static_cast<int>(o.pole_list.size());
+    const bool by_default = o.pole_list.empty() && o.n_poles == 0;
+    int n = !o.pole_list.empty() ? static_cast<int>(o.pole_list.size()) : by_default ? FitOptions::kDefaultPoles : o.n_poles;
     std::vector<double> start = o.pole_list;
-    if (n > nmax) {
-      if (!o.reduce_poles) throw NumericError(too_many(n, S));
+    if (by_default && n > nmax) {
+      if (nmax < 1) throw NumericError(too_many(1, S));
+      sum.warnings.push_back(fmt::format("default {} poles reduced to {}: the spectra have {} data frequencies (k > 0; "
+                                         "n poles need n + 1)",
+                                         n, nmax, S.k.size()));
+      n = nmax;
+    } else if (n > nmax) {
+      if (!o.reduce_poles || nmax < 1) throw NumericError(too_many(n, S));
       sum.warnings.push_back(too_many(n, S) + "; reduced to " + std::to_string(nmax) + " poles");
       n = nmax;
       if (!start.empty()) start.clear();
@@ -728,7 +765,15 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
   m.provenance["created"] = utc_now();
   m.provenance["source_manifest"] = s.source_manifest;
   m.provenance["source_manifest_sha256"] = s.source_manifest_sha256;
-  m.provenance["fit_options"] = o.json().dump();
+  FitOptions used = o;  // as resolved: pole count and bounds actually used
+  used.n_poles = best.n;
+  used.gamma_min = S.gmin;
+  used.gamma_max = S.gmax;
+  nlohmann::json oj = used.json();
+  oj["n_poles_requested"] = o.n_poles;  // 0: the default, capped to the data
+  oj["gamma_min_requested"] = o.gamma_min;  // 0: automatic
+  oj["gamma_max_requested"] = o.gamma_max;
+  m.provenance["fit_options"] = oj.dump();
   m.provenance["fit_summary"] = nlohmann::json{{"status", std::string(name(sum.status))}, {"message", sum.message},
                                                {"termination", sum.termination}, {"iterations", sum.iterations},
                                                {"initial_cost", sum.initial_cost}, {"final_cost", sum.final_cost}}
@@ -745,6 +790,8 @@ nlohmann::json FitSummary::json(const Spectra& s) const {
   j["iterations"] = iterations;
   j["n_poles"] = n_poles;
   j["auto_order"] = auto_order;
+  j["gamma_min"] = gamma_min;
+  j["gamma_max"] = gamma_max;
   auto trials = nlohmann::json::array();
   for (auto& [n, e] : order_trials) trials.push_back({{"n_poles", n}, {"max_rel_error", e}});
   j["order_trials"] = trials;
@@ -791,7 +838,8 @@ std::string FitSummary::text(const Spectra& s) const {
     for (auto& [n, e] : order_trials) t += fmt::format(" {}:{:.3g}", n, e);
     t += "\n";
   }
-  t += fmt::format("  initial poles: {}\n  final poles:   {}\n", poles(initial_poles), poles(final_poles));
+  t += fmt::format("  initial poles: {}\n  final poles:   {}  (bounds [{:g}, {:g}])\n", poles(initial_poles),
+                   poles(final_poles), gamma_min, gamma_max);
   t += fmt::format("  cost: initial {:.6g}  final {:.6g}\n", initial_cost, final_cost);
   t += fmt::format("  max relative error: initial {:.3g}  final {:.3g}\n", initial_max_rel_error, final_max_rel_error);
   t += fmt::format("  worst entry: {}/{} at M = {:g}, alpha = {:g} deg, k = {:g}: {:.3g}\n", name(worst.load),

@@ -216,7 +216,9 @@ TEST(RfaFit, RefinedCostNeverAboveStart) {
   Spectra s = theodorsen_spectra(data_k());
   for (int iters : {0, 1, 3}) {
     FitOptions o;
-    o.pole_list = {0.001, 0.5, 9.0};  // poor start
+    o.pole_list = {0.001, 0.5, 9.0};  // poor start, outside the automatic bounds [0.0025, 2]:
+    o.gamma_min = 1e-3;               // explicit bounds (the pre-data-band defaults)
+    o.gamma_max = 10.0;
     o.max_iterations = iters;
     FitSummary sum;
     fit(s, o, &sum);
@@ -229,24 +231,88 @@ TEST(RfaFit, RefinedCostNeverAboveStart) {
 }
 
 TEST(RfaFit, TooManyPolesForTheData) {
+  // 3 data frequencies determine at most 2 poles (n poles need n + 1 frequencies).
   Spectra s = theodorsen_spectra({0.0, 0.05, 0.1, 0.2});
+  EXPECT_EQ(max_poles_for(3), 2);
   FitOptions o;
-  o.n_poles = 6;
+  o.n_poles = 3;  // explicit: an error
   try {
     fit(s, o, nullptr);
     FAIL() << "expected NumericError";
   } catch (const NumericError& e) {
     EXPECT_STREQ(e.what(),
-                 "6 poles need at least 4 data frequencies (k > 0); the spectra have 3 (k = 0.05, 0.1, 0.2): "
-                 "use --poles <= 5");
+                 "3 poles need at least 4 data frequencies (k > 0); the spectra have 3 (k = 0.05, 0.1, 0.2): "
+                 "use --poles <= 2");
   }
+  o.pole_list = {0.01, 0.05, 0.3};  // an explicit list too
+  EXPECT_THROW(fit(s, o, nullptr), NumericError);
+  o.pole_list.clear();
   o.reduce_poles = true;
   FitSummary sum;
   ModelData m = fit(s, o, &sum);
-  EXPECT_EQ(m.n_poles, 5);
+  EXPECT_EQ(m.n_poles, 2);
   EXPECT_EQ(sum.status, Status::warning);
   ASSERT_FALSE(sum.warnings.empty());
-  EXPECT_NE(sum.warnings[0].find("reduced to 5 poles"), std::string::npos);
+  EXPECT_NE(sum.warnings[0].find("reduced to 2 poles"), std::string::npos);
+  // The default (no pole count given): 6 capped to the data, with a warning, never an error.
+  FitSummary sd;
+  ModelData md = fit(s, FitOptions{}, &sd);
+  EXPECT_EQ(md.n_poles, 2);
+  EXPECT_EQ(sd.status, Status::warning);
+  ASSERT_FALSE(sd.warnings.empty());
+  EXPECT_NE(sd.warnings[0].find("default 6 poles reduced to 2: the spectra have 3 data frequencies"), std::string::npos)
+      << sd.warnings[0];
+  // Automatic order tries no more than the data determine.
+  FitOptions a;
+  a.target_error = 1e-12;
+  FitSummary sa;
+  fit(s, a, &sa);
+  ASSERT_EQ(sa.order_trials.size(), 2u);
+  EXPECT_EQ(sa.order_trials.back().first, 2);
+  // One data frequency determines no lag pole at all.
+  Spectra one = theodorsen_spectra({0.0, 0.1});
+  EXPECT_THROW(fit(one, FitOptions{}, nullptr), NumericError);
+}
+
+TEST(RfaFit, DefaultPolesWithEnoughFrequenciesAreSix) {
+  FitSummary sum;
+  ModelData m = fit(theodorsen_spectra(data_k()), FitOptions{}, &sum);
+  EXPECT_EQ(m.n_poles, FitOptions::kDefaultPoles);
+  EXPECT_TRUE(sum.warnings.empty());
+}
+
+TEST(RfaFit, AutomaticPoleBoundsFollowTheDataBand) {
+  // Data on 0.02..0.2: automatic bounds kmin / 8 = 0.0025 and 10 kmax = 2.
+  constexpr double kBoundTol = 1e-15;  // bounds are computed, not fitted
+  Spectra s = theodorsen_spectra(data_k());
+  FitOptions o;
+  o.n_poles = 3;
+  o.pole_list = {0.001, 0.05, 0.3};  // below the automatic gamma_min
+  try {
+    fit(s, o, nullptr);
+    FAIL() << "expected Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pole 0.001 is outside [gamma_min, gamma_max] = [0.0025, 2]"), std::string::npos)
+        << e.what();
+  }
+  o.gamma_min = 5e-4;  // explicit override admits it
+  EXPECT_NO_THROW(fit(s, o, nullptr));
+  o = FitOptions{};
+  o.n_poles = 4;
+  FitSummary sum;
+  ModelData m = fit(s, o, &sum);
+  EXPECT_NEAR(sum.gamma_min, 0.0025, kBoundTol);
+  EXPECT_NEAR(sum.gamma_max, 2.0, kBoundTol);
+  for (std::size_t j = 0; j < 4; ++j) {
+    EXPECT_GT(m.poles(0, 0, j), sum.gamma_min);
+    EXPECT_LT(m.poles(0, 0, j), sum.gamma_max);
+  }
+  const auto rec = nlohmann::json::parse(m.provenance.at("fit_options"));
+  EXPECT_NEAR(rec.at("gamma_min").get<double>(), 0.0025, kBoundTol);
+  EXPECT_EQ(rec.at("gamma_min_requested").get<double>(), 0.0);
+  // An explicit gamma_max below the automatic gamma_min: an error naming both.
+  o.gamma_max = 0.002;
+  EXPECT_THROW(fit(s, o, nullptr), Error);
 }
 
 TEST(RfaFit, EqualityConstraintMetExactly) {
@@ -299,8 +365,15 @@ TEST(RfaFit, AutomaticOrderPicksSmallestSufficient) {
 TEST(RfaFit, BadOptionsAndInput) {
   Spectra s = theodorsen_spectra(data_k());
   FitOptions o;
-  o.gamma_min = 0;
+  o.gamma_min = -1;  // 0 means automatic; negative is bad
   EXPECT_THROW(fit(s, o, nullptr), Error);
+  o = FitOptions{};
+  o.gamma_min = 0.1;
+  o.gamma_max = 0.05;
+  EXPECT_THROW(o.validate(), Error);
+  o = FitOptions{};
+  o.n_poles = -1;
+  EXPECT_THROW(o.validate(), Error);
   o = FitOptions{};
   o.pole_list = {0.05, 0.051};  // closer than min_pole_ratio
   EXPECT_THROW(fit(s, o, nullptr), Error);

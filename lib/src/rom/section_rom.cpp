@@ -69,7 +69,7 @@ SectionRom::SectionRom(std::shared_ptr<const ModelTable> model, Options options)
   grid_poles_.assign(nP_, 0.0);
   if (nP_ > 0) model_->poles(d.mach.front(), d.alpha_deg.front(), grid_poles_);
   const std::size_t w = nC_ + nP_;
-  x_.assign(nP_ * nL_, 0.0);
+  x_.assign(nP_ * nH_, 0.0);
   coef_prev_.assign(w, 0.0);
   coef_.assign(w, 0.0);
   coef_tmp_.assign(w, 0.0);
@@ -164,7 +164,11 @@ void SectionRom::output(std::span<const double> x, const SectionInputs& in, std:
       if (!(nonlinear && (static_cast<int>(m) == iW0_ || static_cast<int>(m) == iD0_))) uf += C0[l * nH + m] * h[m];
       uf += bU * C1[l * nH + m] * hdot[m];
     }
-    for (std::size_t n = 0; n < nP; ++n) uf += x[n * nL + l];
+    for (std::size_t n = 0; n < nP; ++n) {
+      const double* C = C0 + (n + 2) * nL * nH + l * nH;  // C_{n+1}, row of load l
+      const double* xn = x.data() + n * nH;
+      for (std::size_t m = 0; m < nH; ++m) uf += C[m] * xn[m];
+    }
     out.f[static_cast<std::size_t>(load_kind_[l])] = (nonlinear ? fs_[static_index_[l]] : 0.0) + uf * inv_U;
   }
   out.out_of_grid = flags;
@@ -186,7 +190,7 @@ void SectionRom::step(double dt, const SectionInputs& in, SectionLoads& out, con
     throw InputError("", "SectionRom::step: dt", fmt::format("time step {} s must be finite and > 0", dt));
   if (!started_) reset(in);
   check_inputs(in);
-  const std::size_t nL = nL_, nH = nH_, nP = nP_, nc = nC_;
+  const std::size_t nH = nH_, nP = nP_, nc = nC_;
   // same schedule point as the previous step (constant conditions): reuse its coefficients
   const bool same_point = in.U == U_prev_ && in.alpha == alpha_prev_ &&
                           (!opt_.schedule_on_effective_alpha || in.hdot == hdot_prev_);
@@ -200,7 +204,8 @@ void SectionRom::step(double dt, const SectionInputs& in, SectionLoads& out, con
   motions(in, h_);
   for (std::size_t m = 0; m < nH; ++m) dh_[m] = h_[m] - h_prev_[m];
 
-  // Exact lag-state update for h linear in reduced time over the step.
+  // Exact lag-state update for h linear in reduced time over the step (coefficient-free: the
+  // states are lagged motions). Per-point poles: gamma is the mean of both ends of the step.
   const double ds = 0.5 * (U_prev_ + in.U) * dt / b_;
   // exp() factors depend on gamma ds only: constant speed, step and poles reuse them
   if (poles_scheduled_ || ds != ds_prev_) {
@@ -213,14 +218,9 @@ void SectionRom::step(double dt, const SectionInputs& in, SectionLoads& out, con
     ds_prev_ = ds;
   }
   for (std::size_t n = 0; n < nP; ++n) {
-    const double* Cp = coef_prev_.data() + (n + 2) * nL * nH;
-    const double* Cn = coef_.data() + (n + 2) * nL * nH;
-    for (std::size_t l = 0; l < nL; ++l) {
-      double src = 0;
-      for (std::size_t m = 0; m < nH; ++m) src += (Cp[l * nH + m] + Cn[l * nH + m]) * dh_[m];
-      double& xs = x_[n * nL + l];
-      xs = decay_[n] * xs + phi_[n] * 0.5 * src;
-    }
+    const double d = decay_[n], p = phi_[n];
+    double* xn = x_.data() + n * nH;
+    for (std::size_t m = 0; m < nH; ++m) xn[m] = d * xn[m] + p * dh_[m];
   }
 
   if (acc) motion_rates(in, *acc, hdot_);
@@ -247,20 +247,16 @@ void SectionRom::set_states(std::span<const double> x) {
 void SectionRom::derivatives(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc,
                              std::span<double> xdot) {
   check_inputs(in);
-  const std::size_t nL = nL_, nH = nH_, nP = nP_, nc = nC_;
+  const std::size_t nH = nH_, nP = nP_, nc = nC_;
   if (x.size() < n_states() || xdot.size() < n_states())
     throw Error(fmt::format("SectionRom::derivatives: state spans must hold {} values", n_states()));
+  // the state equation needs only the poles (and the grid check of the schedule point)
   schedule(in, coef_tmp_);
   motion_rates(in, acc, hdot_);
   const double Ub = in.U / b_;
   for (std::size_t n = 0; n < nP; ++n) {
-    const double* C = coef_tmp_.data() + (n + 2) * nL * nH;
     const double lam = Ub * coef_tmp_[nc + n];
-    for (std::size_t l = 0; l < nL; ++l) {
-      double src = 0;
-      for (std::size_t m = 0; m < nH; ++m) src += C[l * nH + m] * hdot_[m];
-      xdot[n * nL + l] = -lam * x[n * nL + l] + src;
-    }
+    for (std::size_t m = 0; m < nH; ++m) xdot[n * nH + m] = -lam * x[n * nH + m] + hdot_[m];
   }
 }
 

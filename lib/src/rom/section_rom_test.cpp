@@ -305,9 +305,9 @@ TEST(RomSection, TheodorsenMultiHarmonicPitch) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// (d) Exact discretisation: a pitch ramp (W0 linear in t) then hold. With constant U and
-// coefficients, each lag state solves x' = -lam x + C r exactly:
-//   ramp:  x(t) = C r (1 - e^{-lam t}) / lam,   hold: x(t) = x(T) e^{-lam (t - T)}.
+// (d) Exact discretisation: a pitch ramp (W0 linear in t) then hold. With constant U, the W0 lag
+// state of each pole solves x' = -lam x + r exactly (the other motions stay 0):
+//   ramp:  x(t) = r (1 - e^{-lam t}) / lam,   hold: x(t) = x(T) e^{-lam (t - T)}.
 constexpr double kDiscretisationTol = 1e-12;  // relative to max |x|: roundoff only
 
 TEST(RomSection, ExactDiscretisationOfStepResponse) {
@@ -336,11 +336,10 @@ TEST(RomSection, ExactDiscretisationOfStepResponse) {
     rf.step(dt, in, out);
     for (std::size_t n = 0; n < 2; ++n) {
       const double lam = U / b * flat.poles(0, 0, n);
-      for (std::size_t l = 0; l < 3; ++l) {
-        const double C = flat.coefficients(0, 0, n + 2, l, 0);  // W0 column
-        const double xT = C * r * (1 - std::exp(-lam * std::min(t, T))) / lam;
+      for (std::size_t m = 0; m < 3; ++m) {  // motions W0 W1 D0: only W0 moves
+        const double xT = m == 0 ? r * (1 - std::exp(-lam * std::min(t, T))) / lam : 0.0;
         const double x = t <= T ? xT : xT * std::exp(-lam * (t - T));
-        max_err = std::max(max_err, std::abs(rf.states()[n * 3 + l] - x));
+        max_err = std::max(max_err, std::abs(rf.states()[n * 3 + m] - x));
         max_x = std::max(max_x, std::abs(x));
       }
     }
@@ -406,6 +405,66 @@ TEST(RomSection, DerivativeInterfaceMatchesStepWithVaryingSpeed) {
   }
   EXPECT_GT(hi - lo, 0.1);
   EXPECT_LT(err / (hi - lo), kDerivativeTol);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scheduled lag coefficients (the output-scheduled form, design §4). Pitch A sin(w t) about the
+// middle of a table whose slow-pole coefficients C_2 vary linearly with alpha (everything else
+// constant in alpha): the loads' mean must stay at the static value. In the reference's
+// input-scheduled form x' = -lam x + C_2(alpha(t)) hdot the product C_2(alpha) * hdot_W1
+// (hdot_W1 = b alphaddot = -b A w^2 sin) has the mean -C_2,W1' b A^2 w^2 / 2, which the lag
+// state integrates with gain 1/lam: exact mean cl offset -C_2,W1' k^2 A^2 / (2 gamma)
+// = -0.0349 for the values below (17x kMeanOffsetTol; the old form, run: -0.0349).
+// In the output-scheduled form the states are lagged motions x = G h, G = ik / (ik + gamma), and
+// the only rectified term is the bounded C_2'(alpha - alpha0) * x, mean
+//   cl offset = 1/2 sum_m Re(C_2,m' (-i A) conj(G h_m)),  h_W0 = -i A, h_W1 = k A  (per U),
+// exact here (coefficients linear in alpha, states linear in the motion): 4.1e-4.
+constexpr double kMeanOffsetTol = 2e-3;  // |mean cl - static cl|, issue: scheduled slow poles
+// Mean of the discrete solution vs the closed form above: the exact-exponential step has zero DC
+// gain and the sampled mean over whole periods is exact for harmonics, so only the O((w dt)^2)
+// = 2.5e-4 relative amplitude/phase error of the 2nd-order product remains (on 4.1e-4; measured
+// 4.5e-10).
+constexpr double kRectificationTol = 1e-6;
+
+TEST(RomSection, ScheduledSlowPoleKeepsStaticMeanInPitch) {
+  constexpr double kGammaSlow = 0.005, kAlphaMidDeg = 2.0;
+  ModelData md = romtest::synthetic_model({kGammaSlow, 0.1});
+  const double dC_W0 = 0.2 / (4 * kPi / 180), dC_W1 = 2.0 / (4 * kPi / 180);  // per rad of alpha
+  for (std::size_t i = 0; i < 2; ++i)
+    for (std::size_t j = 0; j < md.alpha_deg.size(); ++j) {
+      const double da = (md.alpha_deg[j] - kAlphaMidDeg) * kPi / 180;
+      for (std::size_t t = 0; t < 4; ++t)
+        for (std::size_t l = 0; l < 3; ++l)
+          for (std::size_t h = 0; h < 3; ++h) {
+            double& c = md.coefficients(i, j, t, l, h);
+            if (t == 0 && (h == 0 || h == 2)) continue;  // polar slopes (replaced by the nonlinear form)
+            c = std::sin(1.0 + 2.0 * static_cast<double>(t) + 0.9 * static_cast<double>(l) + 1.7 * static_cast<double>(h));
+            // slow pole, W0 and W1 columns: linear in alpha through the grid (PCHIP reproduces it)
+            if (t == 2 && h == 0) c += dC_W0 * da;
+            if (t == 2 && h == 1) c += dC_W1 * da;
+          }
+    }
+  auto model = std::make_shared<const ModelTable>(md);
+  SectionRom rom(model);
+  const double U = md.mach[0] * md.speed_of_sound_mps, b = rom.semichord();
+  constexpr double k = 0.2, A = 1.0 * kPi / 180;
+  constexpr std::size_t kPerPeriod = 400, kPeriods = 128, kMeanPeriods = 8;  // 4000 semichords: e^-20
+  const double w = k * U / b, dt = 2 * kPi / w / kPerPeriod;
+  std::vector<double> t;
+  std::vector<std::array<double, 4>> f;
+  drive(rom, U, kAlphaMidDeg * kPi / 180, 0.0, {{k, A, 0.0, 0.0}}, dt, kPeriods * kPerPeriod, t, f);
+  double mean = 0;
+  for (std::size_t j = f.size() - kMeanPeriods * kPerPeriod; j < f.size(); ++j) mean += f[j][0];
+  mean /= static_cast<double>(kMeanPeriods * kPerPeriod);
+  const double f_static = romtest::polar(0, md.mach[0], kAlphaMidDeg * kPi / 180, 0.0);
+  const cd G = cd(0, k) / (cd(0, k) + kGammaSlow);  // lag filter of the slow pole
+  const cd h_W0(0, -A), h_W1(k * A, 0);
+  const cd Ci(0, -A);
+  const double expected = 0.5 * ((Ci * dC_W0 * std::conj(G * h_W0)).real() + (Ci * dC_W1 * std::conj(G * h_W1)).real());
+  const double old_form = -dC_W1 * k * k * A * A / (2 * kGammaSlow);  // input-scheduled form, see above
+  EXPECT_GT(std::abs(old_form), 10 * kMeanOffsetTol);  // the case does separate the two forms
+  EXPECT_LT(std::abs(mean - f_static), kMeanOffsetTol) << "mean " << mean << " static " << f_static;
+  EXPECT_NEAR(mean - f_static, expected, kRectificationTol);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -22,6 +22,7 @@
 #include "aerorom/timehistory.hpp"
 #include "spectral/assemble.hpp"
 #include "spectral/harmonic.hpp"
+#include "spectral/zero_extrapolation.hpp"
 
 namespace aerorom {
 
@@ -376,19 +377,18 @@ Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, Inges
             s.uncertainty(iM, iA, 0, l, col(Motion::D0)) = s.uncertainty(iM, iA, 1, l, col(Motion::D0));
           }
         }
-        // W1, D1: linear extrapolation of the real part from the two lowest k, imaginary part 0.
+        // W1, D1: weighted a + b k^2 fit of the real part over the lowest (up to 3) data k,
+        // imaginary part 0 (zero_extrapolation.hpp, schemas/spectra.md).
         for (Motion m : {Motion::W1, Motion::D1}) {
           const auto j = col(m);
           if (j == nm) continue;
-          if (nK < 3) {
-            s.Q(iM, iA, 0, l, j) = s.Q(iM, iA, 1, l, j).real();
-            s.uncertainty(iM, iA, 0, l, j) = s.uncertainty(iM, iA, 1, l, j);
-          } else {
-            const double k1 = s.k[1], k2 = s.k[2], w1 = k2 / (k2 - k1), w2 = -k1 / (k2 - k1);
-            s.Q(iM, iA, 0, l, j) = w1 * s.Q(iM, iA, 1, l, j).real() + w2 * s.Q(iM, iA, 2, l, j).real();
-            s.uncertainty(iM, iA, 0, l, j) =
-                std::hypot(w1 * s.uncertainty(iM, iA, 1, l, j), w2 * s.uncertainty(iM, iA, 2, l, j));
-          }
+          const std::size_t n0 = std::min(spectral::kZeroFitPoints, nK - 1);
+          std::vector<double> kk(n0), re(n0), sg(n0);
+          for (std::size_t t = 0; t < n0; ++t)
+            kk[t] = s.k[t + 1], re[t] = s.Q(iM, iA, t + 1, l, j).real(), sg[t] = s.uncertainty(iM, iA, t + 1, l, j);
+          const auto z = spectral::extrapolate_real_to_zero(kk, re, sg);
+          s.Q(iM, iA, 0, l, j) = z.value;
+          s.uncertainty(iM, iA, 0, l, j) = z.sigma;
         }
       }
     }

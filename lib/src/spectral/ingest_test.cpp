@@ -127,6 +127,16 @@ TEST(SpectralIngest, TheodorsenThroughCsvFilesWithinAcceptance) {
   constexpr double kSlopeTol = 1e-2;  // 1e-5 noise / 2 deg spacing ~ 3e-4 per rad, margin
   EXPECT_NEAR(s.Q(0, 0, 0, 0, 0).real(), 2 * kPi, kSlopeTol);
   EXPECT_EQ(s.Q(0, 0, 0, 0, 1).imag(), 0.0);
+  // W1: weighted a + b k^2 fit over k = 0.02, 0.04, 0.06 (zero_extrapolation.hpp); exact values
+  // Q_cl,W1(0) = 2 pi (the even-in-k model's truncation bias there is -3.2 %, plus the noise) and
+  // Q_cm,W1(0) = -pi/4 (Re Q_cm,W1 is constant: only the noise).
+  constexpr double kClW1ZeroRelTol = 0.05;
+  constexpr double kCmW1ZeroTol = 5e-3;
+  std::printf("Q(0) via ingest(): Q_cl,W1 = %.5f +- %.2g, Q_cm,W1 = %.6f +- %.2g\n", s.Q(0, 0, 0, 0, 1).real(),
+              s.uncertainty(0, 0, 0, 0, 1), s.Q(0, 0, 0, 1, 1).real(), s.uncertainty(0, 0, 0, 1, 1));
+  EXPECT_NEAR(s.Q(0, 0, 0, 0, 1).real(), 2 * kPi, kClW1ZeroRelTol * 2 * kPi);
+  EXPECT_NEAR(s.Q(0, 0, 0, 1, 1).real(), -kPi / 4, kCmW1ZeroTol);
+  EXPECT_GT(s.uncertainty(0, 0, 0, 0, 1), 0.0);
   // Round trip through the file.
   const auto h5 = (c.dir / "spectra.h5").string();
   write_spectra(h5, s);
