@@ -62,7 +62,9 @@ struct FitOptions {
   double min_pole_ratio = 1.05;
   // Refine poles with Ceres (false: fixed Bode / pole_list poles).
   bool refine = true;
-  // Weights: every entry is scaled by 1 / max_k |Q_ij| (so cd and cm count like cl). With
+  // Weights: every entry is scaled by 1 / max(max_k |Q_ij|, 3 rms_k sigma_ij) (so cd and cm count
+  // like cl, and an entry that is mostly noise, e.g. cd at alpha = 0, does not steer the poles;
+  // reported errors stay relative to max_k |Q_ij|). With
   // use_uncertainty, each data value is further weighted by scale / max(sigma, 1e-3 scale).
   bool use_uncertainty = false;
   // Extra equality constraints: Q~(ik) = Q(ik) exactly at these data frequencies (k > 0, each

@@ -623,22 +623,40 @@ TimeHistory read_run(const CaseRun& run, const Case& c) {
   // nose-up (+y) component of d x F is d_z F_x - d_x F_z = -(x_ref - 0.25) c (L cos a + D sin a).
   // Check: lift ahead of an aft reference pitches the nose up about it, so M_c4 < M_ref. In
   // coefficients: cm_c4 = cm_ref - (x_ref - 0.25) (cl cos a + cd sin a).
-  // The reference point is taken to move with the airfoil (an OpenFOAM CofR fixed in space while
-  // the airfoil plunges adds a lever arm of order plunge amplitude * cd, not corrected here).
+  // OpenFOAM's forceCoeffs CofR is fixed in space while the mesh moves (solidBody motion), so for
+  // OpenFOAM runs the reference is the point where x_ref sat at rest (mean angle, no plunge), and
+  // the quarter chord moves away from it: plunge y(t) along liftDir (+z here) and, for a pitch axis
+  // x_a != 1/4, the rotation of c/4 about the axis. With d = r_ref - r_c4(t) in wind axes,
+  //   cm_c4 = cm_ref + (d_z cd - d_x cl) / c,
+  // which for y = 0 and alpha = alpha_mean is the moving-reference formula above. Other formats
+  // (our CSV: loads already about c/4; SU2: its moment origin follows rigid motion) keep the
+  // moving-reference transfer.
   double x_ref = 0.25;
   if (run.moment_ref_c_given) x_ref = run.moment_ref_c;
   else if (th.header_cofr_x_m) x_ref = *th.header_cofr_x_m / c.chord_m;  // leading edge at the origin
-  if (x_ref != 0.25 && th.has(Load::cm)) {
+  const bool fixed_ref = run.format == RunFormat::openfoam || run.format == RunFormat::openfoam_foundation;
+  const bool moves = fixed_ref && (run.motion == MotionKind::plunge || (run.motion == MotionKind::pitch && run.pitch_axis_c != 0.25));
+  if ((x_ref != 0.25 || moves) && th.has(Load::cm)) {
     if (!th.has(Load::cl) || !th.has(Load::cd))
       throw InputError(run.path, fmt::format("runs[{}].moment_ref_c", run.index),
                        fmt::format("moving cm from x/c = {} to c/4 needs both cl and cd columns", x_ref));
     const auto& cl = th.of(Load::cl);
     const auto& cd = th.of(Load::cd);
+    constexpr double deg = std::numbers::pi / 180.0;
+    const double xa = run.pitch_axis_c, am = run.alpha_deg * deg;
     for (std::size_t li = 0; li < th.loads.size(); ++li)
       if (th.loads[li] == Load::cm)
         for (std::size_t i = 0; i < n; ++i) {
-          const double a = th.alpha_deg[i] * std::numbers::pi / 180.0;
-          th.load[li][i] -= (x_ref - 0.25) * (cl[i] * std::cos(a) + cd[i] * std::sin(a));
+          const double a = th.alpha_deg[i] * deg;
+          if (!fixed_ref) {
+            th.load[li][i] -= (x_ref - 0.25) * (cl[i] * std::cos(a) + cd[i] * std::sin(a));
+            continue;
+          }
+          // positions relative to the pitch axis at rest, in chords; chord direction (cos a, -sin a)
+          const double ref_x = (x_ref - xa) * std::cos(am), ref_z = -(x_ref - xa) * std::sin(am);
+          const double c4_x = (0.25 - xa) * std::cos(a), c4_z = th.plunge_c[i] - (0.25 - xa) * std::sin(a);
+          const double dx = ref_x - c4_x, dz = ref_z - c4_z;
+          th.load[li][i] += dz * cd[i] - dx * cl[i];
         }
   }
   return th;

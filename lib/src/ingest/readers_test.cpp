@@ -113,9 +113,10 @@ TEST(IngestReaders, OpenFoamFoundationSignAndMomentTransfer) {
   EXPECT_NEAR(th.of(Load::cm)[3], -0.015, kPrintTol);
   Case c = load_case(kData + "/case_foreign.json");
   auto r = read_run(c.runs[1], c);
-  // CofR at the leading edge (x = 0): cm_c4 = cm_le - (0 - 0.25) (cl cos a + cd sin a).
-  const double a = 2 * kPi / 180;
-  EXPECT_NEAR(r.of(Load::cm)[3], -0.015 + 0.25 * (0.3 * std::cos(a) + 0.012 * std::sin(a)), kPrintTol);
+  // CofR at the leading edge (x = 0), fixed in space while the airfoil plunges by y along liftDir:
+  // cm_c4 = cm_le - (0 - 0.25) (cl cos a + cd sin a) - y cd.
+  const double a = 2 * kPi / 180, y = r.plunge_c[3];
+  EXPECT_NEAR(r.of(Load::cm)[3], -0.015 + 0.25 * (0.3 * std::cos(a) + 0.012 * std::sin(a)) - y * 0.012, kPrintTol);
   // Synthesised plunge with phase 90 deg.
   EXPECT_NEAR(r.plunge_c[3], 0.01 * std::cos(kOmega * r.time_s[3]), 1e-12);
   EXPECT_EQ(r.alpha_deg[3], 2);

@@ -29,6 +29,10 @@ namespace {
 
 constexpr double kKMatchTol = 1e-9;         // constrain_k must equal a data k to this (absolute)
 constexpr double kUncertaintyFloor = 1e-3;  // sigma floor, fraction of the entry scale
+// Default weights: an entry whose data are mostly noise (its largest |Q| within a few sigma of its
+// own measurement uncertainty, e.g. cd at alpha = 0) must not steer the shared poles. The weight
+// scale of an entry is max(max_k |Q_ij|, kNoiseSigmas * rms_k sigma_ij).
+constexpr double kNoiseSigmas = 3.0;
 constexpr double kZeroScale = 1e-12;        // entry scale below this x the point's largest: "zero entry"
 constexpr double kRankTol = 1e-11;          // relative column-pivoted-QR rank threshold (scaled columns)
 constexpr double kPenaltyGain = 10.0;       // pole-distinctness penalty, x sqrt(2 initial cost)
@@ -418,11 +422,21 @@ Setup prepare(const Spectra& s, const FitOptions& o) {
       const double big = P.scale.maxCoeff();
       for (Eigen::Index e = 0; e < P.scale.size(); ++e)
         if (P.scale(e) <= kZeroScale * big) P.scale(e) = big > 0 ? big : 1.0;
+      const bool have_sigma = s.uncertainty.size() == s.Q.size();
       for (std::size_t l = 0; l < nl; ++l)
         for (std::size_t h = 0; h < nh; ++h) {
           const auto e = static_cast<Eigen::Index>(l * nh + h);
+          double wscale = P.scale(e);
+          if (have_sigma && K > 0) {
+            double ss = 0;
+            for (std::size_t q = 0; q < K; ++q) {
+              const double sig = s.uncertainty(i, j, q + 1, l, h);
+              ss += std::isfinite(sig) ? sig * sig : 0.0;
+            }
+            wscale = std::max(wscale, kNoiseSigmas * std::sqrt(ss / static_cast<double>(K)));
+          }
           for (std::size_t q = 0; q < K; ++q) {
-            double w = 1.0 / P.scale(e);
+            double w = 1.0 / wscale;
             if (o.use_uncertainty) {
               const double sig = s.uncertainty(i, j, q + 1, l, h);
               w = 1.0 / std::max(std::isfinite(sig) ? sig : 0.0, kUncertaintyFloor * P.scale(e));

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Issue 5: the pipeline on the committed OpenFOAM runs (no OpenFOAM needed): ingest through the
+# OpenFOAM reader, fit with as many poles as the data frequencies support, validate against the
+# same runs. Grid points where only one of pitch/plunge has finished are left out (the run script
+# adds runs to the manifest as they complete).
+# Env: AEROROM (CLI), SRC (source dir), WORK (scratch dir).
+set -euo pipefail
+: "${AEROROM:?}" "${SRC:?}" "${WORK:?}"
+rm -rf "$WORK"; mkdir -p "$WORK"; cd "$WORK"
+of="$SRC/sample_cfd/openfoam"
+/usr/bin/python3 - "$of/case.json" case.json <<'PY'
+import json, os, sys, collections
+src, dst = sys.argv[1], sys.argv[2]
+c = json.load(open(src))
+base = os.path.dirname(os.path.abspath(src))
+kinds = collections.defaultdict(set)
+for r in c["runs"]:
+    if r["motion"] != "steady":
+        kinds[(r["mach"], r["alpha_deg"], r["k"])].add(r["motion"])
+keep = []
+for r in c["runs"]:
+    if r["motion"] == "steady" or kinds[(r["mach"], r["alpha_deg"], r["k"])] >= {"pitch", "plunge"}:
+        r = dict(r); r["file"] = os.path.join(base, r["file"]); keep.append(r)
+c["runs"] = keep
+json.dump(c, open(dst, "w"), indent=1)
+ks = sorted({k for (_, _, k), v in kinds.items() if v >= {"pitch", "plunge"}})
+print(len(ks)); open("nk", "w").write(str(len(ks)))
+PY
+nk=$(cat nk)
+if (( nk < 2 )); then echo "openfoam_pipeline: fewer than 2 complete frequencies committed"; exit 1; fi
+maxp=$((nk - 1))
+
+# asking for more poles than the frequencies support is refused, with the limit in the message
+if "$AEROROM" build case.json -o too_many.h5 --poles $((maxp + 1)) -q 2> err.txt; then
+  echo "too many poles accepted"; exit 1
+fi
+grep -q "use --poles <= $maxp" err.txt || { cat err.txt; exit 1; }
+[[ ! -e too_many.h5 ]] || { echo "output left behind"; exit 1; }
+
+# the default is capped to what the data determine
+"$AEROROM" build case.json -o model.h5 --spectra spectra.h5 --json -q > build.json
+/usr/bin/python3 - "$maxp" <<'PY'
+import json, sys
+maxp = int(sys.argv[1])
+b = json.load(open("build.json"))
+assert b["n_poles"] == maxp, (b["n_poles"], maxp)
+assert b["ingest"]["status"] in ("ok", "warning"), b["ingest"]
+print("fit:", b["message"])
+PY
+"$AEROROM" inspect spectra.h5 > inspect.txt
+"$AEROROM" validate model.h5 case.json -o report --json -q > validate.json || true
+/usr/bin/python3 - <<'PY'
+import json
+m = json.load(open("report/metrics.json"))
+osc = [r for r in m["runs"] if r["motion"] in ("pitch", "plunge")]
+assert osc, "no oscillatory runs validated"
+for r in osc:
+    cl = r["loads"]["cl"]
+    print(r["file"].split("/")[-2], "cl amp %.2f %% phase %.2f deg nrmse %.2f %%" %
+          (cl["amplitude_error_pct"], cl["phase_error_deg"], cl["nrmse_pct"]))
+    # the ROM reproduces the CFD lift it was fitted to (RANS at M 0.5, 1 deg): amplitude within
+    # 5 % of peak-to-peak, phase within 5 deg
+    assert abs(cl["amplitude_error_pct"]) < 5 and abs(cl["phase_error_deg"]) < 5, r
+PY
+echo "openfoam_pipeline: ok"
