@@ -34,6 +34,11 @@ RE = 4.0e6                 # XFOIL Reynolds number (all Mach)
 XFOIL_ALPHAS = (-4, 17)    # XFOIL sweep, deg, step 1
 MICROFLAP_XC = 0.94
 MF_FULL = 0.015            # full deployment, fraction of chord
+# Steady microflap runs at intermediate deployments (fraction of chord), so the static polars'
+# delta axis resolves the concave increment f(x): 0, 1/4, 1/2, 3/4, 1 of MF_FULL. Listed at the
+# END of the manifest (after every run of the original 0 / MF_FULL design) so the run indices,
+# and hence the per-run random streams, of the original runs are unchanged.
+MF_STEADY_EXTRA = (0.00375, 0.0075, 0.01125)
 CYCLES, STEPS = 4, 400     # oscillatory runs: 4 cycles x 400 samples
 STEADY_SAMPLES = 800       # steady runs: 800 samples over STEADY_S semichords of travel
 STEADY_S = 100.0
@@ -353,17 +358,24 @@ def write_atomic(path, data):
 
 
 # ---------------------------------------------------------------- dataset
+def steady_entry(m, a, d):
+    """Manifest entry of a steady run; deployed ones are named by the shortest decimal of d
+    (d0.015, d0.00375, d0.0075, d0.01125)."""
+    tag = "_steady" if d == 0 else f"_d{d:g}_steady"
+    r = {"file": f"runs/M{m:.2f}_a{a:03d}{tag}.csv", "mach": m, "alpha_deg": a, "motion": "steady"}
+    if d:
+        r["delta_mean"] = d
+    return r
+
+
 def run_list(grid):
+    """Manifest runs. Run i's random stream is SeedSequence([SEED, i]): new runs are appended
+    (MF_STEADY_EXTRA last), never inserted, so existing runs keep their bytes."""
     runs = []
     for m in grid["mach"]:
         for a in grid["steady_alpha"]:
             for d in (0.0, MF_FULL):
-                tag = "_steady" if d == 0 else f"_d{d:.3f}_steady"
-                r = {"file": f"runs/M{m:.2f}_a{a:03d}{tag}.csv", "mach": m, "alpha_deg": a,
-                     "motion": "steady"}
-                if d:
-                    r["delta_mean"] = d
-                runs.append(r)
+                runs.append(steady_entry(m, a, d))
         for a in grid["alpha"]:
             for k in grid["k"]:
                 for mo in MOTIONS:
@@ -372,6 +384,10 @@ def run_list(grid):
                     if mo == "pitch":
                         r["pitch_axis_c"] = 0.25
                     runs.append(r)
+    for m in grid["mach"]:
+        for a in grid["steady_alpha"]:
+            for d in MF_STEADY_EXTRA:
+                runs.append(steady_entry(m, a, d))
     return runs
 
 

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Write a small case manifest for the report/export tests: a subset of sample_cfd/naca0012_microflap
-(Mach 0.5, alpha 2 and 6 deg, k 0.05 and 0.2, every motion, the steady runs at 0..8 deg) with
+(Mach 0.5, alpha 2 and 6 deg, k 0.05, 0.1 and 0.2, every motion, the steady runs at 0..8 deg) with
 absolute file paths, plus one multi-harmonic "general" pitch run made from two of the sample's
 pitch runs (superposed records of the same condition are NOT used: the general run is a copy of a
 pitch run with motion "general", so validate must treat it without assuming sinusoidal input).
@@ -19,7 +19,7 @@ keep = []
 for r in case["runs"]:
     if r["mach"] != 0.5:
         continue
-    if r["motion"] != "steady" and (r.get("alpha_deg") not in (2, 6) or r.get("k") not in (0.05, 0.2)):
+    if r["motion"] != "steady" and (r.get("alpha_deg") not in (2, 6) or r.get("k") not in (0.05, 0.1, 0.2)):
         continue
     if r["motion"] == "steady" and not 0 <= r["alpha_deg"] <= 8:
         continue

@@ -35,12 +35,24 @@ def write(path):
         vals[i, :, 0, 0] = 2 * pi * a / np.sqrt(1 - M * M)
         vals[i, :, 0, 1] = -0.01 * a
         vals[i, :, 0, 2] = 0.008 + 0.1 * a * a
+    write_table(path, case_name="jones", airfoil="thin airfoil", software="tests/rom_model.py",
+                source_manifest="none", fit_options="{}", mach=mach, alpha=alpha, loads=loads, motions=motions,
+                poles=np.tile(poles, (nM, nA, 1)), coefficients=coeffs, static_alpha=sa, static_values=vals,
+                max_rel_error=np.full((nM, nA, 3, 2), 1e-4))
+
+
+def write_table(path, *, case_name, airfoil, software, source_manifest, fit_options, mach, alpha, loads, motions,
+                poles, coefficients, static_alpha, static_values, max_rel_error, fmt="aerorom-model/1.0"):
+    """Write an aerorom-model/1 file (schemas/model.md) of the given content: grid (mach, alpha),
+    poles [M][alpha][pole] (grid-shared), coefficients [M][alpha][term][load][motion], static
+    polars on (mach, static_alpha, delta = {0}), max_rel_error [M][alpha][load][motion] (rms = max / 3).
+    Attributes are fixed-length ASCII, as the C++ writer produces; `fmt` is the format attribute."""
     asc = h5py.string_dtype("ascii")
     with h5py.File(path, "w") as f:
-        for k, v in [("format", "aerorom-model/1.0"), ("software", "tests/rom_model.py"),
-                     ("created", "2024-01-01T00:00:00Z"), ("source_manifest", "none"),
-                     ("source_manifest_sha256", "0" * 64), ("fit_options", "{}"), ("case_name", "jones"),
-                     ("airfoil", "thin airfoil"), ("control_surface", "none")]:
+        for k, v in [("format", fmt), ("software", software), ("created", "2024-01-01T00:00:00Z"),
+                     ("source_manifest", source_manifest), ("source_manifest_sha256", "0" * 64),
+                     ("fit_options", fit_options), ("case_name", case_name), ("airfoil", airfoil),
+                     ("control_surface", "none")]:
             f.attrs[k] = s(v)
         for k, v in [("control_x_c", 0.0), ("chord_m", 0.5), ("speed_of_sound_mps", 340.0)]:
             f.attrs[k] = np.float64(v)
@@ -55,20 +67,18 @@ def write(path):
         ds("grid/alpha_deg", alpha, "deg")
         ds("names/loads", np.array(loads, dtype=object), "1", asc)
         ds("names/motions", np.array(motions, dtype=object), "1", asc)
-        p = ds("rom/poles", np.tile(poles, (nM, nA, 1)), "1")
+        p = ds("rom/poles", poles, "1")
         p.attrs["sharing"] = s("grid")
-        p.attrs["n_poles"] = np.int64(nP)
-        ds("rom/coefficients", coeffs, "1")
+        p.attrs["n_poles"] = np.int64(np.shape(poles)[-1])
+        ds("rom/coefficients", coefficients, "1")
         ds("static/mach", mach, "1")
-        ds("static/alpha_deg", sa, "deg")
+        ds("static/alpha_deg", static_alpha, "deg")
         ds("static/delta", np.array([0.0]), "1")
         ds("static/loads", np.array(loads, dtype=object), "1", asc)
-        ds("static/values", vals, "1")
-        err = np.full((nM, nA, 3, 2), 1e-4)
-        ds("metrics/max_rel_error", err, "1")
-        ds("metrics/rms_rel_error", err / 3, "1")
+        ds("static/values", static_values, "1")
+        ds("metrics/max_rel_error", max_rel_error, "1")
+        ds("metrics/rms_rel_error", max_rel_error / 3, "1")
         f.create_group("provenance").attrs["fit_termination"] = s("CONVERGENCE")
-
 
 if __name__ == "__main__":
     write(sys.argv[1])

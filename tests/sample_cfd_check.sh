@@ -12,5 +12,25 @@ if (( size > 40000000 )); then echo "sample dataset is $size bytes > 40 MB"; exi
 # Subset mode writes the same bytes as the full run (per-run seeds).
 /usr/bin/python3 "$SRC/scripts/gen_sample_cfd.py" --out "$WORK/sub" --only 'runs/M0.70_a010_*' >/dev/null
 for f in "$WORK"/sub/runs/*.csv; do cmp "$f" "$WORK/case/runs/$(basename "$f")"; done
-test "$(ls "$WORK"/sub/runs | wc -l)" -eq 14
+# M 0.7, alpha 10: 5 steady (microflap 0, 0.00375, 0.0075, 0.01125, 0.015) + 4 k x 3 motions.
+test "$(ls "$WORK"/sub/runs | wc -l)" -eq 17
+# Manifest: 399 runs; every steady (M, alpha) has the 5-node delta axis; the 246 runs of the
+# original 0 / 1.5 %c design come first (their index = their random stream, so their bytes are fixed).
+/usr/bin/python3 - "$SRC/sample_cfd/naca0012_microflap/case.json" <<'PY'
+import collections, json, sys
+runs = json.load(open(sys.argv[1]))["runs"]
+assert len(runs) == 399, len(runs)
+deltas = collections.defaultdict(list)
+for r in runs:
+    if r["motion"] == "steady":
+        deltas[(r["mach"], r["alpha_deg"])].append(r.get("delta_mean", 0.0))
+assert len(deltas) == 3 * 17, len(deltas)
+for key, d in deltas.items():
+    assert sorted(d) == [0.0, 0.00375, 0.0075, 0.01125, 0.015], (key, d)
+assert all(r.get("delta_mean", 0.0) in (0.0, 0.015) for r in runs[:246])
+assert all(r.get("delta_mean") in (0.00375, 0.0075, 0.01125) for r in runs[246:])
+for r in runs:
+    if r["motion"] == "steady" and "delta_mean" in r:
+        assert r["file"].endswith("_d%g_steady.csv" % r["delta_mean"]), r
+PY
 echo "sample_cfd_check: OK ($(cat "$WORK/gen.log"))"

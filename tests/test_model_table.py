@@ -1,4 +1,4 @@
-"""CLI check of model tables: a model file written independently with h5py from the layout in
+"""CLI check of model tables: a model file written independently with h5py (tests/rom_model.py) from the layout in
 schemas/model.md is accepted by `aerorom inspect` (text and --json), and a file of an unknown
 major version is refused with exit 1 and advice. Env: AEROROM (CLI), WORK (scratch dir)."""
 import json
@@ -7,8 +7,10 @@ import shutil
 import subprocess
 import sys
 
-import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rom_model  # noqa: E402  (the shared h5py model writer)
 
 AEROROM = os.environ["AEROROM"]
 WORK = os.environ["WORK"]
@@ -16,47 +18,16 @@ shutil.rmtree(WORK, ignore_errors=True)
 os.makedirs(WORK)
 
 
-def s(v):  # fixed-length ASCII attribute, as the C++ writer produces
-    return np.bytes_(v)
-
-
 def write_model(path, fmt="aerorom-model/1.0"):
     mach, alpha = np.array([0.3, 0.5, 0.7]), np.array([-2.0, 0.0, 4.0, 8.0])
-    loads, motions, n_poles = ["cl", "cm", "cd"], ["W0", "W1"], 2
-    asc = h5py.string_dtype("ascii")
-    with h5py.File(path, "w") as f:
-        for k, v in [("format", fmt), ("software", "h5py test writer"), ("created", "2024-01-01T00:00:00Z"),
-                     ("source_manifest", "case.json"), ("source_manifest_sha256", "0" * 64),
-                     ("fit_options", '{"poles": 2}'), ("case_name", "py"), ("airfoil", "NACA 0012"),
-                     ("control_surface", "none")]:
-            f.attrs[k] = s(v)
-        for k, v in [("control_x_c", 0.0), ("chord_m", 0.5), ("speed_of_sound_mps", 340.0)]:
-            f.attrs[k] = np.float64(v)
-
-        def ds(name, data, units, dtype=None):
-            d = f.create_dataset(name, data=data, dtype=dtype)
-            d.attrs["units"] = s(units)
-            d.attrs["description"] = s(name)
-            return d
-
-        ds("grid/mach", mach, "1")
-        ds("grid/alpha_deg", alpha, "deg")
-        ds("names/loads", np.array(loads, dtype=object), "1", asc)
-        ds("names/motions", np.array(motions, dtype=object), "1", asc)
-        p = ds("rom/poles", np.tile([0.02, 0.3], (3, 4, 1)), "1")
-        p.attrs["sharing"] = s("grid")
-        p.attrs["n_poles"] = np.int64(n_poles)
-        ds("rom/coefficients", np.ones((3, 4, n_poles + 2, 3, 2)), "1")
-        ds("static/mach", mach, "1")
-        ds("static/alpha_deg", alpha, "deg")
-        ds("static/delta", np.array([0.0]), "1")
-        ds("static/loads", np.array(loads, dtype=object), "1", asc)
-        ds("static/values", np.zeros((3, 4, 1, 3)), "1")
-        err = np.full((3, 4, 3, 2), 1e-4)
-        err[1, 2, 2, 1] = 0.02  # worst: M 0.5, alpha 4, cd/W1
-        ds("metrics/max_rel_error", err, "1")
-        ds("metrics/rms_rel_error", err / 3, "1")
-        f.create_group("provenance").attrs["fit_termination"] = s("CONVERGENCE")
+    n_poles = 2
+    err = np.full((3, 4, 3, 2), 1e-4)
+    err[1, 2, 2, 1] = 0.02  # worst: M 0.5, alpha 4, cd/W1
+    rom_model.write_table(path, fmt=fmt, case_name="py", airfoil="NACA 0012", software="h5py test writer",
+                          source_manifest="case.json", fit_options='{"poles": 2}', mach=mach, alpha=alpha,
+                          loads=["cl", "cm", "cd"], motions=["W0", "W1"], poles=np.tile([0.02, 0.3], (3, 4, 1)),
+                          coefficients=np.ones((3, 4, n_poles + 2, 3, 2)), static_alpha=alpha,
+                          static_values=np.zeros((3, 4, 1, 3)), max_rel_error=err)
 
 
 def run(*args):

@@ -111,8 +111,8 @@ def main():
     a = case["speed_of_sound_mps"]
     c = case["chord_m"]
     runs = list(case["runs"])
-    print("| run | cycle | cl/deg | cl phase | cm/deg | cm phase | d|cl| vs prev |")
-    print("|---|---|---|---|---|---|---|")
+    print("| run | cycle | cl/deg | cl phase (deg) | cm/deg | cm phase (deg) | cl: abs(X_n - X_n-1)/abs(X_n) | cm: same |")
+    print("|---|---|---|---|---|---|---|---|")
     summary = []
     for r in runs:
         d = read_coef(os.path.join(HERE, r["file"]))
@@ -143,15 +143,18 @@ def main():
         for n in range(ncyc):
             h = L[n] / X[n] * math.pi / 180
             g = Mm[n] / X[n] * math.pi / 180
-            ch = "" if prev is None else f"{100 * (abs(h) / abs(prev) - 1):+.2f} %"
+            if prev is None:
+                ch = " | "
+            else:
+                ch = f"{100 * abs(h - prev[0]) / abs(h):.2f} % | {100 * abs(g - prev[1]) / abs(g):.2f} %"
             print(f"| {name} | {n + 1} | {abs(h):.5f} | {math.degrees(np.angle(h)):.2f} | "
                   f"{abs(g):.5f} | {math.degrees(np.angle(g)):.2f} | {ch} |")
-            prev = h
+            prev = (h, g)
         th_cl, th_cm = theory(k, r["motion"], r["mach"])
         h = L[-1] / X[-1]
         print(f"| {name} | Theodorsen/beta | {abs(th_cl) * math.pi / 180:.5f} | "
               f"{math.degrees(np.angle(th_cl)):.2f} | {abs(th_cm) * math.pi / 180:.5f} | "
-              f"{math.degrees(np.angle(th_cm)):.2f} | CFD/theory {abs(h) / abs(th_cl):.3f} |")
+              f"{math.degrees(np.angle(th_cm)):.2f} | CFD/theory {abs(h) / abs(th_cl):.3f} | |")
     dt_check(a, c)
     if summary:
         print()

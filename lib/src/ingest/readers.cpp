@@ -263,6 +263,17 @@ std::size_t need(const std::string& file, const Table& t, std::string_view col, 
   return i;
 }
 
+/// The header of a CSV file: its first line that is neither blank nor a '#' comment (`ln` is left
+/// just after it). InputError naming `expected` (the header wanted) if there is none.
+std::string_view header_line(Lines& ln, const std::string& path, std::string_view expected) {
+  std::string_view l;
+  while (ln.next(l)) {
+    auto tl = trim(l, " \t\r");
+    if (!tl.empty() && tl.front() != '#') return l;
+  }
+  throw InputError(path, "", fmt::format("no header line; expected '{}'", expected));
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -273,15 +284,7 @@ std::size_t need(const std::string& file, const Table& t, std::string_view col, 
 TimeHistory read_csv_history(const std::string& path, const std::string& control_surface) {
   const std::string_view text = read_file(path);
   Lines ln{text};
-  std::string_view l;
-  bool got = false;
-  while (ln.next(l)) {
-    auto tl = trim(l, " \t\r");
-    if (tl.empty() || tl.front() == '#') continue;
-    got = true;
-    break;
-  }
-  if (!got) throw InputError(path, "", "no header line; expected 'time_s, alpha_deg, plunge_c, ..., cl, cm, cd'");
+  const std::string_view l = header_line(ln, path, "time_s, alpha_deg, plunge_c, ..., cl, cm, cd");
   Table t;
   t.names = split_header(l, false);
   const std::string expected = "time_s, alpha_deg, plunge_c, [flap_deg | microflap_c], cl, cm, cd[, chm][, mach]";
@@ -527,15 +530,7 @@ TimeHistory read_su2_history(const std::string& path, std::optional<double> time
 Polar read_polar_csv(const std::string& path) {
   const std::string_view text = read_file(path);
   Lines ln{text};
-  std::string_view l;
-  bool got = false;
-  while (ln.next(l)) {
-    auto tl = trim(l, " \t\r");
-    if (tl.empty() || tl.front() == '#') continue;
-    got = true;
-    break;
-  }
-  if (!got) throw InputError(path, "", "no header line; expected 'alpha_deg, cl, cm, cd'");
+  const std::string_view l = header_line(ln, path, "alpha_deg, cl, cm, cd");
   Table t;
   t.names = split_header(l, false);
   const char* expected = "alpha_deg, cl, cm, cd[, chm]";

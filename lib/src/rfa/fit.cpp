@@ -14,7 +14,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <fmt/format.h>
 #include <memory>
 #include <mutex>
@@ -22,6 +21,7 @@
 
 #include "aerorom/error.hpp"
 #include "aerorom/rfa.hpp"
+#include "core/util.hpp"
 #include "rfa/fit_internal.hpp"
 
 namespace aerorom {
@@ -566,15 +566,6 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
   return t;
 }
 
-std::string utc_now() {
-  std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char b[32];
-  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return b;
-}
-
 }  // namespace
 
 namespace detail {
@@ -708,12 +699,7 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
   const std::size_t nm = s.mach.size(), na = s.alpha_deg.size(), nl = s.loads.size(), nh = s.motions.size();
   const std::size_t n = static_cast<std::size_t>(best.n), K = S.k.size();
   ModelData m;
-  m.case_name = s.case_name;
-  m.airfoil = s.airfoil;
-  m.control_surface = s.control_surface;
-  m.control_x_c = s.control_x_c;
-  m.chord_m = s.chord_m;
-  m.speed_of_sound_mps = s.speed_of_sound_mps;
+  detail::copy_case_identity(s, m);
   m.mach = s.mach;
   m.alpha_deg = s.alpha_deg;
   m.loads = s.loads;
@@ -776,7 +762,7 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
                             name(sum.worst.motion), sum.worst.mach, sum.worst.alpha_deg, sum.worst.k);
 
   m.provenance["software"] = std::string("aerorom ") + AEROROM_VERSION;
-  m.provenance["created"] = utc_now();
+  m.provenance["created"] = detail::now_utc_iso8601();
   m.provenance["source_manifest"] = s.source_manifest;
   m.provenance["source_manifest_sha256"] = s.source_manifest_sha256;
   FitOptions used = o;  // as resolved: pole count and bounds actually used

@@ -20,6 +20,7 @@
 #include "aerorom/case.hpp"
 #include "aerorom/error.hpp"
 #include "aerorom/timehistory.hpp"
+#include "core/util.hpp"
 #include "spectral/assemble.hpp"
 #include "spectral/harmonic.hpp"
 #include "spectral/zero_extrapolation.hpp"
@@ -67,6 +68,7 @@ struct RunResult {
   RunAnalysis ra;
   std::vector<Motion> motions;
   double U = 0;
+  double delta_mean = 0;  // recorded mean control deflection (oscillatory runs with a control surface)
   std::vector<StaticPoint> statics;
   std::size_t bytes = 0;
 };
@@ -179,6 +181,7 @@ Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, Inges
             if (has_delta) msig.emplace_back(th.delta);
             rr.ra = spectral::analyze_run(run.path, th.time_s, omega, msig, lsig, ho);
             rr.motions = kin.motions;
+            if (has_delta) rr.delta_mean = rr.ra.motions[2].mean;
             const std::size_t nmo = kin.motions.size();
             std::vector<spectral::SignalAmplitude> wm(nmo);
             auto q_of = [&](auto get) {
@@ -226,12 +229,7 @@ Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, Inges
     if (e) std::rethrow_exception(e);
 
   Spectra s;
-  s.case_name = c.name;
-  s.airfoil = c.airfoil;
-  s.control_surface = c.control_surface;
-  s.control_x_c = c.control_x_c;
-  s.chord_m = c.chord_m;
-  s.speed_of_sound_mps = c.speed_of_sound_mps;
+  detail::copy_case_identity(c, s);
   s.source_manifest = manifest_path;
   s.source_manifest_sha256 = c.manifest_sha256;
   s.loads = loads;
@@ -352,6 +350,19 @@ Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, Inges
                        fmt::format("no steady run or polar at M = {:g}: Q(0) there needs the static polar's slope", s.mach[iM]));
     for (std::size_t iA = 0; iA < nA; ++iA) {
       const auto w = derivative_weights(st.alpha_deg, s.alpha_deg[iA]);
+      // D0 is linearised where its data were taken: the mean recorded deflection of the
+      // control-surface runs (flap, microflap, D0, D1) at this (M, alpha); the undeflected
+      // surface when there are none. (The spectra's D0 column comes from those runs only, and
+      // the nonlinear static form of the ROM linearises f_s at the instantaneous deflection.)
+      double dsum = 0;
+      int dn = 0;
+      for (std::size_t r = 0; r < R; ++r) {
+        const auto mk = c.runs[r].motion;
+        const bool control = mk == MotionKind::flap || mk == MotionKind::microflap || mk == MotionKind::D0 || mk == MotionKind::D1;
+        if (res[r].oscillatory && res[r].used && control && same(c.runs[r].mach, s.mach[iM]) && same(c.runs[r].alpha_deg, s.alpha_deg[iA]))
+          dsum += res[r].delta_mean, ++dn;
+      }
+      const double d_lin = dn ? dsum / dn : st.delta[iD0];
       for (std::size_t l = 0; l < L; ++l) {
         // W0 = U alpha: Q_W0(0) = d f_s / d alpha, per radian.
         double q = 0, v = 0;
@@ -361,8 +372,8 @@ Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, Inges
         if (col(Motion::D0) < nm) {
           double qd = 0, vd = 0;
           if (sD >= 2) {
-            // D0 = U delta: d f_s / d delta at the undeflected surface, linear in alpha between static nodes.
-            const auto wd = derivative_weights(st.delta, st.delta[iD0]);
+            // D0 = U delta: d f_s / d delta at d_lin, linear in alpha between static nodes.
+            const auto wd = derivative_weights(st.delta, d_lin);
             for (auto [ia, wa] : interp_weights(st.alpha_deg, s.alpha_deg[iA]))
               for (auto [id, wdd] : wd)
                 qd += wa * wdd * st.values(sm, ia, id, l), vd += std::pow(wa * wdd * ssig(sm, ia, id, l), 2);

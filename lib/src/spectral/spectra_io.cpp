@@ -1,13 +1,12 @@
 // write_spectra / read_spectra: the `aerorom-spectra/1` HDF5 layout of schemas/spectra.md.
-#include <fmt/chrono.h>
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
 
 #include "aerorom/error.hpp"
 #include "aerorom/spectra.hpp"
 #include "core/h5.hpp"
+#include "core/util.hpp"
 
 namespace aerorom {
 namespace {
@@ -15,16 +14,8 @@ constexpr const char* kFamily = "aerorom-spectra";
 constexpr int kMajor = 1;
 constexpr const char* kFormat = "aerorom-spectra/1.0";
 
-std::vector<std::string> names(const std::vector<Load>& v) {
-  std::vector<std::string> s;
-  for (auto x : v) s.emplace_back(name(x));
-  return s;
-}
-std::vector<std::string> names(const std::vector<Motion>& v) {
-  std::vector<std::string> s;
-  for (auto x : v) s.emplace_back(name(x));
-  return s;
-}
+using detail::delta_units;
+using detail::names_of;
 std::vector<Load> parse_loads(const std::vector<std::string>& v, const std::string& file, const std::string& ds) {
   std::vector<Load> out;
   for (std::size_t i = 0; i < v.size(); ++i) {
@@ -43,7 +34,6 @@ std::vector<Motion> parse_motions(const std::vector<std::string>& v, const std::
   }
   return out;
 }
-std::string delta_units(const std::string& cs) { return cs == "plain_flap" ? "deg" : (cs == "microflap" ? "c" : "1"); }
 void check_shape(const std::string& file, const std::string& ds, const std::vector<std::size_t>& got,
                  const std::vector<std::size_t>& want) {
   if (got != want) {
@@ -72,24 +62,16 @@ void write_spectra(const std::string& path, const Spectra& s) {
   const hid_t r = f.id();
   h5::write_attr(r, "format", std::string(kFormat));
   h5::write_attr(r, "software", std::string("aerorom ") + AEROROM_VERSION);
-  const std::string created =
-      s.created.empty() ? fmt::format("{:%Y-%m-%dT%H:%M:%SZ}", fmt::gmtime(std::chrono::system_clock::to_time_t(std::chrono::system_clock::now())))
-                        : s.created;
-  h5::write_attr(r, "created", created);
-  h5::write_attr(r, "case_name", s.case_name);
-  h5::write_attr(r, "airfoil", s.airfoil);
-  h5::write_attr(r, "control_surface", s.control_surface);
-  h5::write_attr(r, "control_x_c", s.control_x_c);
-  h5::write_attr(r, "chord_m", s.chord_m);
-  h5::write_attr(r, "speed_of_sound_mps", s.speed_of_sound_mps);
+  h5::write_attr(r, "created", s.created.empty() ? detail::now_utc_iso8601() : s.created);
+  detail::write_case_identity_attrs(r, s);
   h5::write_attr(r, "source_manifest", s.source_manifest);
   h5::write_attr(r, "source_manifest_sha256", s.source_manifest_sha256);
   h5::write_attr(r, "ingest_options", s.ingest_options.empty() ? std::string("{}") : s.ingest_options);
   h5::write(r, "mach", s.mach, "1", "freestream Mach number of the grid");
   h5::write(r, "alpha_deg", s.alpha_deg, "deg", "mean angle of attack of the grid");
   h5::write(r, "k", s.k, "1", "reduced frequency omega b / U, ascending, k[0] = 0");
-  h5::write(r, "loads", names(s.loads), "generalized loads f (rows of Q)");
-  h5::write(r, "motions", names(s.motions), "generalized motions h (columns of Q)");
+  h5::write(r, "loads", names_of(s.loads), "generalized loads f (rows of Q)");
+  h5::write(r, "motions", names_of(s.motions), "generalized motions h (columns of Q)");
   h5::write(r, "Q", s.Q, "1", "U f = Q h, [mach][alpha][k][load][motion]");
   h5::write(r, "uncertainty", s.uncertainty, "1", "1-sigma estimate of |Q - Q_true|, same shape as Q");
   h5::write(r, "condition", s.condition, "1", "2-norm condition number of the column-equilibrated motion matrix");
@@ -101,7 +83,7 @@ void write_spectra(const std::string& path, const Spectra& s) {
     h5::write(g.id(), "mach", st.mach, "1");
     h5::write(g.id(), "alpha_deg", st.alpha_deg, "deg");
     h5::write(g.id(), "delta", st.delta, delta_units(s.control_surface), "mean control deflection");
-    h5::write(g.id(), "loads", names(st.loads));
+    h5::write(g.id(), "loads", names_of(st.loads));
     h5::write(g.id(), "values", st.values, "1", "static loads f_s, [mach][alpha][delta][load]");
   }
   {

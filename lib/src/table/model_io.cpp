@@ -1,39 +1,22 @@
 // `aerorom-model/1` HDF5 writer and reader. Layout: schemas/model.md (keep the two in step).
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
-#include <ctime>
 #include <nlohmann/json.hpp>
 
 #include "aerorom/error.hpp"
 #include "aerorom/model.hpp"
 #include "core/h5.hpp"
+#include "core/util.hpp"
 #include "table/model_layout.hpp"
 
 namespace aerorom {
 namespace {
 
-std::string now_utc_iso8601() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-std::string delta_units(const std::string& control_surface) {
-  // same units as the spectra file (schemas/spectra.md)
-  return control_surface == "plain_flap" ? "deg" : control_surface == "microflap" ? "c" : "1";
-}
-
-template <class E>
-std::vector<std::string> names_of(const std::vector<E>& v) {
-  std::vector<std::string> r;
-  for (auto e : v) r.emplace_back(name(e));
-  return r;
-}
+using detail::copy_case_identity;
+using detail::delta_units;  // same units as the spectra file (schemas/spectra.md)
+using detail::names_of;
+using detail::now_utc_iso8601;
 
 std::string shape_str(const std::vector<std::size_t>& s) {
   std::string r = "[";
@@ -95,12 +78,7 @@ void write_model(const std::string& path, const ModelData& m) {
   h5::write_attr(root, "source_manifest_sha256",
                  get("source_manifest_sha256", m.spectra ? m.spectra->source_manifest_sha256 : ""));
   h5::write_attr(root, "fit_options", fit_options);
-  h5::write_attr(root, "case_name", m.case_name);
-  h5::write_attr(root, "airfoil", m.airfoil);
-  h5::write_attr(root, "control_surface", m.control_surface);
-  h5::write_attr(root, "control_x_c", m.control_x_c);
-  h5::write_attr(root, "chord_m", m.chord_m);
-  h5::write_attr(root, "speed_of_sound_mps", m.speed_of_sound_mps);
+  detail::write_case_identity_attrs(root, m);
 
   {
     auto g = h5::create_group(root, "grid");
@@ -216,12 +194,7 @@ Spectra read_spectra_group(hid_t root, const std::string& path, const ModelData&
   auto g = h5::open_group(root, model_layout::kSpectraGroup, path);
   const std::string p = std::string("/") + model_layout::kSpectraGroup + "/";
   Spectra s;
-  s.case_name = m.case_name;
-  s.airfoil = m.airfoil;
-  s.control_surface = m.control_surface;
-  s.control_x_c = m.control_x_c;
-  s.chord_m = m.chord_m;
-  s.speed_of_sound_mps = m.speed_of_sound_mps;
+  copy_case_identity(m, s);
   s.source_manifest = h5::read_attr_string(root, "source_manifest").value_or("");
   s.source_manifest_sha256 = h5::read_attr_string(root, "source_manifest_sha256").value_or("");
   s.created = h5::read_attr_string(g.id(), "created").value_or("");

@@ -1,0 +1,55 @@
+// Small internal helpers shared by the library modules (not part of the public API).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/h5.hpp"
+
+namespace aerorom::detail {
+
+/// Current UTC time as ISO 8601, e.g. "2024-05-01T12:34:56Z" (the `created` attribute of every file).
+std::string now_utc_iso8601();
+
+/// Units of a control deflection for `control_surface` (schemas/spectra.md, schemas/model.md):
+/// plain_flap -> "deg" (trailing edge down), microflap -> "c" (height / chord), anything else -> "1".
+std::string delta_units(const std::string& control_surface);
+
+/// The names of a list of Load or Motion values, in order.
+template <class E>
+std::vector<std::string> names_of(const std::vector<E>& v) {
+  std::vector<std::string> r;
+  r.reserve(v.size());
+  for (auto e : v) r.emplace_back(name(e));
+  return r;
+}
+
+/// Copies the case identity (case name, airfoil, control surface and its x/c, chord, speed of
+/// sound) between the records that carry it: Case -> Spectra, Spectra -> ModelData, ModelData ->
+/// Spectra. A Case names its case `name`; the others `case_name`.
+template <class From, class To>
+void copy_case_identity(const From& from, To& to) {
+  if constexpr (requires { from.case_name; })
+    to.case_name = from.case_name;
+  else
+    to.case_name = from.name;
+  to.airfoil = from.airfoil;
+  to.control_surface = from.control_surface;
+  to.control_x_c = from.control_x_c;
+  to.chord_m = from.chord_m;
+  to.speed_of_sound_mps = from.speed_of_sound_mps;
+}
+
+/// Writes the case identity of a Spectra or ModelData as attributes of `loc` (the root group of
+/// both file families): case_name, airfoil, control_surface, control_x_c, chord_m, speed_of_sound_mps.
+template <class T>
+void write_case_identity_attrs(hid_t loc, const T& x) {
+  h5::write_attr(loc, "case_name", x.case_name);
+  h5::write_attr(loc, "airfoil", x.airfoil);
+  h5::write_attr(loc, "control_surface", x.control_surface);
+  h5::write_attr(loc, "control_x_c", x.control_x_c);
+  h5::write_attr(loc, "chord_m", x.chord_m);
+  h5::write_attr(loc, "speed_of_sound_mps", x.speed_of_sound_mps);
+}
+
+}  // namespace aerorom::detail
