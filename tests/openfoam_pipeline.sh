@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Issue 5: the pipeline on the committed OpenFOAM runs (no OpenFOAM needed): ingest through the
 # OpenFOAM reader, fit with as many poles as the data frequencies support, validate against the
-# same runs. Grid points where only one of pitch/plunge has finished are left out (the run script
-# adds runs to the manifest as they complete).
+# same runs. Grid points where only one of pitch/plunge has finished, and mean angles whose
+# frequency set is not complete yet, are left out (the run script adds runs as they complete).
+# Real CFD drifts from cycle to cycle by a few percent (sample_cfd/openfoam/README.md): the
+# default 2 % periodicity tolerance refuses M0.50_a04_k0.10_pitch (2.4 %): --allow-transient makes
+# such runs a warning (reported by ingest) instead of an error.
 # Env: AEROROM (CLI), SRC (source dir), WORK (scratch dir).
 set -euo pipefail
 : "${AEROROM:?}" "${SRC:?}" "${WORK:?}"
@@ -17,13 +20,20 @@ kinds = collections.defaultdict(set)
 for r in c["runs"]:
     if r["motion"] != "steady":
         kinds[(r["mach"], r["alpha_deg"], r["k"])].add(r["motion"])
+done = {key for key, v in kinds.items() if v >= {"pitch", "plunge"}}
+# the grid must be complete: keep the (Mach, alpha) whose finished k set is the largest
+ksets = collections.defaultdict(set)
+for (m, a, k) in done:
+    ksets[(m, a)].add(k)
+best = max((len(v) for v in ksets.values()), default=0)
+ma = {key for key, v in ksets.items() if len(v) == best}
+ks = sorted(set.intersection(*[ksets[x] for x in ma])) if ma else []
 keep = []
 for r in c["runs"]:
-    if r["motion"] == "steady" or kinds[(r["mach"], r["alpha_deg"], r["k"])] >= {"pitch", "plunge"}:
+    if r["motion"] == "steady" or ((r["mach"], r["alpha_deg"]) in ma and r["k"] in ks and (r["mach"], r["alpha_deg"], r["k"]) in done):
         r = dict(r); r["file"] = os.path.join(base, r["file"]); keep.append(r)
 c["runs"] = keep
 json.dump(c, open(dst, "w"), indent=1)
-ks = sorted({k for (_, _, k), v in kinds.items() if v >= {"pitch", "plunge"}})
 print(len(ks)); open("nk", "w").write(str(len(ks)))
 PY
 nk=$(cat nk)
@@ -31,14 +41,14 @@ if (( nk < 2 )); then echo "openfoam_pipeline: fewer than 2 complete frequencies
 maxp=$((nk - 1))
 
 # asking for more poles than the frequencies support is refused, with the limit in the message
-if "$AEROROM" build case.json -o too_many.h5 --poles $((maxp + 1)) -q 2> err.txt; then
+if "$AEROROM" build case.json --allow-transient -o too_many.h5 --poles $((maxp + 1)) -q 2> err.txt; then
   echo "too many poles accepted"; exit 1
 fi
 grep -q "use --poles <= $maxp" err.txt || { cat err.txt; exit 1; }
 [[ ! -e too_many.h5 ]] || { echo "output left behind"; exit 1; }
 
 # the default is capped to what the data determine
-"$AEROROM" build case.json -o model.h5 --spectra spectra.h5 --json -q > build.json
+"$AEROROM" build case.json --allow-transient -o model.h5 --spectra spectra.h5 --json -q > build.json
 /usr/bin/python3 - "$maxp" <<'PY'
 import json, sys
 maxp = int(sys.argv[1])
