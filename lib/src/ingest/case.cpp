@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -230,6 +231,8 @@ Case parse_case(const std::string& json_text, const std::string& manifest_path) 
   const json& runs = j["runs"];
   if (!runs.is_array() || runs.empty()) cx.fail("runs", "expected a non-empty array of runs");
   const std::filesystem::path dir = std::filesystem::path(manifest_path).parent_path();
+  // Run conditions seen so far -> their index (duplicate check in O(R log R) for large grids).
+  std::map<std::tuple<double, double, double, int, double, bool>, std::size_t> seen;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::string w = fmt::format("runs[{}]", i);
     const json& rj = runs[i];
@@ -349,13 +352,13 @@ Case parse_case(const std::string& json_text, const std::string& manifest_path) 
       cx.fail(field(w, "file"), fmt::format("file '{}' not found (looked for {}; paths are relative to the manifest)",
                                             r.file, r.path));
 
-    for (const auto& q : c.runs) {
-      if (q.mach == r.mach && q.alpha_deg == r.alpha_deg && q.k == r.k && q.motion == r.motion &&
-          q.delta_mean == r.delta_mean && (q.format == RunFormat::polar) == polar)
-        cx.fail(w, fmt::format("duplicate of runs[{}] (same mach {}, alpha_deg {}, k {}, motion {}, delta_mean {}); "
-                               "expected one run per condition",
-                               q.index, r.mach, r.alpha_deg, fmt_opt(r.k), name(r.motion), r.delta_mean));
-    }
+    // k is > 0 when given: -1 stands for "none" in the key.
+    const auto [dup, fresh] = seen.try_emplace(
+        std::make_tuple(r.mach, r.alpha_deg, r.k.value_or(-1.0), static_cast<int>(r.motion), r.delta_mean, polar), i);
+    if (!fresh)
+      cx.fail(w, fmt::format("duplicate of runs[{}] (same mach {}, alpha_deg {}, k {}, motion {}, delta_mean {}); "
+                             "expected one run per condition",
+                             dup->second, r.mach, r.alpha_deg, fmt_opt(r.k), name(r.motion), r.delta_mean));
     c.runs.push_back(std::move(r));
   }
   return c;

@@ -140,6 +140,37 @@ void parse_rows(const std::string& file, Lines& ln, bool whitespace, bool skip_h
     ++est;
   for (auto& c : t.cols) c.reserve(est);
   t.lines.reserve(est);
+  if (!whitespace && nc > 0) {
+    // Bulk fast path from the first data row on: rows of numbers each directly followed by ','
+    // (the last one by '\n' or the end of the text), all finite, parsed straight from the text
+    // into the columns. The first row that is anything else (spaces, '\r', blank or '#' lines,
+    // bad cells) and every row after it go through the line loop below.
+    for (auto& c : t.cols) c.resize(est);
+    t.lines.resize(est);
+    const char* p = ln.text.data() + std::min(ln.pos, ln.text.size());
+    const char* const end = ln.text.data() + ln.text.size();
+    std::size_t r = 0;
+    while (p < end && r < est) {
+      const char* const row_start = p;
+      bool ok = true;
+      for (std::size_t c = 0; c < nc && ok; ++c) {
+        double& v = t.cols[c][r];
+        const auto res = fast_float::from_chars(p, end, v);
+        ok = res.ec == std::errc() && res.ptr != p && std::isfinite(v);
+        p = res.ptr;
+        if (ok && c + 1 < nc) ok = p < end && *p++ == ',';
+      }
+      if (ok && p < end) ok = *p++ == '\n';
+      if (!ok) {
+        p = row_start;
+        break;
+      }
+      t.lines[r++] = ++ln.line;
+    }
+    ln.pos = static_cast<std::size_t>(p - ln.text.data());
+    for (auto& c : t.cols) c.resize(r);
+    t.lines.resize(r);
+  }
   std::string_view l;
   std::vector<double> row(nc);
   while (ln.next(l)) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "aerorom/error.hpp"
 
@@ -136,6 +137,70 @@ struct DecayGrid {
   }
 };
 
+// Closed forms for the transient search on a uniform grid t_i = t0 + i h (i < n): with the decay
+// factors e_i = r^i, r = exp(-h/tau), the basis projection B'e and e.e are geometric sums, so a
+// candidate tau costs O(1) for them and O(n) only for the signals' e.y. The search uses them only
+// to rank candidate tau; the chosen tau is evaluated again exactly (DecayGrid + basis), so the
+// grid's small deviations from uniform (time written with 7 digits) do not reach the result.
+struct UniformGrid {
+  double h = 0;
+  std::size_t n = 0;
+  // Per harmonic k = 0..5 (theta = k w h): e^{i k w t0}, sin(theta/2), sin(theta), and the same
+  // for n theta; only the decay rate changes from one candidate tau to the next.
+  struct Trig {
+    cplx phase;
+    double s1h, s1, snh, sn;
+  };
+  std::array<Trig, kHarmonics + 1> trig{};
+  UniformGrid(double t0, double h_, std::size_t n_, double omega) : h(h_), n(n_) {
+    const auto nn = static_cast<double>(n);
+    for (int k = 0; k <= kHarmonics; ++k) {
+      const double th = k * omega * h;
+      trig[static_cast<std::size_t>(k)] = {std::polar(1.0, k * omega * t0), std::sin(0.5 * th), std::sin(th),
+                                           std::sin(0.5 * nn * th), std::sin(nn * th)};
+    }
+  }
+  // sum_{i<n} (r e^{i theta_k})^i e^{i k w t0} with log r = lr < 0; the 1 - q factors are written
+  // without cancellation near q = 1 (-expm1, 2 sin^2).
+  void sums(double lr, std::array<cplx, kHarmonics + 1>& out) const {
+    const double ln = static_cast<double>(n) * lr;
+    const double r = std::exp(lr), m1 = -std::expm1(lr), rn = std::exp(ln), mn = -std::expm1(ln);
+    for (std::size_t k = 0; k <= kHarmonics; ++k) {
+      const Trig& g = trig[k];
+      const cplx num(mn + 2 * rn * g.snh * g.snh, -rn * g.sn), den(m1 + 2 * r * g.s1h * g.s1h, -r * g.s1);
+      out[k] = g.phase * num / den;
+    }
+  }
+  // sum_{i<n} r^(2i)
+  double sum_squares(double lr) const { return std::expm1(2 * static_cast<double>(n) * lr) / std::expm1(2 * lr); }
+};
+// Relative deviation |t_i - (t0 + i h)| / h up to which a record counts as uniform.
+constexpr double kUniformTol = 1e-3;
+std::optional<UniformGrid> uniform_grid(std::span<const double> t, double omega) {
+  const std::size_t n = t.size();
+  if (n < 2) return std::nullopt;
+  const double h = (t[n - 1] - t[0]) / static_cast<double>(n - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::abs(t[i] - (t[0] + static_cast<double>(i) * h)) > kUniformTol * h) return std::nullopt;
+  return UniformGrid(t[0], h, n, omega);
+}
+// sum_i r^i y_i, in blocks of kResync samples (a table of r^k times the block's anchor r^a).
+double geometric_dot(double r, std::span<const double> y) {
+  Eigen::Matrix<double, kResync, 1> rk;
+  rk(0) = 1;
+  for (Eigen::Index k = 1; k < static_cast<Eigen::Index>(kResync); ++k) rk(k) = rk(k - 1) * r;
+  const double step = rk(kResync - 1) * r;
+  double acc = 0, ea = 1;
+  std::size_t a = 0;
+  for (; a + kResync <= y.size() && ea >= kDecayCut; a += kResync, ea *= step)
+    acc += ea * rk.dot(Eigen::Map<const Eigen::Matrix<double, kResync, 1>>(y.data() + a));
+  if (a < y.size() && ea >= kDecayCut) {
+    const auto m = static_cast<Eigen::Index>(y.size() - a);
+    acc += ea * rk.head(m).dot(Eigen::Map<const Eigen::VectorXd>(y.data() + a, m));
+  }
+  return acc;
+}
+
 // A window [i0, i1) of the record: its rows of the whole-record basis and its Gram matrix.
 struct Window {
   std::size_t i0 = 0, i1 = 0;
@@ -180,23 +245,24 @@ struct Transient {
 };
 
 // Best c * exp(-(t - t0)/tau) added to the harmonic basis over the whole record, for each of the
-// signals ys: a log-spaced tau grid (its decay vectors shared by all signals), then a
-// golden-section refinement per signal (evaluations at a tau already visited are reused).
-std::vector<Transient> fit_transient_terms(const DecayGrid& decay, const Window& w,
-                                           const std::vector<std::span<const double>>& ys, double tau_lo, double tau_hi) {
+// signals ys (beta0: their harmonic fits over the window): a log-spaced tau grid, then a
+// golden-section refinement per signal. On a uniform grid the candidates are ranked by the closed
+// forms above and each signal's winner is evaluated exactly once; otherwise every candidate is
+// exact (decay vectors of a grid tau shared by all signals, golden-section taus memoised).
+std::vector<Transient> fit_transient_terms(const DecayGrid& decay, const std::optional<UniformGrid>& ug,
+                                           const Window& w, const std::vector<std::span<const double>>& ys,
+                                           const std::vector<Vec>& beta0, double tau_lo, double tau_hi) {
   const std::size_t S = ys.size();
-  std::vector<Vec> beta0(S);
-  for (std::size_t s = 0; s < S; ++s) beta0[s] = w.solve(ys[s]);
   const auto n = static_cast<Eigen::Index>(w.i1 - w.i0);
   Eigen::VectorXd e;
-  // Terms of one tau independent of the signal: the decay vector, its basis projection and the
-  // Schur complement d = e.e - g' G^-1 g.
+  // Terms of one tau independent of the signal: its basis projection g = B'e and the Schur
+  // complement d = e.e - g' G^-1 g.
   struct Basis1 {
     Eigen::Index nz = 0;
     Vec g;
     double d = 0;
   };
-  auto prepare = [&](double tau) {
+  auto prepare = [&](double tau) {  // exact; leaves the decay vector in e
     Basis1 b;
     b.nz = decay(n, tau, e);
     const auto eh = e.head(b.nz);
@@ -204,31 +270,51 @@ std::vector<Transient> fit_transient_terms(const DecayGrid& decay, const Window&
     b.d = eh.squaredNorm() - b.g.dot(w.Ginv * b.g);
     return b;
   };
-  auto eval = [&](const Basis1& b, double tau, std::size_t s) {
+  auto prepare_uniform = [&](double tau) {
+    Basis1 b;
+    const double lr = -ug->h / tau;
+    std::array<cplx, kHarmonics + 1> z;
+    ug->sums(lr, z);
+    b.g(0) = z[0].real();
+    for (int k = 1; k <= kHarmonics; ++k) {
+      b.g(2 * k - 1) = z[static_cast<std::size_t>(k)].real();
+      b.g(2 * k) = z[static_cast<std::size_t>(k)].imag();
+    }
+    b.d = ug->sum_squares(lr) - b.g.dot(w.Ginv * b.g);
+    return b;
+  };
+  auto result = [&](const Basis1& b, double tau, double ey, std::size_t s) {
     if (!(b.d > 0)) return Transient{};
-    const double num = e.head(b.nz).dot(w.view(ys[s]).head(b.nz)) - b.g.dot(beta0[s]);
+    const double num = ey - b.g.dot(beta0[s]);
     return Transient{num / b.d, tau, num * num / b.d};
+  };
+  auto eval_exact = [&](const Basis1& b, double tau, std::size_t s) {
+    return result(b, tau, e.head(b.nz).dot(w.view(ys[s]).head(b.nz)), s);
+  };
+  auto eval_uniform = [&](const Basis1& b, double tau, std::size_t s) {
+    return result(b, tau, geometric_dot(std::exp(-ug->h / tau), ys[s].subspan(w.i0, w.i1 - w.i0)), s);
   };
   const double r = std::log(tau_hi / tau_lo);
   std::vector<Transient> best(S);
   std::vector<int> ib(S, 0);
   for (int k = 0; k < kTauGrid; ++k) {
     const double tau = tau_lo * std::exp(r * k / (kTauGrid - 1));
-    const Basis1 b = prepare(tau);
+    const Basis1 b = ug ? prepare_uniform(tau) : prepare(tau);
     for (std::size_t s = 0; s < S; ++s) {
-      auto tr = eval(b, tau, s);
+      auto tr = ug ? eval_uniform(b, tau, s) : eval_exact(b, tau, s);
       if (tr.drss > best[s].drss) best[s] = tr, ib[s] = k;
     }
   }
-  // Golden-section evaluations, memoised by tau for every signal at once: signals whose
-  // refinements visit the same tau share its decay vector.
+  // Golden-section evaluations: closed form on a uniform grid; otherwise exact, memoised by tau
+  // for every signal at once (signals whose refinements visit the same tau share its decay vector).
   std::vector<std::pair<double, std::vector<Transient>>> memo;
   auto eval1 = [&](double tau, std::size_t s) {
+    if (ug) return eval_uniform(prepare_uniform(tau), tau, s);
     for (const auto& [tm, trs] : memo)
       if (tm == tau) return trs[s];
     const Basis1 b = prepare(tau);
     std::vector<Transient> trs(S);
-    for (std::size_t q = 0; q < S; ++q) trs[q] = eval(b, tau, q);
+    for (std::size_t q = 0; q < S; ++q) trs[q] = eval_exact(b, tau, q);
     memo.emplace_back(tau, std::move(trs));
     return memo.back().second[s];
   };
@@ -248,6 +334,11 @@ std::vector<Transient> fit_transient_terms(const DecayGrid& decay, const Window&
     }
     for (const auto& f : {f1, f2})
       if (f.drss > best[s].drss) best[s] = f;
+    // the winner of the closed-form ranking, evaluated exactly
+    if (ug && best[s].tau > 0) {
+      const double tau = best[s].tau;
+      best[s] = eval_exact(prepare(tau), tau, s);
+    }
   }
   return best;
 }
@@ -320,13 +411,28 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
     cyc[static_cast<std::size_t>(j)].build(B, edge[static_cast<std::size_t>(j) + 1], edge[static_cast<std::size_t>(j)]);
 
   const std::size_t L = loads.size();
-  auto cycle_X = [&](std::span<const double> y) {
+  // Per-cycle projections B_j'y of every load, formed once: the cycle fits, the whole-record fit
+  // (+ the partial cycle at the start) and the kept window's fit (the last m cycles) all use them.
+  using CycleBy = std::vector<Vec>;
+  auto cycle_By = [&](std::span<const double> y) {
+    CycleBy c(static_cast<std::size_t>(Nc));
+    for (int j = 0; j < Nc; ++j) c[static_cast<std::size_t>(j)] = cyc[static_cast<std::size_t>(j)].By(y);
+    return c;
+  };
+  auto cycle_X = [&](const CycleBy& c) {
     std::vector<cplx> X(static_cast<std::size_t>(Nc));
-    for (int j = 0; j < Nc; ++j) X[static_cast<std::size_t>(j)] = fundamental(cyc[static_cast<std::size_t>(j)].solve(y));
+    for (int j = 0; j < Nc; ++j)
+      X[static_cast<std::size_t>(j)] = fundamental(cyc[static_cast<std::size_t>(j)].ldlt.solve(c[static_cast<std::size_t>(j)]));
     return X;
   };
+  auto sum_By = [&](const CycleBy& c, int m) {
+    Vec v = Vec::Zero();
+    for (int j = 0; j < m; ++j) v += c[static_cast<std::size_t>(j)];
+    return v;
+  };
+  std::vector<CycleBy> cby(L);
   std::vector<std::vector<cplx>> cx(L);
-  for (std::size_t l = 0; l < L; ++l) cx[l] = cycle_X(loads[l]);
+  for (std::size_t l = 0; l < L; ++l) cby[l] = cycle_By(loads[l]), cx[l] = cycle_X(cby[l]);
   auto scales = [&]() {
     double big = 0;
     for (std::size_t l = 0; l < L; ++l) big = std::max(big, std::abs(cx[l][0]));
@@ -374,30 +480,36 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
     }
     if (!cand.empty()) {
       // Whole record = the partial cycle at the start + every whole cycle: Gram matrices add.
-      Window whole;
-      whole.build(B, 0, edge[static_cast<std::size_t>(Nc)], false);
+      Window start;  // the partial cycle before the oldest whole one
+      start.build(B, 0, edge[static_cast<std::size_t>(Nc)], false);
+      Window whole = start;
       whole.i1 = N;
       for (const auto& cw : cyc) whole.G += cw.G;
       whole.factor();
       std::vector<std::span<const double>> ys;
-      for (auto l : cand) ys.push_back(loads[l]);
+      std::vector<Vec> beta0;
+      for (auto l : cand) {
+        ys.push_back(loads[l]);
+        beta0.push_back(whole.ldlt.solve(start.By(loads[l]) + sum_By(cby[l], Nc)));
+      }
       const DecayGrid decay(t, dt, T / 20);
-      const auto trs = fit_transient_terms(decay, whole, ys, T / 20, span);
+      const auto trs = fit_transient_terms(decay, uniform_grid(t, omega), whole, ys, beta0, T / 20, span);
       Eigen::VectorXd e;
       for (std::size_t q = 0; q < cand.size(); ++q) {
         const std::size_t l = cand[q];
         const Transient& tr = trs[q];
         const auto n = static_cast<double>(N);
-        const Vec beta0 = whole.solve(loads[l]);
-        const double rss0 = (whole.view(loads[l]) - whole.rows() * beta0).squaredNorm();
+        const double rss0 = (whole.view(loads[l]) - whole.rows() * beta0[q]).squaredNorm();
         const double rss1 = std::max(rss0 - tr.drss, 0.0);
         const double var1 = rss1 / std::max(n - kP - 2, 1.0);
         if (!(tr.drss > kTransientF * var1) || !(tr.drss > 1e-24 * n * sc[l] * sc[l])) continue;
         std::vector<double> y(loads[l].begin(), loads[l].end());
         const auto nz = static_cast<std::size_t>(decay(static_cast<Eigen::Index>(N), tr.tau, e));
         for (std::size_t i = 0; i < nz; ++i) y[i] -= tr.c * e(static_cast<Eigen::Index>(i));
-        auto X = cycle_X(y);
+        auto c = cycle_By(y);
+        auto X = cycle_X(c);
         if (worst(changes(X, sc[l])) > kTransientKeepSlack * worst(changes(cx[l], sc[l])) + 1e-12) continue;
+        cby[l] = std::move(c);
         cleaned[l] = std::move(y);
         lsig[l] = cleaned[l];
         cx[l] = std::move(X);
@@ -443,8 +555,8 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
   for (int j = 0; j < m; ++j) kept.G += cyc[static_cast<std::size_t>(j)].G;
   kept.factor();
   const double nk = static_cast<double>(N - edge[static_cast<std::size_t>(m)]);
-  auto amplitude = [&](std::span<const double> y, const std::vector<cplx>* percycle, SignalAmplitude a) {
-    const Vec beta = kept.ldlt.solve(kept.By(y));
+  auto amplitude = [&](std::span<const double> y, const CycleBy* by, const std::vector<cplx>* percycle, SignalAmplitude a) {
+    const Vec beta = kept.ldlt.solve(by ? sum_By(*by, m) : kept.By(y));
     a.mean = beta(0);
     for (int n = 1; n <= kHarmonics; ++n) a.X[static_cast<std::size_t>(n) - 1] = fundamental(beta, n);
     const double rss = (kept.view(y) - kept.rows() * beta).squaredNorm();
@@ -467,8 +579,8 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
     a.sigma = std::max(a.sigma_fit, a.sigma_scatter);
     return a;
   };
-  for (auto& s : motions) ra.motions.push_back(amplitude(s, nullptr, {}));
-  for (std::size_t l = 0; l < L; ++l) ra.loads.push_back(amplitude(lsig[l], &cx[l], la[l]));
+  for (auto& s : motions) ra.motions.push_back(amplitude(s, nullptr, nullptr, {}));
+  for (std::size_t l = 0; l < L; ++l) ra.loads.push_back(amplitude(lsig[l], &cby[l], &cx[l], la[l]));
   double big = 0;
   for (auto& a : ra.loads) big = std::max(big, std::abs(a.X[0]));
   for (auto& a : ra.loads) {

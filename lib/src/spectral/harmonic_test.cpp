@@ -61,20 +61,34 @@ TEST(SpectralHarmonic, PureHarmonicsRecoveredOnNonUniformSteps) {
 
 TEST(SpectralHarmonic, DecayingTransientIsFittedAndRemoved) {
   const double w = 2 * kPi, T = 1.0;
+  // Uniform steps (the search ranks tau by closed-form geometric sums) and steps 0.3 % off
+  // uniform (above the 0.1 % limit of that path: every candidate evaluated exactly): both
+  // recover the same transient.
+  for (const double jitter : {0.0, 3e-3}) {
+    SCOPED_TRACE(jitter);
+    std::vector<double> t;
+    const double t0 = 1.3;  // a record that does not start at t = 0
+    for (int i = 0; i < 1600; ++i) t.push_back(t0 + (i + (i % 2 ? jitter : 0.0)) * T / 400);
+    const cplx X{0.1, -0.04};
+    auto l = synth(t, w, 0.05, {X});
+    for (std::size_t i = 0; i < t.size(); ++i) l[i] += 0.03 * std::exp(-(t[i] - t0) / (0.4 * T));
+    auto m = synth(t, w, 0.0, {cplx(0, -1)});
+    auto ra = analyze_run("transient.csv", t, w, {m}, {l}, {});
+    EXPECT_TRUE(ra.transient_fitted);
+    EXPECT_EQ(ra.cycles_used, 4);
+    // the exponential is in the model class; tau is found by a bounded golden-section search
+    // (~1e-4 relative), which leaves an amplitude error of this order
+    constexpr double kTransientTol = 1e-6;
+    EXPECT_LE(std::abs(ra.loads[0].X[0] - X), kTransientTol * std::abs(X));
+    EXPECT_NEAR(ra.loads[0].transient_tau, 0.4, 1e-4);
+    EXPECT_NEAR(ra.loads[0].transient_amplitude, 0.03, 1e-6);
+  }
   std::vector<double> t;
   for (int i = 0; i < 1600; ++i) t.push_back(i * T / 400);
   const cplx X{0.1, -0.04};
   auto l = synth(t, w, 0.05, {X});
   for (std::size_t i = 0; i < t.size(); ++i) l[i] += 0.03 * std::exp(-t[i] / (0.4 * T));
   auto m = synth(t, w, 0.0, {cplx(0, -1)});
-  auto ra = analyze_run("transient.csv", t, w, {m}, {l}, {});
-  EXPECT_TRUE(ra.transient_fitted);
-  EXPECT_EQ(ra.cycles_used, 4);
-  // the exponential is in the model class; tau is found by a bounded golden-section search
-  // (~1e-4 relative), which leaves an amplitude error of this order
-  constexpr double kTransientTol = 1e-6;
-  EXPECT_LE(std::abs(ra.loads[0].X[0] - X), kTransientTol * std::abs(X));
-  EXPECT_NEAR(ra.loads[0].transient_tau, 0.4, 1e-4);
   // without the fit, the start cycles are dropped but the transient leaks into the amplitude
   HarmonicOptions no;
   no.fit_transient = false;
