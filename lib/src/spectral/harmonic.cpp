@@ -201,6 +201,40 @@ double geometric_dot(double r, std::span<const double> y) {
   return acc;
 }
 
+// Gram matrix R'R of basis rows R = [1, cos p, sin p, ..., cos 5p, sin 5p] (p = w t_i) from the
+// power sums S_k = sum_i e^{i k p_i}, k = 0..10, by the product formulas (cos mp cos np =
+// (cos(m-n)p + cos(m+n)p) / 2, ...): 31 flops per row instead of the 66 of the symmetric product,
+// and exact for any time steps. S_1..S_5 are column sums of R; S_{5+j} = sum z^5 z^j.
+template <class Rows>
+Gram gram_of_rows(const Rows& R) {
+  constexpr int K = 2 * kHarmonics;
+  std::array<cplx, K + 1> S{};
+  S[0] = static_cast<double>(R.rows());
+  if (R.rows() > 0) {
+    for (int k = 1; k <= kHarmonics; ++k) S[static_cast<std::size_t>(k)] = {R.col(2 * k - 1).sum(), R.col(2 * k).sum()};
+    const auto c5 = R.col(2 * kHarmonics - 1).array(), s5 = R.col(2 * kHarmonics).array();
+    for (int j = 1; j <= kHarmonics; ++j) {
+      const auto cj = R.col(2 * j - 1).array(), sj = R.col(2 * j).array();
+      S[static_cast<std::size_t>(kHarmonics + j)] = {(c5 * cj - s5 * sj).sum(), (s5 * cj + c5 * sj).sum()};
+    }
+  }
+  // S_{-k} = conj(S_k)
+  auto at = [&](int k) { return k >= 0 ? S[static_cast<std::size_t>(k)] : std::conj(S[static_cast<std::size_t>(-k)]); };
+  Gram G;
+  G(0, 0) = S[0].real();
+  for (int m = 1; m <= kHarmonics; ++m) {
+    G(0, 2 * m - 1) = G(2 * m - 1, 0) = at(m).real();
+    G(0, 2 * m) = G(2 * m, 0) = at(m).imag();
+    for (int n = 1; n <= kHarmonics; ++n) {
+      const cplx d = at(m - n), p = at(m + n);
+      G(2 * m - 1, 2 * n - 1) = 0.5 * (d.real() + p.real());  // cos m cos n
+      G(2 * m, 2 * n) = 0.5 * (d.real() - p.real());          // sin m sin n
+      G(2 * m - 1, 2 * n) = G(2 * n, 2 * m - 1) = 0.5 * (p.imag() - d.imag());  // cos m sin n
+    }
+  }
+  return G;
+}
+
 // A window [i0, i1) of the record: its rows of the whole-record basis and its Gram matrix.
 struct Window {
   std::size_t i0 = 0, i1 = 0;
@@ -217,11 +251,7 @@ struct Window {
     i0 = a;
     i1 = b;
     B = &whole;
-    G.setZero();
-    if (b > a) {
-      G.selfadjointView<Eigen::Lower>().rankUpdate(rows().transpose());
-      G = G.selfadjointView<Eigen::Lower>();
-    }
+    G = gram_of_rows(rows());
     if (factorize) factor();
   }
   Eigen::Map<const Eigen::VectorXd> view(std::span<const double> y) const {
@@ -229,6 +259,31 @@ struct Window {
   }
   Vec By(std::span<const double> y) const { return rows().transpose() * view(y); }
   Vec solve(std::span<const double> y) const { return ldlt.solve(By(y)); }
+};
+
+// One signal projected on a window: b = B'y and s = sum (y_i - c)^2, centred on a value c of the
+// signal (its last sample unless given). The residual sum of squares of the window's fit beta is
+// then s - (beta - c e0)'(b - c G e0) (column 0 of the basis is 1), without a pass over the
+// samples, and the centring keeps its digits for mean-dominated signals (cd, cl at high alpha).
+// Projections of disjoint windows with the same c add.
+struct Proj {
+  Vec b = Vec::Zero();
+  double s = 0, c = 0;
+  Proj() = default;
+  Proj(const Window& w, std::span<const double> y) : Proj(w, y, y.empty() ? 0.0 : y.back()) {}
+  Proj(const Window& w, std::span<const double> y, double c_) : b(w.By(y)), c(c_) {
+    s = (w.view(y).array() - c).square().sum();
+  }
+  Proj& operator+=(const Proj& o) {
+    b += o.b;
+    s += o.s;
+    return *this;
+  }
+  double rss(const Window& w, const Vec& beta) const {
+    Vec bc = beta;
+    bc(0) -= c;
+    return std::max(s - bc.dot(b - c * w.G.col(0)), 0.0);
+  }
 };
 
 cplx fundamental(const Vec& beta, int n = 1) { return {beta(2 * n - 1), -beta(2 * n)}; }
@@ -411,28 +466,28 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
     cyc[static_cast<std::size_t>(j)].build(B, edge[static_cast<std::size_t>(j) + 1], edge[static_cast<std::size_t>(j)]);
 
   const std::size_t L = loads.size();
-  // Per-cycle projections B_j'y of every load, formed once: the cycle fits, the whole-record fit
-  // (+ the partial cycle at the start) and the kept window's fit (the last m cycles) all use them.
-  using CycleBy = std::vector<Vec>;
-  auto cycle_By = [&](std::span<const double> y) {
-    CycleBy c(static_cast<std::size_t>(Nc));
-    for (int j = 0; j < Nc; ++j) c[static_cast<std::size_t>(j)] = cyc[static_cast<std::size_t>(j)].By(y);
+  // Per-cycle projections of every load, formed once: the cycle fits, the whole-record fit (+ the
+  // partial cycle at the start) and the kept window's fit (the last m cycles) all use them.
+  using CycleProj = std::vector<Proj>;
+  auto cycle_proj = [&](std::span<const double> y) {
+    CycleProj c(static_cast<std::size_t>(Nc));
+    for (int j = 0; j < Nc; ++j) c[static_cast<std::size_t>(j)] = Proj(cyc[static_cast<std::size_t>(j)], y);
     return c;
   };
-  auto cycle_X = [&](const CycleBy& c) {
+  auto cycle_X = [&](const CycleProj& c) {
     std::vector<cplx> X(static_cast<std::size_t>(Nc));
     for (int j = 0; j < Nc; ++j)
-      X[static_cast<std::size_t>(j)] = fundamental(cyc[static_cast<std::size_t>(j)].ldlt.solve(c[static_cast<std::size_t>(j)]));
+      X[static_cast<std::size_t>(j)] = fundamental(cyc[static_cast<std::size_t>(j)].ldlt.solve(c[static_cast<std::size_t>(j)].b));
     return X;
   };
-  auto sum_By = [&](const CycleBy& c, int m) {
-    Vec v = Vec::Zero();
-    for (int j = 0; j < m; ++j) v += c[static_cast<std::size_t>(j)];
+  auto sum_proj = [&](const CycleProj& c, int m) {
+    Proj v = c[0];
+    for (int j = 1; j < m; ++j) v += c[static_cast<std::size_t>(j)];
     return v;
   };
-  std::vector<CycleBy> cby(L);
+  std::vector<CycleProj> cby(L);
   std::vector<std::vector<cplx>> cx(L);
-  for (std::size_t l = 0; l < L; ++l) cby[l] = cycle_By(loads[l]), cx[l] = cycle_X(cby[l]);
+  for (std::size_t l = 0; l < L; ++l) cby[l] = cycle_proj(loads[l]), cx[l] = cycle_X(cby[l]);
   auto scales = [&]() {
     double big = 0;
     for (std::size_t l = 0; l < L; ++l) big = std::max(big, std::abs(cx[l][0]));
@@ -482,15 +537,21 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
       // Whole record = the partial cycle at the start + every whole cycle: Gram matrices add.
       Window start;  // the partial cycle before the oldest whole one
       start.build(B, 0, edge[static_cast<std::size_t>(Nc)], false);
-      Window whole = start;
+      Window whole;
       whole.i1 = N;
+      whole.B = &B;
+      whole.G = start.G;
       for (const auto& cw : cyc) whole.G += cw.G;
       whole.factor();
       std::vector<std::span<const double>> ys;
       std::vector<Vec> beta0;
+      std::vector<Proj> whole_proj;
       for (auto l : cand) {
         ys.push_back(loads[l]);
-        beta0.push_back(whole.ldlt.solve(start.By(loads[l]) + sum_By(cby[l], Nc)));
+        Proj pw = sum_proj(cby[l], Nc);
+        if (start.i1 > start.i0) pw += Proj(start, loads[l], pw.c);
+        beta0.push_back(whole.ldlt.solve(pw.b));
+        whole_proj.push_back(pw);
       }
       const DecayGrid decay(t, dt, T / 20);
       const auto trs = fit_transient_terms(decay, uniform_grid(t, omega), whole, ys, beta0, T / 20, span);
@@ -499,14 +560,14 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
         const std::size_t l = cand[q];
         const Transient& tr = trs[q];
         const auto n = static_cast<double>(N);
-        const double rss0 = (whole.view(loads[l]) - whole.rows() * beta0[q]).squaredNorm();
+        const double rss0 = whole_proj[q].rss(whole, beta0[q]);
         const double rss1 = std::max(rss0 - tr.drss, 0.0);
         const double var1 = rss1 / std::max(n - kP - 2, 1.0);
         if (!(tr.drss > kTransientF * var1) || !(tr.drss > 1e-24 * n * sc[l] * sc[l])) continue;
         std::vector<double> y(loads[l].begin(), loads[l].end());
         const auto nz = static_cast<std::size_t>(decay(static_cast<Eigen::Index>(N), tr.tau, e));
         for (std::size_t i = 0; i < nz; ++i) y[i] -= tr.c * e(static_cast<Eigen::Index>(i));
-        auto c = cycle_By(y);
+        auto c = cycle_proj(y);
         auto X = cycle_X(c);
         if (worst(changes(X, sc[l])) > kTransientKeepSlack * worst(changes(cx[l], sc[l])) + 1e-12) continue;
         cby[l] = std::move(c);
@@ -555,11 +616,12 @@ RunAnalysis analyze_run(const std::string& file, std::span<const double> t, doub
   for (int j = 0; j < m; ++j) kept.G += cyc[static_cast<std::size_t>(j)].G;
   kept.factor();
   const double nk = static_cast<double>(N - edge[static_cast<std::size_t>(m)]);
-  auto amplitude = [&](std::span<const double> y, const CycleBy* by, const std::vector<cplx>* percycle, SignalAmplitude a) {
-    const Vec beta = kept.ldlt.solve(by ? sum_By(*by, m) : kept.By(y));
+  auto amplitude = [&](std::span<const double> y, const CycleProj* by, const std::vector<cplx>* percycle, SignalAmplitude a) {
+    const Proj pk = by ? sum_proj(*by, m) : Proj(kept, y);
+    const Vec beta = kept.ldlt.solve(pk.b);
     a.mean = beta(0);
     for (int n = 1; n <= kHarmonics; ++n) a.X[static_cast<std::size_t>(n) - 1] = fundamental(beta, n);
-    const double rss = (kept.view(y) - kept.rows() * beta).squaredNorm();
+    const double rss = pk.rss(kept, beta);
     a.residual_rms = std::sqrt(rss / nk);
     const double var = rss / std::max(nk - kP, 1.0);
     a.sigma_fit = std::sqrt(var * (kept.Ginv(1, 1) + kept.Ginv(2, 2)));
