@@ -149,12 +149,14 @@ void parse_rows(const std::string& file, Lines& ln, bool whitespace, bool skip_h
     t.lines.resize(est);
     const char* p = ln.text.data() + std::min(ln.pos, ln.text.size());
     const char* const end = ln.text.data() + ln.text.size();
+    std::vector<double*> dst(nc);
+    for (std::size_t c = 0; c < nc; ++c) dst[c] = t.cols[c].data();
     std::size_t r = 0;
     while (p < end && r < est) {
       const char* const row_start = p;
       bool ok = true;
       for (std::size_t c = 0; c < nc && ok; ++c) {
-        double& v = t.cols[c][r];
+        double& v = dst[c][r];
         const auto res = fast_float::from_chars(p, end, v);
         ok = res.ec == std::errc() && res.ptr != p && std::isfinite(v);
         p = res.ptr;
