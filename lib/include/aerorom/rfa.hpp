@@ -113,6 +113,14 @@ struct FitSummary {
   NdArray<double> rms_rel_error;
   NdArray<double> point_max_rel_error;  // [mach][alpha]
   FitWorst worst;
+  // The fit error in units of the data's own 1-sigma uncertainty (spectra `uncertainty`), over the
+  // entries at k > 0 that carry one: tells a fit limited by the data (|Q~ - Q| <~ 2 sigma) from
+  // one limited by the model (too few poles, poles at their bounds). For a complex Gaussian error
+  // of total variance sigma^2, 98 % of the entries fall within 2 sigma.
+  NdArray<double> max_sigma_error;  // [mach][alpha][load][motion]: max_k |Q~ - Q| / sigma (0: no sigma)
+  FitWorst worst_sigma;             // error = |Q~ - Q| / sigma at the worst entry
+  double within_2sigma = 0;         // fraction of those entries with |Q~ - Q| <= 2 sigma
+  std::size_t sigma_entries = 0;    // how many entries carried an uncertainty
   std::vector<std::string> warnings;
   double seconds = 0;
   nlohmann::json json(const Spectra& s) const;

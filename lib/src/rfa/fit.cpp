@@ -711,6 +711,9 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
   m.max_rel_error = NdArray<double>({nm, na, nl, nh});
   m.rms_rel_error = NdArray<double>({nm, na, nl, nh});
   sum.point_max_rel_error = NdArray<double>({nm, na});
+  sum.max_sigma_error = NdArray<double>({nm, na, nl, nh});
+  const bool has_sigma = s.uncertainty.shape == s.Q.shape;
+  std::size_t within = 0;
   for (std::size_t ip = 0; ip < S.points.size(); ++ip) {
     const Point& P = S.points[ip];
     const auto& g = best.point_poles[ip];
@@ -728,10 +731,19 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
         double mx = 0, ss = 0;
         for (std::size_t q = 0; q <= K; ++q) {
           const double kq = q == 0 ? 0.0 : S.k[q - 1];
-          const double err = std::abs(roger_eval(kq, g, coef) - s.Q(P.iM, P.iA, q, l, h)) / P.scale(e);
+          const double abs_err = std::abs(roger_eval(kq, g, coef) - s.Q(P.iM, P.iA, q, l, h));
+          const double err = abs_err / P.scale(e);
           ss += err * err;
           if (err > mx) mx = err;
           if (err > sum.worst.error) sum.worst = {s.mach[P.iM], s.alpha_deg[P.iA], kq, s.loads[l], s.motions[h], err};
+          if (const double sg = has_sigma && q > 0 ? s.uncertainty(P.iM, P.iA, q, l, h) : 0.0; sg > 0) {
+            const double z = abs_err / sg;
+            ++sum.sigma_entries;
+            within += z <= 2.0;
+            auto& mz = sum.max_sigma_error(P.iM, P.iA, l, h);
+            mz = std::max(mz, z);
+            if (z > sum.worst_sigma.error) sum.worst_sigma = {s.mach[P.iM], s.alpha_deg[P.iA], kq, s.loads[l], s.motions[h], z};
+          }
         }
         m.max_rel_error(P.iM, P.iA, l, h) = mx;
         m.rms_rel_error(P.iM, P.iA, l, h) = std::sqrt(ss / static_cast<double>(K + 1));
@@ -752,6 +764,7 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
   sum.final_max_rel_error = sum.worst.error;
   sum.max_rel_error = m.max_rel_error;
   sum.rms_rel_error = m.rms_rel_error;
+  sum.within_2sigma = sum.sigma_entries ? static_cast<double>(within) / static_cast<double>(sum.sigma_entries) : 0.0;
   for (auto& w : best.warnings) sum.warnings.push_back(w);
   sum.status = sum.warnings.empty() ? Status::ok : Status::warning;
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -804,6 +817,11 @@ nlohmann::json FitSummary::json(const Spectra& s) const {
   j["worst"] = {{"mach", worst.mach}, {"alpha_deg", worst.alpha_deg}, {"k", worst.k},
                 {"load", std::string(name(worst.load))}, {"motion", std::string(name(worst.motion))},
                 {"rel_error", worst.error}};
+  j["sigma_entries"] = sigma_entries;
+  j["within_2sigma"] = within_2sigma;
+  j["worst_sigma"] = {{"mach", worst_sigma.mach}, {"alpha_deg", worst_sigma.alpha_deg}, {"k", worst_sigma.k},
+                      {"load", std::string(name(worst_sigma.load))}, {"motion", std::string(name(worst_sigma.motion))},
+                      {"sigma_error", worst_sigma.error}};
   auto pts = nlohmann::json::array();
   const std::size_t nm = s.mach.size(), na = s.alpha_deg.size();
   if (max_rel_error.shape.size() == 4)
@@ -814,7 +832,8 @@ nlohmann::json FitSummary::json(const Spectra& s) const {
         for (std::size_t l = 0; l < s.loads.size(); ++l)
           for (std::size_t h = 0; h < s.motions.size(); ++h)
             ent.push_back({{"load", std::string(name(s.loads[l]))}, {"motion", std::string(name(s.motions[h]))},
-                           {"max_rel_error", max_rel_error(i, a, l, h)}, {"rms_rel_error", rms_rel_error(i, a, l, h)}});
+                           {"max_rel_error", max_rel_error(i, a, l, h)}, {"rms_rel_error", rms_rel_error(i, a, l, h)},
+                           {"max_sigma_error", max_sigma_error.shape.size() == 4 ? max_sigma_error(i, a, l, h) : 0.0}});
         p["entries"] = ent;
         pts.push_back(p);
       }
@@ -844,17 +863,28 @@ std::string FitSummary::text(const Spectra& s) const {
   t += fmt::format("  max relative error: initial {:.3g}  final {:.3g}\n", initial_max_rel_error, final_max_rel_error);
   t += fmt::format("  worst entry: {}/{} at M = {:g}, alpha = {:g} deg, k = {:g}: {:.3g}\n", name(worst.load),
                    name(worst.motion), worst.mach, worst.alpha_deg, worst.k, worst.error);
+  if (sigma_entries > 0)
+    t += fmt::format("  error / data uncertainty: {:.1f} % of {} entries within 2 sigma; worst {:.3g} sigma ({}/{} at "
+                     "M = {:g}, alpha = {:g} deg, k = {:g}){}\n",
+                     100 * within_2sigma, sigma_entries, worst_sigma.error, name(worst_sigma.load), name(worst_sigma.motion),
+                     worst_sigma.mach, worst_sigma.alpha_deg, worst_sigma.k,
+                     within_2sigma < 0.9 ? ": the model, not the data noise, limits the fit (more poles or data frequencies)"
+                                         : "");
   if (max_rel_error.shape.size() == 4) {
-    t += "  per-entry max relative error over the grid:\n";
+    const bool zs = sigma_entries > 0 && max_sigma_error.shape.size() == 4;
+    t += zs ? "  per-entry max error over the grid (relative to max |Q|; in data sigmas):\n"
+            : "  per-entry max relative error over the grid:\n";
     for (std::size_t l = 0; l < s.loads.size(); ++l)
       for (std::size_t h = 0; h < s.motions.size(); ++h) {
-        double mx = 0, rms = 0;
+        double mx = 0, rms = 0, mz = 0;
         for (std::size_t i = 0; i < s.mach.size(); ++i)
           for (std::size_t a = 0; a < s.alpha_deg.size(); ++a) {
             mx = std::max(mx, max_rel_error(i, a, l, h));
             rms = std::max(rms, rms_rel_error(i, a, l, h));
+            if (zs) mz = std::max(mz, max_sigma_error(i, a, l, h));
           }
-        t += fmt::format("    {:>3}/{:<2}  max {:.3g}  rms(worst point) {:.3g}\n", name(s.loads[l]), name(s.motions[h]), mx, rms);
+        t += fmt::format("    {:>3}/{:<2}  max {:.3g}  rms(worst point) {:.3g}", name(s.loads[l]), name(s.motions[h]), mx, rms);
+        t += zs ? fmt::format("  max {:.3g} sigma\n", mz) : "\n";
       }
   }
   for (auto& w : warnings) t += "  warning: " + w + "\n";

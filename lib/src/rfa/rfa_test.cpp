@@ -170,6 +170,42 @@ TEST(RfaFit, ManufacturedPointSharingAndUncertaintyWeights) {
   expect_recovered(m, 1, 0, b);
 }
 
+TEST(RfaFit, ErrorInDataSigmasTellsNoiseFromModel) {
+  // Manufactured 3-pole data with complex Gaussian noise of total 1-sigma 1e-3 at k > 0 (stated
+  // as the spectra's uncertainty). The right order fits to within the noise; one pole cannot, and
+  // the summary says so in units of sigma.
+  Spectra s = empty_spectra({0.3}, {2.0}, data_k(), {Load::cl, Load::cm}, {Motion::W0, Motion::W1});
+  std::mt19937 rng(21);
+  const RogerTruth t = random_roger(rng, 3, 4);
+  fill_roger(s, 0, 0, t);
+  constexpr double kSigma = 1e-3;
+  std::normal_distribution<double> nd(0.0, kSigma / std::sqrt(2.0));
+  for (std::size_t q = 1; q < s.k.size(); ++q)
+    for (std::size_t l = 0; l < 2; ++l)
+      for (std::size_t h = 0; h < 2; ++h) s.Q(0, 0, q, l, h) += cplx(nd(rng), nd(rng));
+  s.uncertainty = NdArray<double>(s.Q.shape, kSigma);
+  FitOptions o;
+  o.n_poles = 3;
+  FitSummary good, poor;
+  (void)fit(s, o, &good);
+  o.n_poles = 1;
+  (void)fit(s, o, &poor);
+  EXPECT_EQ(good.sigma_entries, 40u);  // 10 k x 4 entries
+  // a complex Gaussian error falls within 2 sigma with probability 1 - e^-4 = 98 %; the fit
+  // absorbs part of the noise, so at least 90 % is a safe bound for 40 entries
+  EXPECT_GE(good.within_2sigma, 0.9) << good.message;
+  EXPECT_LT(good.worst_sigma.error, 4.0);
+  EXPECT_LT(poor.within_2sigma, 0.5) << poor.message;
+  EXPECT_GT(poor.worst_sigma.error, 10.0);
+  EXPECT_NE(poor.text(s).find("the model, not the data noise, limits the fit"), std::string::npos);
+  EXPECT_EQ(good.text(s).find("the model, not the data noise"), std::string::npos);
+  // per entry: the worst entry's max equals the summary's worst
+  double mz = 0;
+  for (double v : poor.max_sigma_error.data) mz = std::max(mz, v);
+  EXPECT_DOUBLE_EQ(mz, poor.worst_sigma.error);
+  EXPECT_TRUE(poor.json(s).contains("within_2sigma"));
+}
+
 TEST(RfaFit, TheodorsenSixPoles) {
   Spectra s = theodorsen_spectra(data_k());
   FitOptions fixed;
