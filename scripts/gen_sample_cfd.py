@@ -61,7 +61,7 @@ MF_DELAY_S = 1.0           # microflap response delay, semichords
 MF_KAPPA = {"cl": 0.5, "cm": 0.5, "cd": 0.0}   # apparent-mass-like lead, Q ~ g'(C e^{-iks} + i k kappa)
 
 SAMPLE = dict(mach=[0.3, 0.5, 0.7], alpha=[-2, 2, 6, 10], k=[0.02, 0.05, 0.1, 0.2],
-              steady_alpha=list(range(-4, 13)))
+              k_extra=[0.03, 0.075, 0.15], steady_alpha=list(range(-4, 13)))
 SEED_GRID = dict(mach=[round(0.05 * i, 2) for i in range(1, 17)], alpha=list(range(-2, 16)),
                  k=[round(0.02 * i, 2) for i in range(1, 11)], steady_alpha=list(range(-2, 16)))
 MOTIONS = ("pitch", "plunge", "microflap")
@@ -368,6 +368,15 @@ def steady_entry(m, a, d):
     return r
 
 
+def osc_entry(m, a, k, mo):
+    """Manifest entry of an oscillatory run (k written with 2 decimals, 3 when it needs them)."""
+    kt = f"{k:.2f}" if round(k, 2) == k else f"{k:.3f}"
+    r = {"file": f"runs/M{m:.2f}_a{a:03d}_k{kt}_{mo}.csv", "mach": m, "alpha_deg": a, "k": k, "motion": mo}
+    if mo == "pitch":
+        r["pitch_axis_c"] = 0.25
+    return r
+
+
 def run_list(grid):
     """Manifest runs. Run i's random stream is SeedSequence([SEED, i]): new runs are appended
     (MF_STEADY_EXTRA last), never inserted, so existing runs keep their bytes."""
@@ -379,15 +388,16 @@ def run_list(grid):
         for a in grid["alpha"]:
             for k in grid["k"]:
                 for mo in MOTIONS:
-                    r = {"file": f"runs/M{m:.2f}_a{a:03d}_k{k:.2f}_{mo}.csv", "mach": m,
-                         "alpha_deg": a, "k": k, "motion": mo}
-                    if mo == "pitch":
-                        r["pitch_axis_c"] = 0.25
-                    runs.append(r)
+                    runs.append(osc_entry(m, a, k, mo))
     for m in grid["mach"]:
         for a in grid["steady_alpha"]:
             for d in MF_STEADY_EXTRA:
                 runs.append(steady_entry(m, a, d))
+    for m in grid["mach"]:
+        for a in grid["alpha"]:
+            for k in grid.get("k_extra", []):
+                for mo in MOTIONS:
+                    runs.append(osc_entry(m, a, k, mo))
     return runs
 
 

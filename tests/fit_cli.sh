@@ -17,12 +17,13 @@ $PY - <<'PYEOF'
 import json
 j = json.load(open("build.json"))
 assert j["status"] in ("ok", "warning"), j["status"]
-assert j["status"] == "warning" and any("default 6 poles reduced to 3: the spectra have 4 data frequencies" in w
-                                       for w in j["warnings"]), j["warnings"]
-assert j["n_poles"] == 3 and len(j["final_poles"]) == 1 and len(j["final_poles"][0]) == 3, j["final_poles"]
+# 7 data frequencies (0.02 .. 0.2) determine the default 6 poles: no reduction
+assert not any("reduced" in w for w in j["warnings"]), j["warnings"]
+assert j["n_poles"] == 6 and len(j["final_poles"]) == 1 and len(j["final_poles"][0]) == 6, j["final_poles"]
 # automatic pole bounds: kmin / 8 and 10 kmax of the data band 0.02..0.2
 assert abs(j["gamma_min"] - 0.0025) < 1e-15 and abs(j["gamma_max"] - 2) < 1e-15, (j["gamma_min"], j["gamma_max"])
-assert all(0.0025 < g < 2 for g in j["final_poles"][0]), j["final_poles"]
+assert all(0.0025 * (1 - 1e-12) <= g <= 2 * (1 + 1e-12) for g in j["final_poles"][0]), j["final_poles"]
+assert j["sigma_entries"] > 0 and 0 <= j["within_2sigma"] <= 1, j
 assert j["final_cost"] <= j["initial_cost"], (j["final_cost"], j["initial_cost"])
 assert j["ingest"]["runs"] > 0
 w = j["worst"]
@@ -92,7 +93,8 @@ PYEOF
 grep -q "outside the model grid" off.err || fail "no clamp warning off the grid"
 
 # ---- automatic order ----
-# (4 data frequencies: at most 3 poles are tried; measured max errors 0.78, 0.33, 0.30 for 1..3)
+# (7 data frequencies: at most 6 poles are tried; measured max relative errors 0.63, 0.51, 0.55,
+# 0.58, 0.44, 0.44 for 1..6: the noisy low-k W1 entries set them, see the sigma summary)
 "$AEROROM" fit spectra.h5 -o model_auto.h5 --target-error 0.5 --json -q > auto.json
 "$AEROROM" fit spectra.h5 -o model_auto2.h5 --target-error 0.01 --json -q > auto_unmet.json
 $PY - <<'PYEOF'
@@ -104,20 +106,20 @@ assert [x["n_poles"] for x in t] == list(range(1, len(t) + 1))
 assert t[-1]["max_rel_error"] <= 0.5 and all(x["max_rel_error"] > 0.5 for x in t[:-1]), t
 assert j["n_poles"] == t[-1]["n_poles"]
 u = json.load(open("auto_unmet.json"))
-assert [x["n_poles"] for x in u["order_trials"]] == [1, 2, 3], u["order_trials"]
+assert [x["n_poles"] for x in u["order_trials"]] == [1, 2, 3, 4, 5, 6], u["order_trials"]
 assert u["status"] == "warning" and any("the data frequencies allow no more poles" in w for w in u["warnings"]), u["warnings"]
 PYEOF
 
 # ---- bad input: message, exit 1, no output ----
 set +e
-"$AEROROM" fit spectra.h5 -o bad.h5 --poles 4 2> bad.err; rc=$?
+"$AEROROM" fit spectra.h5 -o bad.h5 --poles 7 2> bad.err; rc=$?
 set -e
 [ $rc -eq 1 ] || fail "too many poles: exit $rc"
-grep -q "4 poles need at least 5 data frequencies (k > 0); the spectra have 4 (k = .*): use --poles <= 3" bad.err \
+grep -q "7 poles need at least 8 data frequencies (k > 0); the spectra have 7 (k = .*): use --poles <= 6" bad.err \
   || fail "too many poles message: $(cat bad.err)"
 [ ! -e bad.h5 ] || fail "bad.h5 left behind"
 "$AEROROM" fit spectra.h5 -o reduced.h5 --poles 9 --reduce-poles --fixed-poles --json -q > reduced.json
-$PY -c "import json; j=json.load(open('reduced.json')); assert j['n_poles']==3 and j['status']=='warning', j['warnings']"
+$PY -c "import json; j=json.load(open('reduced.json')); assert j['n_poles']==6 and j['status']=='warning', j['warnings']"
 # explicit bounds override the automatic ones
 "$AEROROM" fit spectra.h5 -o wide.h5 --poles 2 --gamma-min 0.001 --gamma-max 5 --json -q > wide.json
 $PY -c "import json; j=json.load(open('wide.json')); assert (j['gamma_min'], j['gamma_max']) == (0.001, 5.0), j"

@@ -69,9 +69,11 @@ for r in osc:
     print(r["file"].split("/")[-2], "cl amp %.2f %% phase %.2f deg nrmse %.2f %%" %
           (cl["amplitude_error_pct"], cl["phase_error_deg"], cl["nrmse_pct"]))
     # the ROM reproduces the CFD lift it was fitted to (RANS at M 0.5, 1 deg): amplitude within
-    # 10 % of peak-to-peak, phase within 5 deg. Measured (2 grid-shared poles from 3 frequencies,
-    # alpha 0 and 4): amplitude -4.2 .. +8.6 %, phase -3.8 .. +2.5 deg; the k = 0.2 runs are the
-    # worst (two poles for three frequencies on two angles: see sample_cfd/openfoam/README.md).
-    assert abs(cl["amplitude_error_pct"]) < 10 and abs(cl["phase_error_deg"]) < 5, r
+    # 5 % of peak-to-peak, phase within 8 deg. Measured (2 grid-shared poles from 3 frequencies,
+    # alpha 0 and 4, default noise-aware weights): amplitude -2.4 .. +2.4 %, phase -5.6 .. +6.7 deg
+    # (with scale weights only, --noise-fraction 0: -4.2 .. +8.6 %, -3.8 .. +2.5 deg). Two poles
+    # for three frequencies cannot follow all of them (both poles end at their bounds; the fit
+    # summary puts the errors at up to 180 data sigmas): see sample_cfd/openfoam/README.md.
+    assert abs(cl["amplitude_error_pct"]) < 5 and abs(cl["phase_error_deg"]) < 8, r
 PY
 echo "openfoam_pipeline: ok"

@@ -40,6 +40,11 @@ inline void add_fit_flags(CLI::App& sub, FitFlags& f) {
   sub.add_option("--constrain-k", f.fit.constrain_k, "Data frequencies where Q~ = Q exactly (comma-separated)")
       ->delimiter(',');
   sub.add_flag("--fixed-poles", f.fixed_poles, "Do not refine the poles (fixed Bode start or --pole-list)");
+  sub.add_option("--noise-fraction", f.fit.noise_fraction,
+                 "Values whose uncertainty exceeds this fraction of their entry's scale are weighted by it "
+                 "(0: scale weights only)")
+      ->default_val(f.fit.noise_fraction)
+      ->check(CLI::Range(0.0, 0.999));
   sub.add_flag("--use-uncertainty", f.fit.use_uncertainty, "Weight every data value by 1 / its uncertainty");
   sub.add_flag("--reduce-poles", f.fit.reduce_poles,
                "When the data frequencies determine fewer poles than asked, reduce and warn instead of failing");

@@ -64,8 +64,13 @@ struct FitOptions {
   bool refine = true;
   // Weights: every entry is scaled by 1 / max(max_k |Q_ij|, 3 rms_k sigma_ij) (so cd and cm count
   // like cl, and an entry that is mostly noise, e.g. cd at alpha = 0, does not steer the poles;
-  // reported errors stay relative to max_k |Q_ij|). With
-  // use_uncertainty, each data value is further weighted by scale / max(sigma, 1e-3 scale).
+  // reported errors stay relative to max_k |Q_ij|). A value whose own 1-sigma uncertainty is above
+  // noise_fraction x that scale is weighted by noise_fraction / sigma instead (the W1 columns at
+  // low k, where the pitch / plunge separation amplifies the noise by ~1/k, then do not pull the
+  // poles towards their noise); 0 = scale weights only. Default 0.01.
+  double noise_fraction = 0.01;
+  // use_uncertainty: each data value weighted by 1 / max(sigma, 1e-3 scale) (pure statistical
+  // weights; replaces the above).
   bool use_uncertainty = false;
   // Extra equality constraints: Q~(ik) = Q(ik) exactly at these data frequencies (k > 0, each
   // must be one of the spectra's k within 1e-9). Q~(0) = Q(0) (C0) is always imposed.

@@ -437,6 +437,11 @@ Setup prepare(const Spectra& s, const FitOptions& o) {
           }
           for (std::size_t q = 0; q < K; ++q) {
             double w = 1.0 / wscale;
+            if (have_sigma && o.noise_fraction > 0) {
+              // a value noisier than noise_fraction x the entry scale counts by its uncertainty
+              const double sig = s.uncertainty(i, j, q + 1, l, h);
+              if (std::isfinite(sig)) w = 1.0 / std::max(wscale, sig / o.noise_fraction);
+            }
             if (o.use_uncertainty) {
               const double sig = s.uncertainty(i, j, q + 1, l, h);
               w = 1.0 / std::max(std::isfinite(sig) ? sig : 0.0, kUncertaintyFloor * P.scale(e));
@@ -445,7 +450,11 @@ Setup prepare(const Spectra& s, const FitOptions& o) {
             P.W(static_cast<Eigen::Index>(K + q), e) = w;
           }
         }
+      // uniform: every entry's weight is the same at every k (one unweighted solve serves all
+      // entries, and the analytic variable-projection Jacobian applies)
       P.uniform = !o.use_uncertainty;
+      for (Eigen::Index e = 0; e < P.W.cols() && P.uniform; ++e)
+        P.uniform = (P.W.col(e).array() == P.W(0, e)).all();
       S.points.push_back(std::move(P));
     }
   return S;
@@ -606,6 +615,9 @@ void FitOptions::validate() const {
   if (gamma_min > 0 && gamma_max > 0 && !(gamma_max > gamma_min))
     bad("gamma_min/gamma_max", fmt::format("need gamma_min < gamma_max (got {:g}, {:g})", gamma_min, gamma_max));
   if (!(min_pole_ratio > 1)) bad("min_pole_ratio", "must be > 1");
+  if (!(noise_fraction >= 0 && noise_fraction < 1))
+    bad("noise_fraction", fmt::format("must be in [0, 1): a fraction of the entry scale, 0 = scale weights only (got {:g})",
+                                      noise_fraction));
   for (double g : pole_list)
     if (!(g > 0) || !std::isfinite(g)) bad("pole_list", fmt::format("poles must be finite and > 0 (got {:g})", g));
   for (double k : constrain_k)
@@ -619,7 +631,8 @@ nlohmann::json FitOptions::json() const {
           {"pole_sharing", sharing == PoleSharing::grid ? "grid" : "point"},
           {"target_error", target_error}, {"max_auto_poles", max_auto_poles},
           {"gamma_min", gamma_min}, {"gamma_max", gamma_max}, {"min_pole_ratio", min_pole_ratio},
-          {"refine", refine}, {"use_uncertainty", use_uncertainty}, {"constrain_k", constrain_k},
+          {"refine", refine}, {"noise_fraction", noise_fraction}, {"use_uncertainty", use_uncertainty},
+          {"constrain_k", constrain_k},
           {"reduce_poles", reduce_poles}, {"max_iterations", max_iterations}};
 }
 

@@ -206,6 +206,42 @@ TEST(RfaFit, ErrorInDataSigmasTellsNoiseFromModel) {
   EXPECT_TRUE(poor.json(s).contains("within_2sigma"));
 }
 
+TEST(RfaFit, NoisyValuesDoNotSteerThePoles) {
+  // Manufactured 2-pole data; the W1 entries' two lowest-k values carry an error of 20 % of the
+  // entry scale, stated as their uncertainty (as ingest reports for W1 at low k). The default
+  // noise-aware weights (noise_fraction 0.01) down-weight exactly those values, scale-only
+  // weights (noise_fraction 0) let them pull the poles.
+  Spectra s = empty_spectra({0.3}, {2.0}, data_k(), {Load::cl, Load::cm}, {Motion::W0, Motion::W1});
+  std::mt19937 rng(5);
+  const RogerTruth t = random_roger(rng, 2, 4);
+  fill_roger(s, 0, 0, t);
+  s.uncertainty = NdArray<double>(s.Q.shape, 1e-6);
+  for (std::size_t l = 0; l < 2; ++l) {
+    double mx = 0;
+    for (std::size_t q = 0; q < s.k.size(); ++q) mx = std::max(mx, std::abs(s.Q(0, 0, q, l, 1)));
+    for (std::size_t q = 1; q <= 2; ++q) {
+      s.Q(0, 0, q, l, 1) += cplx(0.2 * mx, -0.1 * mx);
+      s.uncertainty(0, 0, q, l, 1) = 0.25 * mx;
+    }
+  }
+  auto pole_error = [&](double noise_fraction) {
+    FitOptions o;
+    o.n_poles = 2;
+    o.noise_fraction = noise_fraction;
+    FitSummary sum;
+    const ModelData m = fit(s, o, &sum);
+    double e = 0;
+    for (std::size_t j = 0; j < 2; ++j) e = std::max(e, std::abs(m.poles(0, 0, j) - t.poles[j]) / t.poles[j]);
+    return e;
+  };
+  const double noise_aware = pole_error(0.01), scale_only = pole_error(0.0);
+  EXPECT_LT(noise_aware, 0.05);
+  EXPECT_GT(scale_only, 3 * noise_aware);
+  FitOptions bad;
+  bad.noise_fraction = 1.5;
+  EXPECT_THROW(bad.validate(), Error);
+}
+
 TEST(RfaFit, TheodorsenSixPoles) {
   Spectra s = theodorsen_spectra(data_k());
   FitOptions fixed;
