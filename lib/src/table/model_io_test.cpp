@@ -192,3 +192,44 @@ TEST(TableInspect, ShowsGridPolesErrorMapAndWorstPoint) {
   EXPECT_EQ(r.json["fit_options"]["poles"], 3);
   EXPECT_EQ(r.json["spectra"]["k"].size(), 4u);
 }
+
+#include "aerorom/rfa.hpp"
+
+TEST(TableInspect, FitErrorInDataSigmasFromTheStoredSpectra) {
+  // Stored spectra = the model's own Q~ plus 0.5 sigma everywhere and 3 sigma at one planted
+  // value (M = 0.45, alpha = 2, k = 0.1, cl/W1): the sigma map shows 3 there and 0.5 elsewhere.
+  ModelData m = table_testing::make_test_model();
+  Spectra& sp = *m.spectra;
+  constexpr double kSigma = 1e-3;
+  sp.uncertainty = NdArray<double>(sp.Q.shape, kSigma);
+  std::vector<double> poles(3), coef(5);
+  for (std::size_t i = 0; i < m.mach.size(); ++i)
+    for (std::size_t a = 0; a < m.alpha_deg.size(); ++a) {
+      for (std::size_t g = 0; g < 3; ++g) poles[g] = m.poles(i, a, g);
+      for (std::size_t l = 0; l < 3; ++l)
+        for (std::size_t h = 0; h < 3; ++h) {
+          for (std::size_t c = 0; c < 5; ++c) coef[c] = m.coefficients(i, a, c, l, h);
+          for (std::size_t q = 0; q < sp.k.size(); ++q) {
+            const bool planted = i == 1 && a == 2 && q == 2 && l == 0 && h == 1;
+            sp.Q(i, a, q, l, h) = roger_eval(sp.k[q], poles, coef) + cplx(0, (planted ? 3.0 : 0.5) * kSigma);
+          }
+        }
+    }
+  const auto path = tmp_path("inspect_sigma");
+  write_model(path, m);
+  const auto r = inspect_model(path);
+  fs::remove(path);
+  const auto& z = r.json["sigma_error_map"];
+  ASSERT_TRUE(z.is_object()) << r.text;
+  const std::size_t n = 4 * 5 * 9 * 3;  // points x entries x k > 0
+  EXPECT_EQ(z["entries"], n);
+  EXPECT_NEAR(z["within_2sigma"].get<double>(), static_cast<double>(n - 1) / static_cast<double>(n), 1e-12);
+  EXPECT_NEAR(z["values"][1][2].get<double>(), 3.0, 1e-6);
+  EXPECT_NEAR(z["values"][0][0].get<double>(), 0.5, 1e-6);
+  EXPECT_TRUE(contains(r.text, "99.8 % of 540 entries within 2 sigma")) << r.text;
+  // without stored spectra there is no sigma map
+  write_model(path, table_testing::make_test_model(false));
+  const auto r2 = inspect_model(path);
+  fs::remove(path);
+  EXPECT_FALSE(r2.json.contains("sigma_error_map"));
+}
