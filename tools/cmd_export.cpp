@@ -39,6 +39,8 @@ const bool registered = aerorom::cli::register_command(
         const aerorom::ModelData m = aerorom::read_model(o->model);
         const aerorom::ExportSummary s = o->format == "c81" ? aerorom::export_c81(m, o->output, o->c81)
                                                             : aerorom::export_openfast(m, o->output, o->openfast);
+        if (!c.quiet)
+          for (const auto& w : s.warnings) std::fprintf(stderr, "aerorom export: warning: %s\n", w.c_str());
         if (c.json) aerorom::cli::print_json(s.json());
         else if (!c.quiet) std::printf("%s\n", s.message.c_str());
         return 0;

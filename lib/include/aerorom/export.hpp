@@ -22,6 +22,7 @@ struct ExportSummary {
   std::string format;         // "c81" | "openfast"
   std::size_t n_mach = 0, n_alpha = 0;
   nlohmann::json details;     // format-specific (OpenFAST: the UA block values and their sources)
+  std::vector<std::string> warnings;
   nlohmann::json json() const;
 };
 
@@ -47,6 +48,7 @@ struct UaParameters {
   double k0 = 0, k1 = 0, k2 = 0, k3 = 0, k1_hat = 0, x_cp_bar = 0.2;
   double UACutout = 45.0, filtCutOff = 0.5;
   std::vector<std::pair<std::string, std::string>> sources;  // (name, "fit: ..." | "static polar: ..." | "default")
+  std::vector<std::string> warnings;  // e.g. the fit's indicial response not of Beddoes-Leishman shape
 };
 
 struct OpenFastOptions {
@@ -64,7 +66,9 @@ struct PolarTable {
   std::vector<double> alpha_deg, cl, cd, cm;
 };
 PolarTable full_range_polar(const ModelData& m, const OpenFastOptions& o);
-/// UA block from the fit (poles and residues of cl/W0) and the static polar at o.mach.
+/// UA block from a two-pole refit of the model's cl/W0 response over the data band (falls back to
+/// AeroDyn's defaults, with a warning, when that is not of Beddoes-Leishman shape) and the static
+/// polar at o.mach.
 UaParameters ua_parameters(const ModelData& m, const OpenFastOptions& o);
 std::string format_openfast(const ModelData& m, const OpenFastOptions& o);
 ExportSummary export_openfast(const ModelData& m, const std::string& path, const OpenFastOptions& o);

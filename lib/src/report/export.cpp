@@ -29,6 +29,7 @@
 
 #include "aerorom/error.hpp"
 #include "aerorom/export.hpp"
+#include "aerorom/rfa.hpp"
 #include "aerorom/schedule.hpp"
 
 namespace aerorom {
@@ -164,6 +165,7 @@ nlohmann::json ExportSummary::json() const {
   nlohmann::json j{{"status", std::string(name(status))}, {"message", message}, {"file", file},
                    {"format", format}, {"n_mach", n_mach}, {"n_alpha", n_alpha}};
   if (!details.is_null()) j["details"] = details;
+  j["warnings"] = warnings;
   return j;
 }
 
@@ -301,14 +303,25 @@ PolarTable full_range_polar(const ModelData& m, const OpenFastOptions& o) {
 // cn = cl cos a + cd sin a at alpha0, per rad), alpha1 / alpha2 (angles of max / min cl inside the
 // table: the stall angles when the table reaches stall, else the table ends), Cn1 / Cn2 (cn there),
 // Cd0 / Cm0 (at alpha0), k0 = x_ac - 1/4 = -dcm/dcl at alpha0.
-// From the fit, at the alpha node nearest alpha0 and o.mach (coefficients PCHIP in Mach with
-// grid-shared poles, nearest Mach node with per-point poles): the indicial lift response of the
-// Roger model to a step in W0 (= U alpha) is cl(s) = C0 + sum_n C_{n+1} e^{-gamma_n s}, s in
-// semichords, and Beddoes' is C_nalpha (1 - A1 e^{-b1 s} - A2 e^{-b2 s}) with s also in semichords,
-// so b_n = gamma_n and A_n = -C_{n+1}(cl, W0) / C0(cl, W0) (C0 = Q(0) = the static slope). The two
-// poles with the largest |A_n| are kept, ordered b1 < b2 (one pole: A2 = 0, b2 default). Everything
+// From the fit: Beddoes' circulatory indicial lift is C_nalpha (1 - A1 e^{-b1 s} - A2 e^{-b2 s}),
+// s in semichords, i.e. in the frequency domain the two-pole Roger form Q(ik) / C0 = 1 -
+// A1 ik/(ik + b1) - A2 ik/(ik + b2) (+ an apparent-mass term C1 ik that BL models separately).
+// The model's own cl/W0 response Q~(ik) at (o.mach, the alpha node nearest alpha0; coefficients
+// PCHIP in Mach) is sampled at kUaPoints log-spaced k over the data band (the stored spectra's k
+// range, else 0.02..0.2) and refitted with two poles by aerorom::fit (Ceres, poles bounded to
+// [kmin / 8, 10 kmax]): b_n = gamma_n, A_n = -C_{n+1} / C0. Picking two of the model's own poles
+// instead fails when the fit holds a near-degenerate pair (two poles at a bound with large
+// opposite residues, e.g. A = +25, -25). The result must have Beddoes' shape (A1, A2 > 0,
+// A1 + A2 <= kUaMaxDeficit, poles inside their bounds); otherwise AeroDyn's defaults (A1 0.3,
+// b1 0.14, A2 0.7, b2 0.53) are written and a warning says why. Everything
 // else keeps AeroDyn's documented defaults (eta_e 1, T_f0 3, T_V0 6, T_p 1.7, T_VL 11, b5 5, A5 1,
 // S1..S4 0, St_sh 0.19, k1..k3 0, k1_hat 0, x_cp_bar 0.2, UACutout 45 deg, filtCutOff 0.5).
+namespace {
+constexpr int kUaPoints = 40;
+constexpr double kUaMaxDeficit = 1.5;
+constexpr double kUaBoundTol = 1e-3;  // a pole within this relative distance of a bound is "at" it
+}  // namespace
+
 UaParameters ua_parameters(const ModelData& m, const OpenFastOptions& o) {
   o.validate();
   const Static1D p = static_at(m, o.mach, o.delta);
@@ -344,51 +357,61 @@ UaParameters ua_parameters(const ModelData& m, const OpenFastOptions& o) {
     src("C_nalpha", "static polar: dcn/dalpha at alpha0 (per rad)");
     src("k0", "static polar: x_ac - 0.25 = -dcm/dcl at alpha0");
   }
-  // Fit: cl / W0 residues and poles.
+  // Fit: a two-pole refit of the model's cl / W0 response over the data band.
   const auto il = std::find(m.loads.begin(), m.loads.end(), Load::cl);
   const auto iw = std::find(m.motions.begin(), m.motions.end(), Motion::W0);
-  const std::size_t nP = static_cast<std::size_t>(std::max(0, m.n_poles));
-  const std::size_t nM = m.mach.size();
-  if (il != m.loads.end() && iw != m.motions.end() && nP > 0 && nM > 0 && !m.alpha_deg.empty() &&
-      m.coefficients.shape.size() == 5 && m.poles.shape.size() == 3) {
-    const std::size_t L = static_cast<std::size_t>(il - m.loads.begin());
-    const std::size_t W = static_cast<std::size_t>(iw - m.motions.begin());
-    std::size_t ia = 0;
-    for (std::size_t a = 1; a < m.alpha_deg.size(); ++a)
-      if (std::abs(m.alpha_deg[a] - u.alpha0) < std::abs(m.alpha_deg[ia] - u.alpha0)) ia = a;
-    std::size_t imn = 0;
-    for (std::size_t i = 1; i < nM; ++i)
-      if (std::abs(m.mach[i] - o.mach) < std::abs(m.mach[imn] - o.mach)) imn = i;
-    const bool interp = m.sharing == PoleSharing::grid && nM > 1;
-    auto coef = [&](std::size_t term) {
-      if (!interp) return m.coefficients(imn, ia, term, L, W);
-      std::vector<double> col(nM);
-      for (std::size_t i = 0; i < nM; ++i) col[i] = m.coefficients(i, ia, term, L, W);
-      return pchip_eval(m.mach, col, o.mach);
-    };
-    const double C0 = coef(0);
-    if (C0 != 0) {
-      std::vector<std::pair<double, double>> bA;  // (b, A)
-      for (std::size_t n = 0; n < nP; ++n) bA.emplace_back(m.poles(imn, ia, n), -coef(n + 2) / C0);
-      std::sort(bA.begin(), bA.end(), [](auto& x, auto& y) { return std::abs(x.second) > std::abs(y.second); });
-      if (bA.size() > 2) bA.resize(2);
-      std::sort(bA.begin(), bA.end());
-      const std::string where = fmt::format("fit: cl/W0 at M {:g}, alpha {:g} deg", o.mach, m.alpha_deg[ia]);
-      u.b1 = bA[0].first;
-      u.A1 = bA[0].second;
-      src("b1", where + ": pole gamma (semichords)");
-      src("A1", where + ": -C_n/C0");
-      if (bA.size() == 2) {
-        u.b2 = bA[1].first;
-        u.A2 = bA[1].second;
-        src("b2", where + ": pole gamma (semichords)");
-        src("A2", where + ": -C_n/C0");
-      } else {
-        u.A2 = 0;
-        src("A2", "fit has one pole: 0");
-      }
-    }
+  if (il == m.loads.end() || iw == m.motions.end() || m.n_poles < 1 || m.mach.empty() || m.alpha_deg.empty() ||
+      m.coefficients.shape.size() != 5 || m.poles.shape.size() != 3) {
+    u.warnings.push_back("the model has no cl/W0 fit: AeroDyn's default A1, b1, A2, b2 written");
+    for (const char* n : {"A1", "b1", "A2", "b2"}) src(n, "default (no cl/W0 fit in the model)");
+    return u;
   }
+  std::size_t ia = 0;
+  for (std::size_t a = 1; a < m.alpha_deg.size(); ++a)
+    if (std::abs(m.alpha_deg[a] - u.alpha0) < std::abs(m.alpha_deg[ia] - u.alpha0)) ia = a;
+  double klo = 0.02, khi = 0.2;
+  if (m.spectra && m.spectra->k.size() >= 3) klo = m.spectra->k[1], khi = m.spectra->k.back();
+  Spectra sp;
+  sp.case_name = m.case_name;
+  sp.mach = {o.mach};
+  sp.alpha_deg = {m.alpha_deg[ia]};
+  sp.k = {0.0};
+  for (int q = 0; q < kUaPoints; ++q) sp.k.push_back(klo * std::pow(khi / klo, q / (kUaPoints - 1.0)));
+  sp.loads = {Load::cl};
+  sp.motions = {Motion::W0};
+  const FrequencyResponse fr = frequency_response(m, o.mach, m.alpha_deg[ia], sp.k);
+  const auto L = static_cast<std::size_t>(il - m.loads.begin()), W = static_cast<std::size_t>(iw - m.motions.begin());
+  sp.Q = NdArray<cplx>({1, 1, sp.k.size(), 1, 1});
+  for (std::size_t q = 0; q < sp.k.size(); ++q) sp.Q(0, 0, q, 0, 0) = fr.Q(q, L, W);
+  sp.Q(0, 0, 0, 0, 0) = sp.Q(0, 0, 0, 0, 0).real();
+  sp.uncertainty = NdArray<double>(sp.Q.shape, 0.0);
+  FitOptions fo;
+  fo.n_poles = 2;
+  fo.threads = 1;
+  fo.keep_spectra = false;
+  FitSummary fs;
+  const ModelData two = fit(sp, fo, &fs);
+  const double C0 = two.coefficients(0, 0, 0, 0, 0);
+  const std::string where = fmt::format("fit: 2-pole refit of cl/W0 at M {:g}, alpha {:g} deg over k {:g}..{:g} "
+                                        "(max rel. error {:.2g})",
+                                        o.mach, m.alpha_deg[ia], klo, khi, fs.final_max_rel_error);
+  double b[2] = {two.poles(0, 0, 0), two.poles(0, 0, 1)}, A[2] = {0, 0};
+  for (int n = 0; n < 2; ++n) A[n] = C0 != 0 ? -two.coefficients(0, 0, static_cast<std::size_t>(n) + 2, 0, 0) / C0 : 0.0;
+  if (b[0] > b[1]) std::swap(b[0], b[1]), std::swap(A[0], A[1]);
+  const bool at_bound = b[0] <= fs.gamma_min * (1 + kUaBoundTol) || b[1] >= fs.gamma_max * (1 - kUaBoundTol);
+  if (!(A[0] > 0 && A[1] > 0 && A[0] + A[1] <= kUaMaxDeficit) || at_bound) {
+    u.warnings.push_back(fmt::format(
+        "the 2-pole refit of cl/W0 at M {:g}, alpha {:g} deg is not of Beddoes-Leishman shape (A1 {:.3g}, b1 {:.3g}, A2 "
+        "{:.3g}, b2 {:.3g}{}): AeroDyn's default A1, b1, A2, b2 written",
+        o.mach, m.alpha_deg[ia], A[0], b[0], A[1], b[1], at_bound ? "; a pole at its bound" : ""));
+    for (const char* n : {"A1", "b1", "A2", "b2"}) src(n, "default (the model's 2-pole refit is not of BL shape)");
+    return u;
+  }
+  u.b1 = b[0], u.A1 = A[0], u.b2 = b[1], u.A2 = A[1];
+  src("b1", where + ": pole gamma_1 (semichords)");
+  src("A1", where + ": -C_2/C0");
+  src("b2", where + ": pole gamma_2 (semichords)");
+  src("A2", where + ": -C_3/C0");
   return u;
 }
 
@@ -483,7 +506,9 @@ ExportSummary export_openfast(const ModelData& m, const std::string& path, const
   nlohmann::json ua = nlohmann::json::object();
   for (auto& [k, v] : u.sources) ua[k] = v;
   r.details = {{"mach", o.mach}, {"alpha0", u.alpha0}, {"C_nalpha", u.C_nalpha}, {"A1", u.A1}, {"b1", u.b1},
-               {"A2", u.A2}, {"b2", u.b2}, {"sources", ua}};
+               {"A2", u.A2}, {"b2", u.b2}, {"sources", ua}, {"warnings", u.warnings}};
+  r.warnings = u.warnings;
+  if (!r.warnings.empty()) r.status = Status::warning;
   r.message = fmt::format("wrote {}: AeroDyn airfoil table at Mach {:g}, {} alphas over -180..180 deg, UA block "
                           "(A1 {:.4g}, b1 {:.4g}, A2 {:.4g}, b2 {:.4g})",
                           path, o.mach, r.n_alpha, u.A1, u.b1, u.A2, u.b2);

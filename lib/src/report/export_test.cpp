@@ -151,17 +151,82 @@ TEST(ReportExport, OpenFastUaFromFitAndStatics) {
   // cn = cl cos a + cd sin a: its secant slope over [-2, 0] deg differs from 2 pi / beta by
   // O(cl a^2 + cd) ~ 1e-3 relative.
   EXPECT_NEAR(u.C_nalpha, 2 * kPi / beta, 2e-2);
-  // Two most significant poles (A = 0.335 at 0.3, A = 0.165 at 0.05), ordered by pole.
-  EXPECT_NEAR(u.b1, 0.05, kExact);
-  EXPECT_NEAR(u.A1, 0.165, kExact);
-  EXPECT_NEAR(u.b2, 0.3, kExact);
-  EXPECT_NEAR(u.A2, 0.335, kExact);
+  // The 2-pole refit of the 3-pole response (A = 0.165 at 0.05, 0.335 at 0.3, 0.01 at 0.9) over
+  // the default band 0.02..0.2: the third pole's 0.01 is absorbed (mostly by the C1 term), so the
+  // first two come back to within a few times 1e-3 (measured: b2 0.3012, A2 0.3383).
+  constexpr double kTwoPoleTol = 2e-2;  // relative
+  EXPECT_NEAR(u.b1, 0.05, kTwoPoleTol * 0.05);
+  EXPECT_NEAR(u.A1, 0.165, kTwoPoleTol * 0.165);
+  EXPECT_NEAR(u.b2, 0.3, kTwoPoleTol * 0.3);
+  EXPECT_NEAR(u.A2, 0.335, kTwoPoleTol * 0.335);
+  EXPECT_TRUE(u.warnings.empty());
   EXPECT_NEAR(u.Cd0, cd_of(0.5, -1) , 1e-4);  // linear interpolation of a quadratic over 2 deg: 1e-4
   EXPECT_NEAR(u.Cm0, cm_of(0.5, -1), kExact);
   // cm = -0.01 - 0.002 a M, cl slope per deg 2 pi^2/180/beta: k0 = -dcm/dcl = 0.002 M / (that).
   EXPECT_NEAR(u.k0, 0.002 * 0.5 / (2 * kPi * kPi / 180 / beta), 1e-12);
   EXPECT_DOUBLE_EQ(u.alpha1, 10.0);
   EXPECT_DOUBLE_EQ(u.alpha2, -4.0);
+}
+
+// Set cl/W0 of every grid point to C0 (1 - sum A_n ik/(ik + gamma_n)).
+void set_cl_w0(ModelData& m, const std::vector<double>& gam, const std::vector<double>& A) {
+  const std::size_t nM = m.mach.size(), nA = m.alpha_deg.size(), n = gam.size();
+  m.n_poles = static_cast<int>(n);
+  m.poles = NdArray<double>({nM, nA, n});
+  m.coefficients = NdArray<double>({nM, nA, n + 2, 3, 2});
+  for (std::size_t i = 0; i < nM; ++i)
+    for (std::size_t a = 0; a < nA; ++a) {
+      const double C0 = 2 * kPi / std::sqrt(1 - m.mach[i] * m.mach[i]);
+      m.coefficients(i, a, 0, 0, 0) = C0;
+      for (std::size_t j = 0; j < n; ++j) {
+        m.poles(i, a, j) = gam[j];
+        m.coefficients(i, a, j + 2, 0, 0) = -A[j] * C0;
+      }
+    }
+}
+
+TEST(ReportExport, OpenFastUaIgnoresADegeneratePolePair) {
+  // A fit that parks two poles at the lower bound with opposite residues (A = 0.42, -0.40, with
+  // A_a gamma_a + A_b gamma_b = 0: over the band together a constant 0.02 of deficit) next to the
+  // two that carry the lift deficit: picking the largest residues would write A1 = 0.42,
+  // A2 = -0.40 (no BL shape); the 2-pole refit of the response gives a BL-shaped pair.
+  ModelData m = make_model(3);
+  set_cl_w0(m, {0.0025, 0.002625, 0.05, 0.3}, {0.42, -0.42 * 0.0025 / 0.002625, 0.165, 0.335});
+  OpenFastOptions o;
+  o.mach = 0.5;
+  const UaParameters u = ua_parameters(m, o);
+  EXPECT_TRUE(u.warnings.empty()) << (u.warnings.empty() ? "" : u.warnings.front());
+  // The pair's 0.02 step right above k = 0 is not of BL form: the best two poles (+ C1) over the
+  // band move to b1 0.030, b2 0.170 with A1 + A2 0.40 (measured). Beddoes' shape is what counts:
+  // both deficits positive, both poles inside the fit's bounds, ordered.
+  EXPECT_GT(u.A1, 0);
+  EXPECT_GT(u.A2, 0);
+  EXPECT_GT(u.A1 + u.A2, 0.3);
+  EXPECT_LT(u.A1 + u.A2, 0.6);
+  EXPECT_GT(u.b1, 0.0025);
+  EXPECT_LT(u.b1, u.b2);
+  EXPECT_LT(u.b2, 2.0);
+}
+
+TEST(ReportExport, OpenFastUaFallsBackToDefaultsWithAWarning) {
+  // A lift response that overshoots (negative deficit at the slow pole) has no Beddoes-Leishman
+  // form: AeroDyn's defaults are written and the export says so.
+  ModelData m = make_model(3);
+  set_cl_w0(m, {0.05, 0.3}, {-0.3, 0.5});
+  OpenFastOptions o;
+  o.mach = 0.5;
+  const UaParameters u = ua_parameters(m, o);
+  ASSERT_EQ(u.warnings.size(), 1u);
+  EXPECT_NE(u.warnings[0].find("not of Beddoes-Leishman shape"), std::string::npos) << u.warnings[0];
+  EXPECT_DOUBLE_EQ(u.A1, 0.3);
+  EXPECT_DOUBLE_EQ(u.b1, 0.14);
+  EXPECT_DOUBLE_EQ(u.A2, 0.7);
+  EXPECT_DOUBLE_EQ(u.b2, 0.53);
+  const auto path = testing::TempDir() + "ua_fallback.dat";
+  const ExportSummary s = export_openfast(m, path, o);
+  std::remove(path.c_str());
+  EXPECT_EQ(s.status, Status::warning);
+  EXPECT_EQ(s.json()["warnings"].size(), 1u);
 }
 
 TEST(ReportExport, OpenFastFullRangeIsContinuousAndBounded) {
