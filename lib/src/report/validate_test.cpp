@@ -16,6 +16,7 @@
 #include "aerorom/case.hpp"
 #include "aerorom/error.hpp"
 #include "aerorom/report.hpp"
+#include "table/test_model.hpp"
 
 namespace aerorom {
 namespace {
@@ -131,13 +132,7 @@ ModelData make_model(double gamma = kG) {
   for (std::size_t i = 0; i < nM; ++i)
     for (std::size_t a = 0; a < nA; ++a)
       for (std::size_t l = 0; l < 3; ++l) s.values(i, a, 0, l) = kSlope[l] * m.alpha_deg[a] * kPi / 180;
-  Spectra sp;
-  sp.mach = m.mach;
-  sp.alpha_deg = m.alpha_deg;
-  sp.k = {0, 0.05, 0.1, 0.2};
-  sp.loads = m.loads;
-  sp.motions = m.motions;
-  sp.Q = NdArray<cplx>({nM, nA, 4, 3, 2});
+  Spectra sp = table_testing::spectra_on_grid(m, {0, 0.05, 0.1, 0.2});
   for (std::size_t i = 0; i < nM; ++i)
     for (std::size_t a = 0; a < nA; ++a)
       for (std::size_t k = 0; k < 4; ++k)

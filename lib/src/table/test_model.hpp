@@ -18,6 +18,22 @@ inline double test_static(double M, double a_deg, double d, std::size_t l) {
   return (l == 0 ? 2 * M_PI * a / beta : l == 1 ? -0.01 * a : 0.008 + 0.1 * a * a) + (l + 1) * 10 * d;
 }
 
+/// Spectra on the model's grid, loads and motions at the data frequencies k (k[0] = 0): Q zero,
+/// uncertainty `sigma`, condition 3; the caller fills Q.
+inline Spectra spectra_on_grid(const ModelData& m, std::vector<double> k, double sigma = 1e-4) {
+  Spectra sp;
+  sp.mach = m.mach;
+  sp.alpha_deg = m.alpha_deg;
+  sp.k = std::move(k);
+  sp.loads = m.loads;
+  sp.motions = m.motions;
+  const std::vector<std::size_t> shape{sp.mach.size(), sp.alpha_deg.size(), sp.k.size(), sp.loads.size(), sp.motions.size()};
+  sp.Q = NdArray<cplx>(shape);
+  sp.uncertainty = NdArray<double>(shape, sigma);
+  sp.condition = NdArray<double>({sp.mach.size(), sp.alpha_deg.size(), sp.k.size()}, 3.0);
+  return sp;
+}
+
 inline ModelData make_test_model(bool with_spectra = true) {
   ModelData m;
   m.case_name = "unit-test";
@@ -67,15 +83,7 @@ inline ModelData make_test_model(bool with_spectra = true) {
                   {"source_manifest_sha256", std::string(64, 'a')},
                   {"fit_termination", "CONVERGENCE"}};
   if (with_spectra) {
-    Spectra sp;
-    sp.mach = m.mach;
-    sp.alpha_deg = m.alpha_deg;
-    sp.k = {0, 0.05, 0.1, 0.2};
-    sp.loads = m.loads;
-    sp.motions = m.motions;
-    sp.Q = NdArray<cplx>({nM, nA, 4, nL, nH});
-    sp.uncertainty = NdArray<double>({nM, nA, 4, nL, nH}, 1e-4);
-    sp.condition = NdArray<double>({nM, nA, 4}, 3.0);
+    Spectra sp = spectra_on_grid(m, {0, 0.05, 0.1, 0.2});
     for (std::size_t n = 0; n < sp.Q.size(); ++n) sp.Q.data[n] = cplx(0.1 * static_cast<double>(n % 17), -0.01 * static_cast<double>(n % 5));
     sp.created = "2024-05-01T12:00:00Z";
     sp.ingest_options = R"({"tolerance":0.02})";
