@@ -827,14 +827,18 @@ nlohmann::json FitSummary::json(const Spectra& s) const {
   j["final_max_rel_error"] = final_max_rel_error;
   j["initial_poles"] = initial_poles;
   j["final_poles"] = final_poles;
-  j["worst"] = {{"mach", worst.mach}, {"alpha_deg", worst.alpha_deg}, {"k", worst.k},
-                {"load", std::string(name(worst.load))}, {"motion", std::string(name(worst.motion))},
-                {"rel_error", worst.error}};
+  auto worst_json = [](const FitWorst& w, const char* error_key) {
+    return nlohmann::json{{"mach", w.mach},
+                          {"alpha_deg", w.alpha_deg},
+                          {"k", w.k},
+                          {"load", std::string(name(w.load))},
+                          {"motion", std::string(name(w.motion))},
+                          {error_key, w.error}};
+  };
+  j["worst"] = worst_json(worst, "rel_error");
   j["sigma_entries"] = sigma_entries;
   j["within_2sigma"] = within_2sigma;
-  j["worst_sigma"] = {{"mach", worst_sigma.mach}, {"alpha_deg", worst_sigma.alpha_deg}, {"k", worst_sigma.k},
-                      {"load", std::string(name(worst_sigma.load))}, {"motion", std::string(name(worst_sigma.motion))},
-                      {"sigma_error", worst_sigma.error}};
+  j["worst_sigma"] = worst_json(worst_sigma, "sigma_error");
   auto pts = nlohmann::json::array();
   const std::size_t nm = s.mach.size(), na = s.alpha_deg.size();
   if (max_rel_error.shape.size() == 4)
