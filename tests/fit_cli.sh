@@ -110,6 +110,18 @@ assert [x["n_poles"] for x in u["order_trials"]] == [1, 2, 3, 4, 5, 6], u["order
 assert u["status"] == "warning" and any("the data frequencies allow no more poles" in w for w in u["warnings"]), u["warnings"]
 PYEOF
 
+# ---- automatic order on the data noise: relative errors stay ~0.5 (noisy W1), sigmas do not ----
+# (measured: 27, 54, 80, 99 % of the entries within 2 sigma for 1..4 poles)
+"$AEROROM" fit spectra.h5 -o model_noise.h5 --target-within-2sigma 0.95 --json -q > noise.json
+$PY - <<'PYEOF'
+import json
+j = json.load(open("noise.json"))
+t = j["order_trials"]
+assert j["auto_order"] and j["n_poles"] == t[-1]["n_poles"] < 6, t
+assert t[-1]["within_2sigma"] >= 0.95 and all(x["within_2sigma"] < 0.95 for x in t[:-1]), t
+assert j["within_2sigma"] >= 0.95 and not j["warnings"], j["warnings"]
+PYEOF
+
 # ---- bad input: message, exit 1, no output ----
 set +e
 "$AEROROM" fit spectra.h5 -o bad.h5 --poles 7 2> bad.err; rc=$?

@@ -30,6 +30,10 @@ inline void add_fit_flags(CLI::App& sub, FitFlags& f) {
       ->default_val(f.sharing);
   sub.add_option("--target-error", f.fit.target_error,
                  "Automatic order: the fewest poles (1..10) with max relative error <= E everywhere");
+  sub.add_option("--target-within-2sigma", f.fit.target_within_2sigma,
+                 "Automatic order on the data noise: the fewest poles putting at least this share of the entries "
+                 "within 2 sigma of the data (e.g. 0.95)")
+      ->check(CLI::Range(0.0, 1.0));
   sub.add_option("--gamma-min", f.fit.gamma_min,
                  "Lower pole bound (> 0 keeps the model damped). Default: kmin / 8 of the data band")
       ->check(CLI::PositiveNumber);

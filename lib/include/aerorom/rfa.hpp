@@ -31,7 +31,7 @@ std::vector<double> bode_poles(int n, double kmin, double kmax);
 struct FitOptions {
   // Used when n_poles = 0 (no --poles / --pole-list / --target-error given).
   static constexpr int kDefaultPoles = 6;
-  // Number of lag poles (ignored when pole_list is given or target_error > 0).
+  // Number of lag poles (ignored when pole_list is given or an automatic-order target is set).
   //   0 (default): kDefaultPoles, capped to what the data determine (a warning says so);
   //   n > 0: exactly n; more than the data determine is an error (or reduced, reduce_poles).
   // What the data determine: n poles need at least n + 1 data frequencies k > 0, i.e.
@@ -48,6 +48,11 @@ struct FitOptions {
   // > 0: automatic order, the smallest n in 1..min(max_auto_poles, K - 1) whose max relative
   // error (|Q~ - Q| / max_k |Q_ij| over data k) is <= target_error everywhere.
   double target_error = 0;
+  // > 0: automatic order on the data's own noise, the smallest n whose fit puts at least this
+  // share of the entries (k > 0, with an uncertainty) within 2 sigma of the data, e.g. 0.95 (a
+  // fit limited only by Gaussian data noise reaches ~0.98). With target_error too, both must hold.
+  // On noisy spectra (W1 at low k) the relative error cannot reach a small target; this can.
+  double target_within_2sigma = 0;
   int max_auto_poles = 10;
   // Pole bounds; 0 = automatic, relative to the data band [kmin, kmax] (k > 0):
   //   gamma_min = kmin / 8 (poles far below the band have settling times ~1/gamma semichords
@@ -107,7 +112,12 @@ struct FitSummary {
   int n_poles = 0;
   bool auto_order = false;
   double gamma_min = 0, gamma_max = 0;  // pole bounds used (automatic ones resolved)
-  std::vector<std::pair<int, double>> order_trials;  // (n_poles, max relative error) tried
+  struct OrderTrial {
+    int n_poles = 0;
+    double max_rel_error = 0;
+    double within_2sigma = 0;  // share of the entries with an uncertainty within 2 sigma (0: none)
+  };
+  std::vector<OrderTrial> order_trials;  // automatic order: the pole counts tried
   double initial_cost = 0;     // 0.5 sum (weighted residual)^2 with the initial (Bode) poles
   double final_cost = 0;       // same with the final poles (never above initial_cost)
   double initial_max_rel_error = 0;  // with the initial poles

@@ -497,6 +497,28 @@ double point_max_error(const Setup& S, const Point& P, const std::vector<double>
   return mx;
 }
 
+// Share of a point's entries (k > 0, with an uncertainty in the spectra) whose fit error is
+// within 2 sigma: (within, counted).
+std::pair<std::size_t, std::size_t> point_within_2sigma(const Setup& S, const Spectra& s, const Point& P,
+                                                        const std::vector<double>& g) {
+  if (s.uncertainty.shape != s.Q.shape) return {0, 0};
+  Mat<double> R;
+  solve_point<double>(S, P, g.data(), static_cast<int>(g.size()), nullptr, &R);
+  const int K = static_cast<int>(S.k.size());
+  const std::size_t nh = s.motions.size();
+  std::size_t within = 0, n = 0;
+  for (int e = 0; e < static_cast<int>(S.E); ++e)
+    for (int q = 0; q < K; ++q) {
+      const double sg = s.uncertainty(P.iM, P.iA, static_cast<std::size_t>(q) + 1, static_cast<std::size_t>(e) / nh,
+                                      static_cast<std::size_t>(e) % nh);
+      if (!(sg > 0)) continue;
+      const double re = R(q, e) / P.W(q, e), im = R(K + q, e) / P.W(K + q, e);
+      ++n;
+      within += std::hypot(re, im) <= 2 * sg;
+    }
+  return {within, n};
+}
+
 Trial run_order(const Setup& S, int n, const std::vector<double>& start, const FitOptions& o) {
   Trial t;
   t.n = n;
@@ -603,10 +625,14 @@ double jacobian_mismatch(const Spectra& s, const FitOptions& o, const std::vecto
 
 void FitOptions::validate() const {
   auto bad = [](const std::string& field, const std::string& problem) { throw Error("fit options: " + field + ": " + problem); };
-  if (pole_list.empty() && target_error <= 0 && (n_poles < 0 || n_poles > 30))
+  if (pole_list.empty() && target_error <= 0 && target_within_2sigma <= 0 && (n_poles < 0 || n_poles > 30))
     bad("n_poles", fmt::format("must be in 1..30, or 0 for the default {} capped to the data (got {})", kDefaultPoles, n_poles));
   if (!pole_list.empty() && target_error > 0) bad("pole_list", "cannot be combined with target_error (automatic order)");
   if (!(target_error >= 0) || !std::isfinite(target_error)) bad("target_error", "must be a finite number >= 0");
+  if (!(target_within_2sigma >= 0 && target_within_2sigma <= 1))
+    bad("target_within_2sigma", fmt::format("must be a share in [0, 1], e.g. 0.95 (got {:g})", target_within_2sigma));
+  if (!pole_list.empty() && target_within_2sigma > 0)
+    bad("pole_list", "cannot be combined with target_within_2sigma (automatic order)");
   if (max_auto_poles < 1 || max_auto_poles > 30) bad("max_auto_poles", "must be in 1..30");
   if (!(gamma_min >= 0) || !std::isfinite(gamma_min))
     bad("gamma_min", fmt::format("must be > 0, or 0 for automatic (kmin / 8); got {:g}", gamma_min));
@@ -629,7 +655,7 @@ void FitOptions::validate() const {
 nlohmann::json FitOptions::json() const {
   return {{"n_poles", n_poles}, {"pole_list", pole_list},
           {"pole_sharing", sharing == PoleSharing::grid ? "grid" : "point"},
-          {"target_error", target_error}, {"max_auto_poles", max_auto_poles},
+          {"target_error", target_error}, {"target_within_2sigma", target_within_2sigma}, {"max_auto_poles", max_auto_poles},
           {"gamma_min", gamma_min}, {"gamma_max", gamma_max}, {"min_pole_ratio", min_pole_ratio},
           {"refine", refine}, {"noise_fraction", noise_fraction}, {"use_uncertainty", use_uncertainty},
           {"constrain_k", constrain_k},
@@ -662,26 +688,38 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
                                      S.cons.size(), klist(o.constrain_k), ncons - 1, n));
   };
   Trial best;
-  if (o.target_error > 0) {
+  if (o.target_error > 0 || o.target_within_2sigma > 0) {
     sum.auto_order = true;
     const int top = std::min(o.max_auto_poles, nmax);
     bool met = false;
     for (int n = std::max(1, ncons - 1); n <= top; ++n) {
       Trial t = run_order(S, n, {}, o);
       double mx = 0;
-      for (std::size_t i = 0; i < S.points.size(); ++i) mx = std::max(mx, point_max_error(S, S.points[i], t.point_poles[i]));
-      sum.order_trials.emplace_back(n, mx);
+      std::size_t within = 0, counted = 0;
+      for (std::size_t i = 0; i < S.points.size(); ++i) {
+        mx = std::max(mx, point_max_error(S, S.points[i], t.point_poles[i]));
+        const auto [w, c] = point_within_2sigma(S, s, S.points[i], t.point_poles[i]);
+        within += w, counted += c;
+      }
+      const double share = counted ? static_cast<double>(within) / static_cast<double>(counted) : 0.0;
+      sum.order_trials.push_back({n, mx, share});
       best = std::move(t);
-      if (mx <= o.target_error) {
+      if ((o.target_error <= 0 || mx <= o.target_error) && (o.target_within_2sigma <= 0 || share >= o.target_within_2sigma)) {
         met = true;
         break;
       }
     }
     if (sum.order_trials.empty()) throw NumericError(too_many(std::max(1, ncons - 1), S));
-    if (!met)
-      sum.warnings.push_back(fmt::format("target error {:g} not met with up to {} poles (best {:.3g} with {}); {}",
-                                         o.target_error, top, sum.order_trials.back().second, best.n,
+    if (!met) {
+      const auto& last = sum.order_trials.back();
+      std::string what;
+      if (o.target_error > 0) what = fmt::format("target error {:g} (best {:.3g})", o.target_error, last.max_rel_error);
+      if (o.target_within_2sigma > 0)
+        what += fmt::format("{}{:.1f} % within 2 sigma (best {:.1f} %)", what.empty() ? "" : " and ",
+                            100 * o.target_within_2sigma, 100 * last.within_2sigma);
+      sum.warnings.push_back(fmt::format("{} not met with up to {} poles; {}", what, top,
                                          top < o.max_auto_poles ? "the data frequencies allow no more poles" : "raise max_auto_poles"));
+    }
   } else {
     const bool by_default = o.pole_list.empty() && o.n_poles == 0;
     int n = !o.pole_list.empty() ? static_cast<int>(o.pole_list.size()) : by_default ? FitOptions::kDefaultPoles : o.n_poles;
@@ -819,7 +857,8 @@ nlohmann::json FitSummary::json(const Spectra& s) const {
   j["gamma_min"] = gamma_min;
   j["gamma_max"] = gamma_max;
   auto trials = nlohmann::json::array();
-  for (auto& [n, e] : order_trials) trials.push_back({{"n_poles", n}, {"max_rel_error", e}});
+  for (auto& tr : order_trials)
+    trials.push_back({{"n_poles", tr.n_poles}, {"max_rel_error", tr.max_rel_error}, {"within_2sigma", tr.within_2sigma}});
   j["order_trials"] = trials;
   j["initial_cost"] = initial_cost;
   j["final_cost"] = final_cost;
@@ -871,7 +910,9 @@ std::string FitSummary::text(const Spectra& s) const {
   t += fmt::format("  termination: {}, {} iterations, {:.3f} s\n", termination, iterations, seconds);
   if (auto_order) {
     t += "  automatic order:";
-    for (auto& [n, e] : order_trials) t += fmt::format(" {}:{:.3g}", n, e);
+    for (auto& tr : order_trials)
+      t += fmt::format(" {}:{:.3g}{}", tr.n_poles, tr.max_rel_error,
+                       sigma_entries ? fmt::format(" ({:.0f} % in 2 sigma)", 100 * tr.within_2sigma) : "");
     t += "\n";
   }
   t += fmt::format("  initial poles: {}\n  final poles:   {}  (bounds [{:g}, {:g}])\n", poles(initial_poles),

@@ -242,6 +242,41 @@ TEST(RfaFit, NoisyValuesDoNotSteerThePoles) {
   EXPECT_THROW(bad.validate(), Error);
 }
 
+TEST(RfaFit, AutomaticOrderOnTheDataNoise) {
+  // 3-pole data with 1e-3 complex Gaussian noise (stated as the uncertainty): a relative-error
+  // target below the noise is never met, the within-2-sigma target stops at the true order.
+  Spectra s = empty_spectra({0.3}, {2.0}, data_k(), {Load::cl, Load::cm}, {Motion::W0, Motion::W1});
+  std::mt19937 rng(21);
+  const RogerTruth t = random_roger(rng, 3, 4);
+  fill_roger(s, 0, 0, t);
+  constexpr double kSigma = 1e-3;
+  std::normal_distribution<double> nd(0.0, kSigma / std::sqrt(2.0));
+  for (std::size_t q = 1; q < s.k.size(); ++q)
+    for (std::size_t l = 0; l < 2; ++l)
+      for (std::size_t h = 0; h < 2; ++h) s.Q(0, 0, q, l, h) += cplx(nd(rng), nd(rng));
+  s.uncertainty = NdArray<double>(s.Q.shape, kSigma);
+  FitOptions o;
+  o.target_within_2sigma = 0.95;
+  FitSummary sum;
+  const ModelData m = fit(s, o, &sum);
+  EXPECT_EQ(m.n_poles, 3) << sum.text(s);
+  ASSERT_EQ(sum.order_trials.size(), 3u);
+  EXPECT_LT(sum.order_trials[1].within_2sigma, 0.95);
+  EXPECT_GE(sum.order_trials[2].within_2sigma, 0.95);
+  EXPECT_TRUE(sum.warnings.empty());
+  FitOptions rel;
+  rel.target_error = 1e-5;  // below the noise (1e-3 of entries ~1): unreachable
+  rel.max_auto_poles = 4;
+  FitSummary sr;
+  (void)fit(s, rel, &sr);
+  EXPECT_EQ(sr.order_trials.size(), 4u);
+  ASSERT_FALSE(sr.warnings.empty());
+  EXPECT_NE(sr.warnings.back().find("target error 1e-05"), std::string::npos) << sr.warnings.back();
+  FitOptions bad;
+  bad.target_within_2sigma = 1.5;
+  EXPECT_THROW(bad.validate(), Error);
+}
+
 TEST(RfaFit, TheodorsenSixPoles) {
   Spectra s = theodorsen_spectra(data_k());
   FitOptions fixed;
@@ -340,7 +375,7 @@ TEST(RfaFit, TooManyPolesForTheData) {
   FitSummary sa;
   fit(s, a, &sa);
   ASSERT_EQ(sa.order_trials.size(), 2u);
-  EXPECT_EQ(sa.order_trials.back().first, 2);
+  EXPECT_EQ(sa.order_trials.back().n_poles, 2);
   // One data frequency determines no lag pole at all.
   Spectra one = theodorsen_spectra({0.0, 0.1});
   EXPECT_THROW(fit(one, FitOptions{}, nullptr), NumericError);
@@ -430,8 +465,8 @@ TEST(RfaFit, AutomaticOrderPicksSmallestSufficient) {
   EXPECT_TRUE(sum.auto_order);
   EXPECT_EQ(m.n_poles, 2);
   ASSERT_EQ(sum.order_trials.size(), 2u);
-  EXPECT_GT(sum.order_trials[0].second, 1e-9);
-  EXPECT_LE(sum.order_trials[1].second, 1e-9);
+  EXPECT_GT(sum.order_trials[0].max_rel_error, 1e-9);
+  EXPECT_LE(sum.order_trials[1].max_rel_error, 1e-9);
 }
 
 TEST(RfaFit, BadOptionsAndInput) {

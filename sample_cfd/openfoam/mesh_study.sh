@@ -1,0 +1,323 @@
+#!/usr/bin/env bash
+# Mesh-refinement (grid-convergence) study for the committed OpenFOAM runs of sample_cfd/openfoam:
+# M 0.5, mean alpha 0, pitch 1 deg about c/4, k = 0.1, CYCLES cycles x STEPS steps per cycle.
+#
+#   sample_cfd/openfoam/mesh_study.sh [--levels coarse,fine] [--mesh-only]
+#
+# Levels: the template mesh (13 300 cells, "medium": the committed run
+# runs/M0.50_a00_k0.10_pitch, not re-run here) with the number of cells on every block edge in
+# the x-z plane multiplied by MESH_SCALE = 1/sqrt(2) ("coarse") or sqrt(2) ("fine"), rounded to
+# the nearest integer. The total expansion ratio of every edge (blockMesh simpleGrading /
+# edgeGrading) is kept, so the first-cell height and the cell-to-cell growth scale with the
+# refinement. The time step stays dt = T/STEPS on every level (a time-step check, T/800 vs
+# T/400, changed the cl first harmonic by 0.14 %: see README "Checks").
+#
+# Per level (scratch $MESH_SCRATCH, default /work/cfd_runs_mesh/<level>/):
+#   mesh/    blockMesh + transformPoints + extrudeMesh + checkMesh, as run_conditions.sh
+#   steady/  static precursor at alpha 0, run_conditions.sh's procedure: impulsive start, phase 1
+#            to PRECURSOR_TRANSITS, phase 2 restarted to SETTLE_TRANSITS chord transits
+#   pitch/   the pitch run, started from the precursor's latest time (time reset to 0)
+# The levels run side by side (one serial solver per level: at most 2 OpenFOAM processes),
+# under `nice -n 19`. Physical constants, run parameters and the functions that write
+# system/caseParams are read from run_conditions.sh (not duplicated), so the numerics are those
+# of the committed runs. The template/ is copied, never changed.
+#
+# Results: mesh_study/<level>/mesh_info.txt (all three levels), and for coarse/fine
+# coefficient.dat (raw forceCoeffs of the pitch run) and run_info.txt (cells, steps, CPU, wall).
+# Resumable: a level whose mesh_study/<level>/coefficient.dat exists is skipped; finished stages
+# (markers DONE / PHASE1 / SETTLED in the scratch) are kept; an interrupted stage is redone.
+# Needs: openfoam (Debian, v1912), /usr/bin/python3.
+set -euo pipefail
+
+HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+RC="$HERE/run_conditions.sh"
+TEMPLATE="$HERE/template"
+OUT="$HERE/mesh_study"
+SCR="${MESH_SCRATCH:-/work/cfd_runs_mesh}"
+PY=/usr/bin/python3
+LEVELS="coarse,fine"
+MESH_ONLY=0
+
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --levels) LEVELS="$2"; shift 2 ;;
+    --mesh-only) MESH_ONLY=1; shift ;;
+    -h|--help) sed -n '2,29p' "$0"; exit 0 ;;
+    *) echo "mesh_study.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+
+# --- the committed set-up, read from run_conditions.sh --------------------------------------
+eval "$(grep -E '^(MACH|P_INF|T_INF|PRECURSOR_TRANSITS|SETTLE_TRANSITS|CYCLES|STEPS|N_OUTER|PITCH_DEG|PLUNGE_EFF_DEG)=' "$RC")"
+eval "$(sed -n '/^derive() {/,/^}/p' "$RC")"
+eval "$(sed -n '/^write_params() {/,/^}/p' "$RC")"
+declare -F derive >/dev/null && declare -F write_params >/dev/null &&
+  [[ -n "${MACH:-}" && -n "${STEPS:-}" && -n "${N_OUTER:-}" && -n "${SETTLE_TRANSITS:-}" ]] ||
+  { echo "mesh_study.sh: could not read the set-up from $RC" >&2; exit 1; }
+
+ALPHA=0
+K=0.1
+
+scale_of() {
+  case "$1" in
+    coarse) echo "0.7071067811865476" ;;
+    medium) echo "1" ;;
+    fine) echo "1.4142135623730951" ;;
+    *) echo "mesh_study.sh: unknown level '$1' (coarse, medium, fine)" >&2; return 1 ;;
+  esac
+}
+
+log() { echo "[$(date '+%H:%M:%S')] $*" | tee -a "$SCR/mesh_study.log"; }
+foam() { set +u; source /usr/share/openfoam/etc/bashrc >/dev/null 2>&1 || true; set -u; }
+latest_time() { ls -1 "$1" | grep -E '^[0-9.e+-]+$' | sort -g | tail -1; }
+cpu_of() { grep 'ExecutionTime' "$1" | tail -1 | awk '{print $3}'; }
+steps_of() { grep -c '^Time = ' "$1" || true; }
+
+# blockMeshDict of the template with the cell counts of the domain dictionary scaled
+scale_blockmesh() {  # src dst scale
+  "$PY" - "$1" "$2" "$3" <<'EOF'
+import re, sys
+src, dst, s = sys.argv[1], sys.argv[2], float(sys.argv[3])
+text = open(src).read()
+for key in ("zCells", "xUCells", "xMCells", "xDCells"):
+    pat = re.compile(r"^(\s*%s\s+)(\d+)(\s*;)" % key, re.M)
+    m = pat.search(text)
+    if not m:
+        sys.exit(f"{src}: no '{key} <n>;' entry in the domain dictionary")
+    n = max(1, int(round(int(m.group(2)) * s)))
+    text = pat.sub(lambda mm: f"{mm.group(1)}{n}{mm.group(3)}", text, count=1)
+    print(f"{key} {int(m.group(2))} -> {n}")
+text = text.replace("// aerorom sample_cfd/openfoam template",
+                    f"// mesh_study.sh: template cell counts x {s:.6f}\n// aerorom sample_cfd/openfoam template", 1)
+open(dst, "w").write(text)
+EOF
+}
+
+# wall-normal height of the first cell and aerofoil faces, from an ASCII copy of the mesh
+mesh_stats() {  # mesh dir -> key value lines
+  local m="$1" tmp="$1/ascii"
+  rm -rf "$tmp"; mkdir -p "$tmp/constant" "$tmp/system"
+  cp -r "$m/constant/polyMesh" "$tmp/constant/"
+  sed -e 's/^writeFormat .*/writeFormat     ascii;/' "$m/system/controlDict" > "$tmp/system/controlDict"
+  cp "$m/system/caseParams" "$m/system/fvSchemes" "$m/system/fvSolution" "$tmp/system/"
+  ( cd "$tmp" && foam && nice -n 19 foamFormatConvert -constant -noFunctionObjects > log.foamFormatConvert 2>&1 )
+  "$PY" - "$tmp/constant/polyMesh" <<'EOF'
+import re, sys
+import numpy as np
+d = sys.argv[1]
+def body(name):
+    t = open(f"{d}/{name}").read()
+    t = re.sub(r"/\*.*?\*/", "", t, flags=re.S)
+    t = re.sub(r"//[^\n]*", "", t)
+    t = t[t.index("}", t.index("FoamFile")) + 1:]
+    return t
+def numbers(name):
+    t = body(name)
+    n = int(re.search(r"^\s*(\d+)\s*\(", t, re.M).group(1))
+    return t[t.index("(") + 1: t.rindex(")")], n
+t, n = numbers("points")
+pts = np.array(re.findall(r"\(([^()]*)\)", t), dtype=object)
+pts = np.array([list(map(float, p.split())) for p in pts])
+assert len(pts) == n
+t, n = numbers("faces")
+faces = [list(map(int, f.split())) for f in re.findall(r"\d+\(([^()]*)\)", t)]
+assert len(faces) == n
+t, n = numbers("owner")
+owner = np.array(t.split(), dtype=int)
+t, n = numbers("neighbour")
+neigh = np.array(t.split(), dtype=int)
+b = body("boundary")
+m = re.search(r"aerofoil\s*\{([^}]*)\}", b)
+nF = int(re.search(r"nFaces\s+(\d+)", m.group(1)).group(1))
+s0 = int(re.search(r"startFace\s+(\d+)", m.group(1)).group(1))
+ncell = owner.max() + 1
+cellfaces = [[] for _ in range(ncell)]
+for f, c in enumerate(owner):
+    cellfaces[c].append(f)
+for f, c in enumerate(neigh):
+    cellfaces[c].append(f)
+centre = lambda f: pts[faces[f]].mean(axis=0)
+h = []
+for f in range(s0, s0 + nF):
+    c = owner[f]
+    wall = set(faces[f])
+    # the face opposite the wall face: shares no point with it and is not a front/back face
+    # (front/back faces share two points with the wall face)
+    opp = [g for g in cellfaces[c] if g != f and not wall.intersection(faces[g])]
+    assert len(opp) == 1, (f, opp)
+    h.append(np.linalg.norm(centre(opp[0]) - centre(f)))
+h = np.array(h)
+x = np.array([centre(f)[0] for f in range(s0, s0 + nF)])
+print(f"aerofoil_faces {nF}")
+print(f"first_cell_height_c_min {h.min():.5f}")
+print(f"first_cell_height_c_mean {h.mean():.5f}")
+print(f"first_cell_height_c_max {h.max():.5f}")
+print(f"first_cell_height_c_at_x0.5 {h[np.argsort(np.abs(x - 0.5))[:2]].mean():.5f}")
+EOF
+  rm -rf "$tmp"
+}
+
+make_mesh() {  # level
+  local lev="$1" m="$SCR/$1/mesh" s
+  s=$(scale_of "$lev")
+  if [[ ! -f "$m/DONE" ]]; then
+    rm -rf "$m"; mkdir -p "$m"
+    cp -r "$TEMPLATE/system" "$TEMPLATE/constant" "$m/"
+    scale_blockmesh "$TEMPLATE/system/blockMeshDict" "$m/system/blockMeshDict" "$s" > "$m/counts.txt"
+    ( cd "$m" && foam &&
+      nice -n 19 blockMesh > log.blockMesh 2>&1 &&
+      nice -n 19 transformPoints -scale "(1 0 1)" > log.transformPoints 2>&1 &&
+      nice -n 19 extrudeMesh > log.extrudeMesh 2>&1 &&
+      { nice -n 19 checkMesh > log.checkMesh 2>&1 || true; } )
+    grep -q "cells:" "$m/log.checkMesh" || { log "FAILED mesh $lev, see $m"; return 1; }
+    touch "$m/DONE"
+  fi
+  if [[ ! -f "$OUT/$lev/mesh_info.txt" ]]; then
+    mkdir -p "$OUT/$lev"
+    {
+      echo "level $lev"
+      echo "mesh_scale $s"
+      sed 's/^/block_cells_/' "$m/counts.txt"
+      echo "cells $(grep -m1 'cells:' "$m/log.checkMesh" | awk '{print $2}')"
+      mesh_stats "$m"
+      echo "max_non_orthogonality_deg $(grep -m1 'non-orthogonality Max' "$m/log.checkMesh" | awk '{print $4}')"
+      echo "max_skewness $(grep -m1 'Max skewness' "$m/log.checkMesh" | awk '{print $4}')"
+      echo "max_aspect_ratio $(grep -m1 -o 'Max aspect ratio: [0-9.e+-]*' "$m/log.checkMesh" | awk '{print $4}')"
+      echo "checkMesh_failed_checks $(grep -m1 -o 'Failed [0-9]* mesh checks' "$m/log.checkMesh" | awk '{print $2}')"
+    } > "$OUT/$lev/mesh_info.txt.tmp"
+    mv "$OUT/$lev/mesh_info.txt.tmp" "$OUT/$lev/mesh_info.txt"
+  fi
+}
+
+run_steady() {  # level (subshell: derived variables stay local)
+  local lev="$1" d="$SCR/$1/steady" t0
+  [[ -f "$d/SETTLED" ]] && return 0
+  eval "$(derive "$ALPHA" steady 0 1 1)"
+  if [[ ! -f "$d/PHASE1" ]]; then
+    rm -rf "$d"; mkdir -p "$d"
+    cp -r "$TEMPLATE/system" "$TEMPLATE/constant" "$d/"
+    cp -r "$SCR/$lev/mesh/constant/polyMesh" "$d/constant/"
+    cp -r "$TEMPLATE/0.orig" "$d/0"
+    write_params "$d" Euler "$END" 1e-6 yes 10 2.3e-4 adjustable "$END" 4
+    log "start $lev steady phase 1 (alpha $ALPHA, to $END s = $PRECURSOR_TRANSITS transits)"
+    t0=$(date +%s)
+    ( cd "$d" && foam && nice -n 19 rhoPimpleFoam > log.rhoPimpleFoam 2>&1 ) || true
+    grep -q '^End' "$d/log.rhoPimpleFoam" || { log "FAILED $lev steady phase 1, see $d/log.rhoPimpleFoam"; return 1; }
+    echo "$(( $(date +%s) - t0 ))" > "$d/PHASE1"
+  fi
+  write_params "$d" Euler "$END2" 1e-6 yes 10 2.3e-4 adjustable "$(awk -v e="$END2" 'BEGIN{printf "%.10g", e/4}')" 4
+  log "start $lev steady phase 2 (to $END2 s = $SETTLE_TRANSITS transits)"
+  t0=$(date +%s)
+  ( cd "$d" && foam && nice -n 19 rhoPimpleFoam > log.rhoPimpleFoam.2 2>&1 ) || true
+  grep -q '^End' "$d/log.rhoPimpleFoam.2" || { log "FAILED $lev steady phase 2, see $d/log.rhoPimpleFoam.2"; return 1; }
+  echo "$(( $(date +%s) - t0 ))" > "$d/SETTLED"
+  log "done $lev steady"
+}
+
+run_pitch() {  # level
+  local lev="$1" d="$SCR/$1/pitch" pre="$SCR/$1/steady" latest f t0 coef
+  [[ -f "$d/DONE" ]] && return 0
+  eval "$(derive "$ALPHA" pitch "$K" "$STEPS" "$CYCLES")"
+  rm -rf "$d"; mkdir -p "$d/0"
+  cp -r "$TEMPLATE/system" "$TEMPLATE/constant" "$d/"
+  cp -r "$SCR/$lev/mesh/constant/polyMesh" "$d/constant/"
+  latest=$(latest_time "$pre")
+  for f in U p T nuTilda nut alphat phi; do
+    [[ -f "$pre/$latest/$f" ]] && cp "$pre/$latest/$f" "$d/0/"
+  done
+  echo "initial state: $pre/$latest" > "$d/INITIAL_STATE"
+  write_params "$d" backward "$END" "$DT" no 1000 1 timeStep "$STEPS" "$N_OUTER"
+  {  # as run_conditions.sh for a pitch run
+    echo 'FoamFile { version 2.0; format ascii; class dictionary; object dynamicMeshDict; }'
+    echo "// mesh study $lev: rigid motion of the whole mesh, starting at t = 0"
+    echo 'dynamicFvMesh   dynamicMotionSolverFvMesh;'
+    echo 'motionSolverLibs (fvMotionSolvers);'
+    echo 'motionSolver    solidBody;'
+    echo 'solidBodyMotionFunction oscillatingRotatingMotion;'
+    echo 'origin          (0.25 0 0);      // quarter chord'
+    echo "amplitude       (0 $PITCH 0);    // deg about +y: nose up"
+    echo "omega           $OMEGA;          // rad/s"
+  } > "$d/constant/dynamicMeshDict"
+  log "start $lev pitch (k $K, end $END s, dt $DT s, from $latest)"
+  t0=$(date +%s)
+  ( cd "$d" && foam && nice -n 19 rhoPimpleFoam > log.rhoPimpleFoam 2>&1 ) || true
+  coef="$d/postProcessing/forceCoeffs1/0/coefficient.dat"
+  if ! grep -q '^End' "$d/log.rhoPimpleFoam" || [[ ! -s "$coef" ]]; then
+    log "FAILED $lev pitch, see $d/log.rhoPimpleFoam"; return 1
+  fi
+  echo "$(( $(date +%s) - t0 ))" > "$d/DONE"
+  log "done $lev pitch"
+}
+
+write_results() {  # level
+  local lev="$1" o="$OUT/$1" s="$SCR/$1/steady" p="$SCR/$1/pitch"
+  eval "$(derive "$ALPHA" pitch "$K" "$STEPS" "$CYCLES")"
+  mkdir -p "$o"
+  cat > "$o/run_info.txt.tmp" <<EOF
+name M0.50_a00_k0.10_pitch ($lev mesh)
+level $lev
+mesh_scale $(scale_of "$lev")
+cells $(grep -m1 'cells:' "$SCR/$lev/mesh/log.checkMesh" | awk '{print $2}')
+mach $MACH
+alpha_deg $ALPHA
+motion pitch
+k $K
+pitch_amplitude_deg $PITCH
+steps_per_cycle $STEPS
+cycles $CYCLES
+dt_s $DT
+n_outer $N_OUTER
+time_steps $(steps_of "$p/log.rhoPimpleFoam")
+cpu_s $(cpu_of "$p/log.rhoPimpleFoam")
+wall_s $(cat "$p/DONE")
+max_courant $(grep -o 'Courant Number mean: .* max: [0-9.e+-]*' "$p/log.rhoPimpleFoam" | awk '{print $NF}' | sort -g | tail -1)
+precursor_transits $SETTLE_TRANSITS
+precursor_steps_phase1 $(steps_of "$s/log.rhoPimpleFoam")
+precursor_steps_phase2 $(steps_of "$s/log.rhoPimpleFoam.2")
+precursor_cpu_s_phase1 $(cpu_of "$s/log.rhoPimpleFoam")
+precursor_cpu_s_phase2 $(cpu_of "$s/log.rhoPimpleFoam.2")
+precursor_wall_s_phase1 $(cat "$s/PHASE1")
+precursor_wall_s_phase2 $(cat "$s/SETTLED")
+$( "$PY" - "$s/postProcessing/forceCoeffs1" "$PRECURSOR_TRANSITS" "$SETTLE_TRANSITS" "$UMAG" <<'PYEOF'
+import os, sys
+import numpy as np
+d, tr1, tr2, U = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+rows = []
+for sub in sorted(os.listdir(d), key=float):
+    rows += [l.split() for l in open(os.path.join(d, sub, "coefficient.dat")) if l.strip() and not l.startswith("#")]
+a = np.array(rows, dtype=float)
+for tr in (tr1, tr2):
+    i = np.argmin(np.abs(a[:, 0] - tr / U))
+    print(f"precursor_at_{tr:g}_transits cd {a[i, 1]:.6f} cl {a[i, 3]:.6f} cm {a[i, 5]:.6f}")
+PYEOF
+)
+initial_state $(sed 's/^initial state: //' "$p/INITIAL_STATE")
+finished $(date -u '+%Y-%m-%dT%H:%M:%SZ')
+EOF
+  sed -i '/^$/d' "$o/run_info.txt.tmp"
+  cp "$p/postProcessing/forceCoeffs1/0/coefficient.dat" "$o/coefficient.dat.tmp"
+  mv "$o/coefficient.dat.tmp" "$o/coefficient.dat"
+  mv "$o/run_info.txt.tmp" "$o/run_info.txt"
+  log "results of $lev in $o"
+}
+
+level() {  # level: the whole chain, sequential
+  local lev="$1"
+  make_mesh "$lev"
+  [[ $MESH_ONLY == 1 || "$lev" == medium ]] && return 0
+  [[ -f "$OUT/$lev/coefficient.dat" ]] && { log "$lev: done already"; return 0; }
+  run_steady "$lev"
+  run_pitch "$lev"
+  write_results "$lev"
+}
+
+mkdir -p "$SCR" "$OUT"
+IFS=',' read -r -a LV <<< "$LEVELS"
+for lev in "${LV[@]}"; do scale_of "$lev" >/dev/null; done
+log "mesh_study: levels ${LEVELS}, scratch $SCR"
+pids=()
+for lev in "${LV[@]}"; do level "$lev" & pids+=($!); sleep 2; done
+rc=0
+for p in "${pids[@]}"; do wait "$p" || rc=1; done
+log "mesh_study: finished (status $rc)"
+exit $rc
