@@ -23,7 +23,9 @@
 # of the committed runs. The template/ is copied, never changed.
 #
 # Results: mesh_study/<level>/mesh_info.txt (all three levels), and for coarse/fine
-# coefficient.dat (raw forceCoeffs of the pitch run) and run_info.txt (cells, steps, CPU, wall).
+# coefficient.dat (raw forceCoeffs of the pitch run), run_info.txt (cells, steps, CPU, wall) and
+# wall_yplus.txt (y+ on the aerofoil of the alpha-0 precursor; medium: from the committed run's
+# scratch copy $CFD_SCRATCH/M0.50_a00_steady, if it is still there).
 # Resumable: a level whose mesh_study/<level>/coefficient.dat exists is skipped; finished stages
 # (markers DONE / PHASE1 / SETTLED in the scratch) are kept; an interrupted stage is redone.
 # Needs: openfoam (Debian, v1912), /usr/bin/python3.
@@ -42,7 +44,7 @@ while [[ $# -gt 0 ]]; do
   case "$1" in
     --levels) LEVELS="$2"; shift 2 ;;
     --mesh-only) MESH_ONLY=1; shift ;;
-    -h|--help) sed -n '2,29p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,31p' "$0"; exit 0 ;;
     *) echo "mesh_study.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -189,6 +191,27 @@ make_mesh() {  # level
   fi
 }
 
+# wall y+ of a converged static state (its latest time), on a copy (the source is not touched)
+wall_yplus() {  # steady case dir -> "min .. max .. mean .." of the aerofoil patch
+  local src="$1" tmp latest
+  tmp=$(mktemp -d "$SCR/yplus.XXXXXX")
+  latest=$(latest_time "$src")
+  cp -r "$src/system" "$src/constant" "$src/$latest" "$tmp/"
+  ( cd "$tmp" && foam && nice -n 19 rhoPimpleFoam -postProcess -func yPlus -latestTime > log.yPlus 2>&1 ) || true
+  grep -m1 'patch aerofoil y+' "$tmp/log.yPlus" |
+    sed -E 's/.*min = ([0-9.e+-]+), max = ([0-9.e+-]+), average = ([0-9.e+-]+).*/min \1 max \2 mean \3/'
+  rm -rf "$tmp"
+}
+
+write_yplus() {  # level steady-dir
+  local o="$OUT/$1/wall_yplus.txt" v
+  [[ -f "$o" ]] && return 0
+  [[ -d "$2" ]] || return 0
+  v=$(wall_yplus "$2")
+  [[ -n "$v" ]] || { log "y+ of $1 failed"; return 0; }
+  printf 'wall_yplus_alpha0 %s\nsource %s/%s\n' "$v" "$2" "$(latest_time "$2")" > "$o"
+}
+
 run_steady() {  # level (subshell: derived variables stay local)
   local lev="$1" d="$SCR/$1/steady" t0
   [[ -f "$d/SETTLED" ]] && return 0
@@ -304,11 +327,14 @@ EOF
 level() {  # level: the whole chain, sequential
   local lev="$1"
   make_mesh "$lev"
-  [[ $MESH_ONLY == 1 || "$lev" == medium ]] && return 0
-  [[ -f "$OUT/$lev/coefficient.dat" ]] && { log "$lev: done already"; return 0; }
+  [[ $MESH_ONLY == 1 ]] && return 0
+  # medium: the committed run is not redone; y+ from its precursor's scratch copy, if present
+  [[ "$lev" == medium ]] && { write_yplus medium "${CFD_SCRATCH:-/work/cfd_runs}/M0.50_a00_steady"; return 0; }
+  [[ -f "$OUT/$lev/coefficient.dat" ]] && { log "$lev: done already"; write_yplus "$lev" "$SCR/$lev/steady"; return 0; }
   run_steady "$lev"
   run_pitch "$lev"
   write_results "$lev"
+  write_yplus "$lev" "$SCR/$lev/steady"
 }
 
 mkdir -p "$SCR" "$OUT"

@@ -138,6 +138,8 @@ struct FitSummary {
   std::size_t sigma_entries = 0;    // how many entries carried an uncertainty
   std::vector<std::string> warnings;
   double seconds = 0;
+  /// Final poles within a factor 1.06 of gamma_min and of gamma_max, over all pole sets.
+  std::pair<std::size_t, std::size_t> poles_at_bounds() const;
   nlohmann::json json(const Spectra& s) const;
   std::string text(const Spectra& s) const;
 };

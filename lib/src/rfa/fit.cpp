@@ -39,6 +39,7 @@ constexpr double kPenaltyGain = 10.0;       // pole-distinctness penalty, x sqrt
 constexpr int kStride = 6;                  // Jet width of the dynamic autodiff
 constexpr double kAutoGammaMinFactor = 1.0 / 8;  // automatic gamma_min = kmin / 8 (FitOptions)
 constexpr double kAutoGammaMaxFactor = 10.0;     // automatic gamma_max = 10 kmax
+constexpr double kAtBoundRatio = 1.06;           // a pole within this ratio of a bound is "at" it (report)
 
 template <class T>
 using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
@@ -846,6 +847,18 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
   return m;
 }
 
+// Final poles pressed against a bound (the data ask for a lag outside it; a pair there with
+// opposite residues acts like a step near k = 0 or a k^2 term), counted over all pole sets.
+std::pair<std::size_t, std::size_t> FitSummary::poles_at_bounds() const {
+  std::size_t lo = 0, hi = 0;
+  for (const auto& set : final_poles)
+    for (double g : set) {
+      lo += g <= gamma_min * kAtBoundRatio;
+      hi += g >= gamma_max / kAtBoundRatio;
+    }
+  return {lo, hi};
+}
+
 nlohmann::json FitSummary::json(const Spectra& s) const {
   nlohmann::json j;
   j["status"] = std::string(name(status));
@@ -878,6 +891,8 @@ nlohmann::json FitSummary::json(const Spectra& s) const {
   j["sigma_entries"] = sigma_entries;
   j["within_2sigma"] = within_2sigma;
   j["worst_sigma"] = worst_json(worst_sigma, "sigma_error");
+  const auto [at_lo, at_hi] = poles_at_bounds();
+  j["poles_at_bounds"] = {{"gamma_min", at_lo}, {"gamma_max", at_hi}};
   auto pts = nlohmann::json::array();
   const std::size_t nm = s.mach.size(), na = s.alpha_deg.size();
   if (max_rel_error.shape.size() == 4)
@@ -917,6 +932,11 @@ std::string FitSummary::text(const Spectra& s) const {
   }
   t += fmt::format("  initial poles: {}\n  final poles:   {}  (bounds [{:g}, {:g}])\n", poles(initial_poles),
                    poles(final_poles), gamma_min, gamma_max);
+  const auto [at_lo, at_hi] = poles_at_bounds();
+  if (at_lo + at_hi > 0)
+    t += fmt::format("  poles at a bound (within a factor {:g}): {} at gamma_min, {} at gamma_max{}\n", kAtBoundRatio, at_lo,
+                     at_hi, at_lo ? fmt::format("; the slowest lag settles over ~1/gamma_min = {:.0f} semichords", 1 / gamma_min)
+                                  : "");
   t += fmt::format("  cost: initial {:.6g}  final {:.6g}\n", initial_cost, final_cost);
   t += fmt::format("  max relative error: initial {:.3g}  final {:.3g}\n", initial_max_rel_error, final_max_rel_error);
   t += fmt::format("  worst entry: {}/{} at M = {:g}, alpha = {:g} deg, k = {:g}: {:.3g}\n", name(worst.load),

@@ -277,6 +277,26 @@ TEST(RfaFit, AutomaticOrderOnTheDataNoise) {
   EXPECT_THROW(bad.validate(), Error);
 }
 
+TEST(RfaFit, PolesAtTheBoundsAreReported) {
+  Spectra s = theodorsen_spectra(data_k());
+  FitOptions o;
+  o.gamma_min = 0.01;
+  o.gamma_max = 1.0;
+  o.pole_list = {0.01, 0.1, 1.0};  // one at each bound, fixed
+  o.refine = false;
+  FitSummary sum;
+  (void)fit(s, o, &sum);
+  EXPECT_EQ(sum.poles_at_bounds(), (std::pair<std::size_t, std::size_t>{1, 1}));
+  EXPECT_NE(sum.text(s).find("1 at gamma_min, 1 at gamma_max; the slowest lag settles over ~1/gamma_min = 100 semichords"),
+            std::string::npos)
+      << sum.text(s);
+  EXPECT_EQ(sum.json(s)["poles_at_bounds"]["gamma_max"], 1);
+  o.pole_list = {0.02, 0.1, 0.5};
+  (void)fit(s, o, &sum);
+  EXPECT_EQ(sum.poles_at_bounds(), (std::pair<std::size_t, std::size_t>{0, 0}));
+  EXPECT_EQ(sum.text(s).find("poles at a bound"), std::string::npos);
+}
+
 TEST(RfaFit, TheodorsenSixPoles) {
   Spectra s = theodorsen_spectra(data_k());
   FitOptions fixed;
