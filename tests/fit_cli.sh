@@ -17,9 +17,14 @@ $PY - <<'PYEOF'
 import json
 j = json.load(open("build.json"))
 assert j["status"] in ("ok", "warning"), j["status"]
-# 7 data frequencies (0.02 .. 0.2) determine the default 6 poles: no reduction
-assert not any("reduced" in w for w in j["warnings"]), j["warnings"]
-assert j["n_poles"] == 6 and len(j["final_poles"]) == 1 and len(j["final_poles"][0]) == 6, j["final_poles"]
+# default order on the data noise: the fewest poles (up to 6; 7 data frequencies determine 6)
+# putting 95 % of the entries within 2 sigma (measured: 4 poles, 27 / 54 / 80 / 99 % for 1..4)
+t = j["order_trials"]
+assert j["auto_order"] and j["n_poles"] == t[-1]["n_poles"] <= 6, t
+assert t[-1]["within_2sigma"] >= 0.95 and all(x["within_2sigma"] < 0.95 for x in t[:-1]), t
+assert not j["warnings"], j["warnings"]
+n = j["n_poles"]
+assert len(j["final_poles"]) == 1 and len(j["final_poles"][0]) == n, j["final_poles"]
 # automatic pole bounds: kmin / 8 and 10 kmax of the data band 0.02..0.2
 assert abs(j["gamma_min"] - 0.0025) < 1e-15 and abs(j["gamma_max"] - 2) < 1e-15, (j["gamma_min"], j["gamma_max"])
 assert all(0.0025 * (1 - 1e-12) <= g <= 2 * (1 + 1e-12) for g in j["final_poles"][0]), j["final_poles"]

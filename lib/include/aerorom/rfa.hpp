@@ -29,10 +29,15 @@ cplx roger_eval(double k, std::span<const double> poles, std::span<const double>
 std::vector<double> bode_poles(int n, double kmin, double kmax);
 
 struct FitOptions {
-  // Used when n_poles = 0 (no --poles / --pole-list / --target-error given).
+  // Used when n_poles = 0 (no --poles / --pole-list / --target-* given).
   static constexpr int kDefaultPoles = 6;
+  static constexpr double kDefaultWithin2Sigma = 0.95;
   // Number of lag poles (ignored when pole_list is given or an automatic-order target is set).
-  //   0 (default): kDefaultPoles, capped to what the data determine (a warning says so);
+  //   0 (default): on spectra with uncertainties, the fewest poles up to kDefaultPoles (capped to
+  //     the data) putting kDefaultWithin2Sigma of the entries within 2 sigma of the data (an
+  //     automatic order on the noise: more poles would fit the noise and extrapolate wildly
+  //     above the data band; a warning says when even the most poles do not get there);
+  //     without uncertainties kDefaultPoles, capped to what the data determine (a warning says so);
   //   n > 0: exactly n; more than the data determine is an error (or reduced, reduce_poles).
   // What the data determine: n poles need at least n + 1 data frequencies k > 0, i.e.
   // n <= K - 1 for K data frequencies. C0 is imposed (Q(0)) and C1 takes one frequency; each
@@ -134,6 +139,10 @@ struct FitSummary {
   // of total variance sigma^2, 98 % of the entries fall within 2 sigma.
   NdArray<double> max_sigma_error;  // [mach][alpha][load][motion]: max_k |Q~ - Q| / sigma (0: no sigma)
   FitWorst worst_sigma;             // error = |Q~ - Q| / sigma at the worst entry
+  // Above the data band (kmax < k <= 5 kmax): the largest |sum of the lag terms| / max_k |Q_ij|
+  // (Q~ - C0 - C1 ik; error = that ratio; > 3 is a warning: a fit that holds the data but not its
+  // continuation, typically a pole pair with large opposite residues).
+  FitWorst extrapolation;
   double within_2sigma = 0;         // fraction of those entries with |Q~ - Q| <= 2 sigma
   std::size_t sigma_entries = 0;    // how many entries carried an uncertainty
   std::vector<std::string> warnings;

@@ -40,6 +40,12 @@ constexpr int kStride = 6;                  // Jet width of the dynamic autodiff
 constexpr double kAutoGammaMinFactor = 1.0 / 8;  // automatic gamma_min = kmin / 8 (FitOptions)
 constexpr double kAutoGammaMaxFactor = 10.0;     // automatic gamma_max = 10 kmax
 constexpr double kAtBoundRatio = 1.06;           // a pole within this ratio of a bound is "at" it (report)
+// Extrapolation check: |Q~| at kExtrapolationPoints log-spaced k in (kmax, kExtrapolationSpan kmax]
+// (rotor harmonics reach a few times the data band); above kExtrapolationWarn x the entry's
+// largest data value the summary warns.
+constexpr int kExtrapolationPoints = 8;
+constexpr double kExtrapolationSpan = 5.0;
+constexpr double kExtrapolationWarn = 3.0;
 
 template <class T>
 using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
@@ -689,9 +695,20 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
                                      S.cons.size(), klist(o.constrain_k), ncons - 1, n));
   };
   Trial best;
-  if (o.target_error > 0 || o.target_within_2sigma > 0) {
+  // Default order (no --poles / --pole-list / target): on spectra that carry uncertainties, the
+  // fewest poles up to kDefaultPoles (capped to the data) that fit within the data noise
+  // (kDefaultWithin2Sigma of the entries within 2 sigma); more poles than that fit the noise and
+  // extrapolate wildly above the data band. Without uncertainties: kDefaultPoles, capped.
+  const bool by_default = o.pole_list.empty() && o.n_poles == 0 && o.target_error <= 0 && o.target_within_2sigma <= 0;
+  bool have_sigma = false;
+  if (by_default && s.uncertainty.shape == s.Q.shape)
+    for (std::size_t i = 0; i < s.uncertainty.size() && !have_sigma; ++i) have_sigma = s.uncertainty.data[i] > 0;
+  const bool noise_default = by_default && have_sigma;
+  const double target_2s = noise_default ? FitOptions::kDefaultWithin2Sigma : o.target_within_2sigma;
+  if (o.target_error > 0 || target_2s > 0) {
     sum.auto_order = true;
-    const int top = std::min(o.max_auto_poles, nmax);
+    if (noise_default && nmax < 1) throw NumericError(too_many(1, S));
+    const int top = std::min(noise_default ? FitOptions::kDefaultPoles : o.max_auto_poles, nmax);
     bool met = false;
     for (int n = std::max(1, ncons - 1); n <= top; ++n) {
       Trial t = run_order(S, n, {}, o);
@@ -705,24 +722,31 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
       const double share = counted ? static_cast<double>(within) / static_cast<double>(counted) : 0.0;
       sum.order_trials.push_back({n, mx, share});
       best = std::move(t);
-      if ((o.target_error <= 0 || mx <= o.target_error) && (o.target_within_2sigma <= 0 || share >= o.target_within_2sigma)) {
+      if ((o.target_error <= 0 || mx <= o.target_error) && (target_2s <= 0 || share >= target_2s)) {
         met = true;
         break;
       }
     }
     if (sum.order_trials.empty()) throw NumericError(too_many(std::max(1, ncons - 1), S));
-    if (!met) {
+    if (!met && noise_default) {
+      sum.warnings.push_back(fmt::format(
+          "default order: no fit with up to {} poles puts {:.0f} % of the entries within 2 sigma of the data (best {:.1f} % "
+          "with {}): the model, not the data noise, limits the fit{}",
+          top, 100 * target_2s, 100 * sum.order_trials.back().within_2sigma, top,
+          top < FitOptions::kDefaultPoles
+              ? fmt::format("; the spectra's {} data frequencies allow no more poles (n poles need n + 1)", S.k.size())
+              : ""));
+    } else if (!met) {
       const auto& last = sum.order_trials.back();
       std::string what;
       if (o.target_error > 0) what = fmt::format("target error {:g} (best {:.3g})", o.target_error, last.max_rel_error);
-      if (o.target_within_2sigma > 0)
-        what += fmt::format("{}{:.1f} % within 2 sigma (best {:.1f} %)", what.empty() ? "" : " and ",
-                            100 * o.target_within_2sigma, 100 * last.within_2sigma);
+      if (target_2s > 0)
+        what += fmt::format("{}{:.1f} % within 2 sigma (best {:.1f} %)", what.empty() ? "" : " and ", 100 * target_2s,
+                            100 * last.within_2sigma);
       sum.warnings.push_back(fmt::format("{} not met with up to {} poles; {}", what, top,
                                          top < o.max_auto_poles ? "the data frequencies allow no more poles" : "raise max_auto_poles"));
     }
   } else {
-    const bool by_default = o.pole_list.empty() && o.n_poles == 0;
     int n = !o.pole_list.empty() ? static_cast<int>(o.pole_list.size()) : by_default ? FitOptions::kDefaultPoles : o.n_poles;
     std::vector<double> start = o.pole_list;
     if (by_default && n > nmax) {
@@ -797,6 +821,17 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
             if (z > sum.worst_sigma.error) sum.worst_sigma = {s.mach[P.iM], s.alpha_deg[P.iA], kq, s.loads[l], s.motions[h], z};
           }
         }
+        // above the data band: the lag terms' sum (Q~ - C0 - C1 ik: the C1 term's linear growth is
+        // the apparent-mass physics) against the entry's largest data value
+        const double kmax = S.k.back();
+        std::vector<double> lag = coef;
+        lag[0] = lag[1] = 0;
+        for (int j = 1; j <= kExtrapolationPoints; ++j) {
+          const double kx = kmax * std::pow(kExtrapolationSpan, static_cast<double>(j) / kExtrapolationPoints);
+          const double gr = std::abs(roger_eval(kx, g, lag)) / P.scale(e);
+          if (gr > sum.extrapolation.error)
+            sum.extrapolation = {s.mach[P.iM], s.alpha_deg[P.iA], kx, s.loads[l], s.motions[h], gr};
+        }
         m.max_rel_error(P.iM, P.iA, l, h) = mx;
         m.rms_rel_error(P.iM, P.iA, l, h) = std::sqrt(ss / static_cast<double>(K + 1));
         sum.point_max_rel_error(P.iM, P.iA) = std::max(sum.point_max_rel_error(P.iM, P.iA), mx);
@@ -817,6 +852,13 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
   sum.max_rel_error = m.max_rel_error;
   sum.rms_rel_error = m.rms_rel_error;
   sum.within_2sigma = sum.sigma_entries ? static_cast<double>(within) / static_cast<double>(sum.sigma_entries) : 0.0;
+  if (sum.extrapolation.error > kExtrapolationWarn)
+    sum.warnings.push_back(fmt::format(
+        "above the data band the fit's lag terms reach {:.3g} x the largest data value of {}/{} (M = {:g}, alpha = {:g} "
+        "deg, k = {:.3g}): pole pairs with large opposite residues fit the data and not beyond; fewer poles "
+        "(--target-within-2sigma 0.95) or a lower --gamma-max extrapolate more safely",
+        sum.extrapolation.error, name(sum.extrapolation.load), name(sum.extrapolation.motion), sum.extrapolation.mach,
+        sum.extrapolation.alpha_deg, sum.extrapolation.k));
   for (auto& w : best.warnings) sum.warnings.push_back(w);
   sum.status = sum.warnings.empty() ? Status::ok : Status::warning;
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -891,6 +933,7 @@ nlohmann::json FitSummary::json(const Spectra& s) const {
   j["sigma_entries"] = sigma_entries;
   j["within_2sigma"] = within_2sigma;
   j["worst_sigma"] = worst_json(worst_sigma, "sigma_error");
+  j["extrapolation"] = worst_json(extrapolation, "growth");
   const auto [at_lo, at_hi] = poles_at_bounds();
   j["poles_at_bounds"] = {{"gamma_min", at_lo}, {"gamma_max", at_hi}};
   auto pts = nlohmann::json::array();

@@ -297,13 +297,44 @@ TEST(RfaFit, PolesAtTheBoundsAreReported) {
   EXPECT_EQ(sum.text(s).find("poles at a bound"), std::string::npos);
 }
 
+TEST(RfaFit, ExtrapolationAboveTheBandIsChecked) {
+  // Data of a model with a pole pair far above the band (1.9, 2) carrying residues +-3000 that
+  // the C1 term cancels to first order inside it: in the band the entry stays below ~10, above it
+  // the pair's lag terms reach ~60. Fitted with those poles fixed, the coefficients are exact,
+  // and the summary warns about the continuation; the same data without the pair do not.
+  auto make = [](double pair) {
+    Spectra s = empty_spectra({0.3}, {2.0}, data_k(), {Load::cl}, {Motion::W0});
+    const std::vector<double> poles{0.05, 1.9, 2.0};
+    const double c1 = -pair * (1 / 1.9 - 1 / 2.0);  // cancels the pair's ik term at small k
+    const std::vector<double> coef{6.0, c1, -2.0, pair, -pair};
+    for (std::size_t q = 0; q < s.k.size(); ++q) s.Q(0, 0, q, 0, 0) = roger_eval(s.k[q], poles, coef);
+    return s;
+  };
+  FitOptions o;
+  o.pole_list = {0.05, 1.9, 2.0};
+  o.refine = false;
+  o.gamma_max = 2.5;
+  FitSummary bad, good;
+  (void)fit(make(3000.0), o, &bad);
+  (void)fit(make(0.0), o, &good);
+  EXPECT_LT(bad.final_max_rel_error, 1e-9);  // the data are held exactly
+  EXPECT_GT(bad.extrapolation.error, 3.0);
+  ASSERT_FALSE(bad.warnings.empty());
+  EXPECT_NE(bad.warnings.back().find("above the data band the fit's lag terms reach"), std::string::npos) << bad.warnings.back();
+  EXPECT_LT(good.extrapolation.error, 1.0);
+  EXPECT_TRUE(good.warnings.empty()) << good.warnings.front();
+}
+
 TEST(RfaFit, TheodorsenSixPoles) {
   Spectra s = theodorsen_spectra(data_k());
   FitOptions fixed;
+  fixed.n_poles = 6;
   fixed.refine = false;
+  FitOptions refined;
+  refined.n_poles = 6;
   FitSummary sb, sr;
   ModelData mb = fit(s, fixed, &sb);
-  ModelData mr = fit(s, FitOptions{}, &sr);
+  ModelData mr = fit(s, refined, &sr);
   // dense check between the data points
   auto dense_error = [&](const ModelData& m) {
     double worst = 0;
@@ -381,14 +412,28 @@ TEST(RfaFit, TooManyPolesForTheData) {
   EXPECT_EQ(sum.status, Status::warning);
   ASSERT_FALSE(sum.warnings.empty());
   EXPECT_NE(sum.warnings[0].find("reduced to 2 poles"), std::string::npos);
-  // The default (no pole count given): 6 capped to the data, with a warning, never an error.
+  // The default (no pole count given) on spectra without uncertainties: 6 capped to the data,
+  // with a warning, never an error.
+  Spectra s0 = s;
+  s0.uncertainty = NdArray<double>(s.Q.shape, 0.0);
   FitSummary sd;
-  ModelData md = fit(s, FitOptions{}, &sd);
+  ModelData md = fit(s0, FitOptions{}, &sd);
   EXPECT_EQ(md.n_poles, 2);
   EXPECT_EQ(sd.status, Status::warning);
   ASSERT_FALSE(sd.warnings.empty());
   EXPECT_NE(sd.warnings[0].find("default 6 poles reduced to 2: the spectra have 3 data frequencies"), std::string::npos)
       << sd.warnings[0];
+  // With uncertainties (1e-4, far below what 2 poles can reach on exact theory): the default
+  // order on the noise tries 1 and 2 poles and says the model limits the fit.
+  FitSummary sn;
+  ModelData mn = fit(s, FitOptions{}, &sn);
+  EXPECT_EQ(mn.n_poles, 2);
+  EXPECT_EQ(sn.order_trials.size(), 2u);
+  ASSERT_FALSE(sn.warnings.empty());
+  EXPECT_NE(sn.warnings[0].find("default order: no fit with up to 2 poles puts 95 % of the entries within 2 sigma"),
+            std::string::npos)
+      << sn.warnings[0];
+  EXPECT_NE(sn.warnings[0].find("the spectra's 3 data frequencies allow no more poles"), std::string::npos) << sn.warnings[0];
   // Automatic order tries no more than the data determine.
   FitOptions a;
   a.target_error = 1e-12;
@@ -401,11 +446,28 @@ TEST(RfaFit, TooManyPolesForTheData) {
   EXPECT_THROW(fit(one, FitOptions{}, nullptr), NumericError);
 }
 
-TEST(RfaFit, DefaultPolesWithEnoughFrequenciesAreSix) {
+TEST(RfaFit, DefaultOrder) {
+  // Without uncertainties: six poles when the data determine them.
+  Spectra s = theodorsen_spectra(data_k());
+  s.uncertainty = NdArray<double>(s.Q.shape, 0.0);
   FitSummary sum;
-  ModelData m = fit(theodorsen_spectra(data_k()), FitOptions{}, &sum);
+  ModelData m = fit(s, FitOptions{}, &sum);
   EXPECT_EQ(m.n_poles, FitOptions::kDefaultPoles);
+  EXPECT_FALSE(sum.auto_order);
   EXPECT_TRUE(sum.warnings.empty());
+  // With uncertainties: the fewest poles that fit exact theory to within 2 sigma = 2e-3 in 95 %
+  // of the entries (Theodorsen's max relative errors fall ~10x per pole: 1.3e-2 with 1 pole).
+  s.uncertainty = NdArray<double>(s.Q.shape, 1e-3);
+  FitSummary sn;
+  ModelData mn = fit(s, FitOptions{}, &sn);
+  EXPECT_TRUE(sn.auto_order);
+  ASSERT_FALSE(sn.order_trials.empty());
+  EXPECT_EQ(mn.n_poles, sn.order_trials.back().n_poles);
+  EXPECT_LT(mn.n_poles, FitOptions::kDefaultPoles);
+  EXPECT_GE(sn.order_trials.back().within_2sigma, FitOptions::kDefaultWithin2Sigma);
+  for (std::size_t i = 0; i + 1 < sn.order_trials.size(); ++i)
+    EXPECT_LT(sn.order_trials[i].within_2sigma, FitOptions::kDefaultWithin2Sigma);
+  EXPECT_TRUE(sn.warnings.empty()) << sn.warnings.front();
 }
 
 TEST(RfaFit, AutomaticPoleBoundsFollowTheDataBand) {
