@@ -53,6 +53,7 @@ QUANTITIES = [  # key, label, unit, format
     ("cm_amp", "cm amplitude", "/deg", "{:.6f}"),
     ("cm_phase", "cm phase", "deg", "{:.2f}"),
     ("cd_mean", "mean cd", "", "{:.6f}"),
+    ("cd_static", "static cd (precursor, 20 transits)", "", "{:.6f}"),
 ]
 
 
@@ -117,8 +118,21 @@ def main():
         q4 = first_harmonics(d, omega, (ncyc - 1) * T, ncyc * T)
         inf = info(ri)
         cpu = inf.get("cpu_s", "-")
+        # static cd of the alpha-0 precursor at 20 chord transits (the committed medium
+        # precursor stopped there; coarse/fine ran on to 40, their run_info has both)
+        if name == "medium":
+            s = read_coef(os.path.join(OF, "runs", "M0.50_a00_steady", "coefficient.dat"))
+            i = int(np.argmin(np.abs(s["t"] - 20.0 / U)))
+            q["cd_static"] = float(s["cd"][i])
+        else:
+            q["cd_static"] = float(inf["precursor_at_20_transits"].split()[1])
+        mi = os.path.join(HERE, name, "mesh_info.txt")
+        yp = os.path.join(HERE, name, "wall_yplus.txt")
+        mesh = info(mi) if os.path.isfile(mi) else {}
+        ypl = info(yp).get("wall_yplus_alpha0", "-") if os.path.isfile(yp) else "-"
         res.append({"name": name, "cells": int(inf["cells"]), "cpu": cpu, "wall": inf.get("wall_s", "-"),
-                    "steps": inf.get("time_steps", "-"), "ncyc": ncyc, "q": q, "q3": q3, "q4": q4})
+                    "steps": inf.get("time_steps", "-"), "ncyc": ncyc, "q": q, "q3": q3, "q4": q4,
+                    "mesh": mesh, "yplus": ypl})
 
     print(f"M 0.5, alpha 0, pitch {PITCH_DEG:g} deg about c/4, k = {K}; last 2 of the cycles; "
           f"omega = {omega:.4f} rad/s, T = {T:.6f} s")
@@ -127,6 +141,16 @@ def main():
     print("|---|---|---|---|---|---|---|")
     for r in res:
         print(f"| {r['name']} | {r['cells']} | {r['steps']} | {r['cpu']} | {r['wall']} | {r['ncyc']} | {r['q']['n']} |")
+    print()
+    print("| level | cells | aerofoil faces | first cell (c), mean [min, max] | wall y+ at alpha 0, mean [min, max] |")
+    print("|---|---|---|---|---|")
+    for r in res:
+        m = r["mesh"]
+        y = r["yplus"].split()
+        ys = f"{float(y[5]):.0f} [{float(y[1]):.0f}, {float(y[3]):.0f}]" if len(y) == 6 else "-"
+        print(f"| {r['name']} | {r['cells']} | {m.get('aerofoil_faces', '-')} | "
+              f"{m.get('first_cell_height_c_mean', '-')} [{m.get('first_cell_height_c_min', '-')}, "
+              f"{m.get('first_cell_height_c_max', '-')}] | {ys} |")
     print()
     head = "| quantity | " + " | ".join(r["name"] for r in res)
     if len(res) == 3:
@@ -173,9 +197,23 @@ def main():
     print("Cycle-to-cycle change (cycle n-1 -> cycle n, last two cycles) per level, same quantities:")
     print("| quantity | " + " | ".join(r["name"] for r in res) + " |")
     print("|---|" + "---|" * len(res))
-    for key, label, unit, f in QUANTITIES:
+    for key, label, unit, f in QUANTITIES[:-1]:
         print(f"| {label}{' (' + unit + ')' if unit else ''} | "
               + " | ".join(f.format(r["q4"][key] - r["q3"][key]) for r in res) + " |")
+
+    # complex first harmonics (amplitude and phase together): mesh-to-mesh change against the
+    # cycle-to-cycle change, abs(X_a - X_b)/abs(X_b)
+    print()
+    print("Complex first harmonic, abs(X_a - X_b)/abs(X_b): between levels (last 2 cycles) and between "
+          "the last two cycles of each level:")
+    print("| load | " + " | ".join(f"{a['name']} vs {b['name']}" for a, b in zip(res[:-1], res[1:]))
+          + " | " + " | ".join(f"cycle {r['ncyc'] - 1} vs {r['ncyc']}, {r['name']}" for r in res) + " |")
+    print("|---|" + "---|" * (2 * len(res) - 1))
+    for load in ("cl", "cm"):
+        mesh = [abs(a["q"][load] - b["q"][load]) / abs(b["q"][load]) for a, b in zip(res[:-1], res[1:])]
+        cyc = [abs(r["q4"][load] - r["q3"][load]) / abs(r["q4"][load]) for r in res]
+        print(f"| {load} | " + " | ".join(f"{100 * v:.2f} %" for v in mesh) + " | "
+              + " | ".join(f"{100 * v:.2f} %" for v in cyc) + " |")
 
     # against Theodorsen / beta (the README's comparison uses the last cycle of the medium mesh)
     th_cl, th_cm = theory(K, "pitch", 0.5)
