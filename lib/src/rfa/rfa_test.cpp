@@ -170,20 +170,26 @@ TEST(RfaFit, ManufacturedPointSharingAndUncertaintyWeights) {
   expect_recovered(m, 1, 0, b);
 }
 
+// Manufactured 3-pole data (cl, cm x W0, W1 at one point) with complex Gaussian noise of total
+// 1-sigma kNoiseSigma at k > 0, stated as the spectra's uncertainty.
+constexpr double kNoiseSigma = 1e-3;
+Spectra noisy_roger_spectra() {
+  Spectra s = empty_spectra({0.3}, {2.0}, data_k(), {Load::cl, Load::cm}, {Motion::W0, Motion::W1});
+  std::mt19937 rng(21);
+  fill_roger(s, 0, 0, random_roger(rng, 3, 4));
+  std::normal_distribution<double> nd(0.0, kNoiseSigma / std::sqrt(2.0));
+  for (std::size_t q = 1; q < s.k.size(); ++q)
+    for (std::size_t l = 0; l < 2; ++l)
+      for (std::size_t h = 0; h < 2; ++h) s.Q(0, 0, q, l, h) += cplx(nd(rng), nd(rng));
+  s.uncertainty = NdArray<double>(s.Q.shape, kNoiseSigma);
+  return s;
+}
+
 TEST(RfaFit, ErrorInDataSigmasTellsNoiseFromModel) {
   // Manufactured 3-pole data with complex Gaussian noise of total 1-sigma 1e-3 at k > 0 (stated
   // as the spectra's uncertainty). The right order fits to within the noise; one pole cannot, and
   // the summary says so in units of sigma.
-  Spectra s = empty_spectra({0.3}, {2.0}, data_k(), {Load::cl, Load::cm}, {Motion::W0, Motion::W1});
-  std::mt19937 rng(21);
-  const RogerTruth t = random_roger(rng, 3, 4);
-  fill_roger(s, 0, 0, t);
-  constexpr double kSigma = 1e-3;
-  std::normal_distribution<double> nd(0.0, kSigma / std::sqrt(2.0));
-  for (std::size_t q = 1; q < s.k.size(); ++q)
-    for (std::size_t l = 0; l < 2; ++l)
-      for (std::size_t h = 0; h < 2; ++h) s.Q(0, 0, q, l, h) += cplx(nd(rng), nd(rng));
-  s.uncertainty = NdArray<double>(s.Q.shape, kSigma);
+  const Spectra s = noisy_roger_spectra();
   FitOptions o;
   o.n_poles = 3;
   FitSummary good, poor;
@@ -245,16 +251,7 @@ TEST(RfaFit, NoisyValuesDoNotSteerThePoles) {
 TEST(RfaFit, AutomaticOrderOnTheDataNoise) {
   // 3-pole data with 1e-3 complex Gaussian noise (stated as the uncertainty): a relative-error
   // target below the noise is never met, the within-2-sigma target stops at the true order.
-  Spectra s = empty_spectra({0.3}, {2.0}, data_k(), {Load::cl, Load::cm}, {Motion::W0, Motion::W1});
-  std::mt19937 rng(21);
-  const RogerTruth t = random_roger(rng, 3, 4);
-  fill_roger(s, 0, 0, t);
-  constexpr double kSigma = 1e-3;
-  std::normal_distribution<double> nd(0.0, kSigma / std::sqrt(2.0));
-  for (std::size_t q = 1; q < s.k.size(); ++q)
-    for (std::size_t l = 0; l < 2; ++l)
-      for (std::size_t h = 0; h < 2; ++h) s.Q(0, 0, q, l, h) += cplx(nd(rng), nd(rng));
-  s.uncertainty = NdArray<double>(s.Q.shape, kSigma);
+  const Spectra s = noisy_roger_spectra();
   FitOptions o;
   o.target_within_2sigma = 0.95;
   FitSummary sum;
