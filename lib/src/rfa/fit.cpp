@@ -57,6 +57,7 @@ struct Point {
   Eigen::MatrixXd W;      // 2K x E weights of the residual rows
   Eigen::VectorXd C0;     // E
   Eigen::VectorXd scale;  // E  max_k |Q_ij|
+  Eigen::VectorXd wscale; // E  the weight scale max(scale, kNoiseSigmas rms_k sigma_ij)
   bool uniform = true;    // W(:, e) constant per column: one factorisation serves every entry
 };
 
@@ -430,6 +431,7 @@ Setup prepare(const Spectra& s, const FitOptions& o) {
       for (Eigen::Index e = 0; e < P.scale.size(); ++e)
         if (P.scale(e) <= kZeroScale * big) P.scale(e) = big > 0 ? big : 1.0;
       const bool have_sigma = s.uncertainty.size() == s.Q.size();
+      P.wscale = P.scale;
       for (std::size_t l = 0; l < nl; ++l)
         for (std::size_t h = 0; h < nh; ++h) {
           const auto e = static_cast<Eigen::Index>(l * nh + h);
@@ -442,6 +444,7 @@ Setup prepare(const Spectra& s, const FitOptions& o) {
             }
             wscale = std::max(wscale, kNoiseSigmas * std::sqrt(ss / static_cast<double>(K)));
           }
+          P.wscale(e) = wscale;
           for (std::size_t q = 0; q < K; ++q) {
             double w = 1.0 / wscale;
             if (have_sigma && o.noise_fraction > 0) {
@@ -822,13 +825,14 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
           }
         }
         // above the data band: the lag terms' sum (Q~ - C0 - C1 ik: the C1 term's linear growth is
-        // the apparent-mass physics) against the entry's largest data value
+        // the apparent-mass physics) against the entry's weight scale (its largest data value, or
+        // 3 rms sigma for a noise-only entry)
         const double kmax = S.k.back();
         std::vector<double> lag = coef;
         lag[0] = lag[1] = 0;
         for (int j = 1; j <= kExtrapolationPoints; ++j) {
           const double kx = kmax * std::pow(kExtrapolationSpan, static_cast<double>(j) / kExtrapolationPoints);
-          const double gr = std::abs(roger_eval(kx, g, lag)) / P.scale(e);
+          const double gr = std::abs(roger_eval(kx, g, lag)) / P.wscale(e);
           if (gr > sum.extrapolation.error)
             sum.extrapolation = {s.mach[P.iM], s.alpha_deg[P.iA], kx, s.loads[l], s.motions[h], gr};
         }
