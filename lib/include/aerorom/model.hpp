@@ -38,4 +38,16 @@ struct ModelData {
 void write_model(const std::string& path, const ModelData& m);
 ModelData read_model(const std::string& path);
 
+/// The fit error in units of the data's own 1-sigma uncertainty, from the spectra stored in a
+/// model (entries at k > 0 with sigma > 0): per (Mach, alpha) the largest |Q~ - Q| / sigma over
+/// the entries, and the share of all entries within 2 sigma (~98 % for a fit limited by Gaussian
+/// data noise). nullopt when the model holds no spectra on its grid.
+struct SigmaErrorMap {
+  NdArray<double> max_sigma_error;  // [mach][alpha]
+  std::size_t entries = 0;
+  std::size_t within = 0;
+  double within_2sigma() const { return entries ? static_cast<double>(within) / static_cast<double>(entries) : 0.0; }
+};
+std::optional<SigmaErrorMap> sigma_error_map(const ModelData& m);
+
 }  // namespace aerorom

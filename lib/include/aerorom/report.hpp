@@ -98,6 +98,7 @@ struct ValidateReport {
   std::vector<std::string> plots;     // every plot, relative to output_dir, without extension
   double worst_nrmse_pct = 0;
   std::string worst_run, worst_load;
+  std::optional<SigmaErrorMap> fit_sigma;  // the model's fit error in data sigmas (stored spectra)
   nlohmann::json json() const;        // the content of metrics.json
 };
 

@@ -152,7 +152,9 @@ nlohmann::json ValidateReport::json() const {
             {"worst_nrmse_pct", worst_nrmse_pct},
             {"worst_run", worst_run},
             {"worst_load", worst_load},
-            {"per_load", per_load}}}};
+            {"per_load", per_load},
+            {"fit_within_2sigma", fit_sigma ? nlohmann::json(fit_sigma->within_2sigma()) : nlohmann::json(nullptr)},
+            {"fit_sigma_entries", fit_sigma ? fit_sigma->entries : 0}}}};
 }
 
 ValidateReport validate(const ModelData& model, const Case& c, const ValidateOptions& o, const ProgressFn& progress) {
@@ -168,6 +170,7 @@ ValidateReport validate(const ModelData& model, const Case& c, const ValidateOpt
   auto rm = std::make_shared<const ModelTable>(model, o.rom.out_of_grid);
   ValidateReport rep;
   rep.output_dir = o.output_dir;
+  rep.fit_sigma = sigma_error_map(model);
   PlotScript ps;
   const std::size_t total = c.runs.size() + 1;
   std::size_t done = 0;
@@ -544,9 +547,24 @@ ValidateReport validate(const ModelData& model, const Case& c, const ValidateOpt
       h += "<h2>Fit error over the grid</h2>\n";
       fig("plots/error_map", "max relative fit error over (M, alpha)");
     }
-  } else {
-    h += "<p>Plots were not drawn (--no-plots).</p>\n";
   }
+  if (rep.fit_sigma && rep.fit_sigma->entries > 0) {
+    // the same error in units of the data's own uncertainty: noise-limited fits stay near 2
+    const auto& z = *rep.fit_sigma;
+    h += fmt::format("<h2>Fit error in data sigmas</h2>\n<p>{:.1f} % of the {} fitted entries (k &gt; 0) are within 2 "
+                     "sigma of the data{}. Largest |Q~ - Q| / sigma per grid point:</p>\n<table>\n<tr><th>M \\ alpha</th>",
+                     100 * z.within_2sigma(), z.entries,
+                     z.within_2sigma() < 0.9 ? " (below 90 %: the model, not the data noise, limits the fit)" : "");
+    for (double a : model.alpha_deg) h += fmt::format("<th>{:g}</th>", a);
+    h += "</tr>\n";
+    for (std::size_t i = 0; i < model.mach.size(); ++i) {
+      h += fmt::format("<tr><td>{:g}</td>", model.mach[i]);
+      for (std::size_t a = 0; a < model.alpha_deg.size(); ++a) h += fmt::format("<td>{:.3g}</td>", z.max_sigma_error(i, a));
+      h += "</tr>\n";
+    }
+    h += "</table>\n";
+  }
+  if (!o.plots) h += "<p>Plots were not drawn (--no-plots).</p>\n";
   const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   h += fmt::format("<p><small>aerorom {} &mdash; generated {}</small></p>\n</body>\n</html>\n", AEROROM_VERSION,
                    std::string(std::ctime(&now)).substr(0, 24));

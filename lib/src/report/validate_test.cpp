@@ -241,6 +241,11 @@ TEST(ReportValidate, RomMatchesExactResponseAndWritesReport) {
   EXPECT_NE(html.find("plots/error_map.svg"), std::string::npos);
   EXPECT_NE(html.find("plots/run_000_time.svg"), std::string::npos);
   EXPECT_NE(html.find("runs/general.csv"), std::string::npos);
+  // the fit error in data sigmas: the stored spectra are the model's exact Q (sigma 1e-4)
+  ASSERT_TRUE(r.fit_sigma.has_value());
+  EXPECT_EQ(j["summary"]["fit_sigma_entries"], 3 * 4 * 3 * 3 * 2);  // points x k > 0 x loads x motions
+  EXPECT_DOUBLE_EQ(j["summary"]["fit_within_2sigma"].get<double>(), 1.0);
+  EXPECT_NE(html.find("100.0 % of the 216 fitted entries (k &gt; 0) are within 2 sigma of the data."), std::string::npos);
   if (!std::getenv("AEROROM_KEEP_TEST_REPORT")) fs::remove_all(dir);
 }
 

@@ -6,7 +6,6 @@
 
 #include "aerorom/inspect.hpp"
 #include "aerorom/model.hpp"
-#include "aerorom/rfa.hpp"
 
 namespace aerorom {
 namespace {
@@ -137,37 +136,15 @@ InspectReport inspect_model(const std::string& path) {
 
   // The same error in units of the data's 1-sigma uncertainty, from the stored spectra (k > 0):
   // a fit limited by the data noise stays within ~2 sigma, one limited by the model does not.
-  if (m.spectra && m.spectra->uncertainty.shape == m.spectra->Q.shape && m.spectra->mach.size() == nM &&
-      m.spectra->alpha_deg.size() == nA && m.spectra->loads == m.loads && m.spectra->motions == m.motions) {
-    const Spectra& sp = *m.spectra;
-    std::vector<double> zmax(nM * nA, 0.0), poles(np), coef(np + 2);
-    std::size_t n = 0, within = 0;
-    for (std::size_t i = 0; i < nM; ++i)
-      for (std::size_t a = 0; a < nA; ++a) {
-        for (std::size_t g = 0; g < np; ++g) poles[g] = m.poles(i, a, g);
-        for (std::size_t l = 0; l < nL; ++l)
-          for (std::size_t h = 0; h < nH; ++h) {
-            for (std::size_t c = 0; c < np + 2; ++c) coef[c] = m.coefficients(i, a, c, l, h);
-            for (std::size_t q = 1; q < sp.k.size(); ++q) {
-              const double sg = sp.uncertainty(i, a, q, l, h);
-              if (!(sg > 0)) continue;
-              const double z = std::abs(roger_eval(sp.k[q], poles, coef) - sp.Q(i, a, q, l, h)) / sg;
-              ++n;
-              within += z <= 2.0;
-              zmax[i * nA + a] = std::max(zmax[i * nA + a], z);
-            }
-          }
-      }
-    if (n > 0) {
-      const double share = static_cast<double>(within) / static_cast<double>(n);
-      const auto zmap = print_map(
-          fmt::format("fit error in data sigmas: max |Q~ - Q| / sigma over the entries (k > 0), per (Mach, alpha); "
-                      "{:.1f} % of {} entries within 2 sigma{}\n",
-                      100 * share, n, share < 0.9 ? " (the model, not the data noise, limits the fit)" : ""),
-          zmax, [](double z) { return fmt::format("{:.3g}", z); });
-      j["sigma_error_map"] = {{"quantity", "max |Q~ - Q| / sigma over entries, k > 0"}, {"rows", "mach"},
-                              {"columns", "alpha_deg"}, {"values", zmap}, {"within_2sigma", share}, {"entries", n}};
-    }
+  if (const auto zm = sigma_error_map(m); zm && zm->entries > 0) {
+    const double share = zm->within_2sigma();
+    const auto zmap = print_map(
+        fmt::format("fit error in data sigmas: max |Q~ - Q| / sigma over the entries (k > 0), per (Mach, alpha); "
+                    "{:.1f} % of {} entries within 2 sigma{}\n",
+                    100 * share, zm->entries, share < 0.9 ? " (the model, not the data noise, limits the fit)" : ""),
+        zm->max_sigma_error.data, [](double z) { return fmt::format("{:.3g}", z); });
+    j["sigma_error_map"] = {{"quantity", "max |Q~ - Q| / sigma over entries, k > 0"}, {"rows", "mach"},
+                            {"columns", "alpha_deg"}, {"values", zmap}, {"within_2sigma", share}, {"entries", zm->entries}};
   }
 
   std::vector<std::size_t> order(nM * nA);
