@@ -40,9 +40,10 @@ constexpr int kStride = 6;                  // Jet width of the dynamic autodiff
 constexpr double kAutoGammaMinFactor = 1.0 / 8;  // automatic gamma_min = kmin / 8 (FitOptions)
 constexpr double kAutoGammaMaxFactor = 10.0;     // automatic gamma_max = 10 kmax
 constexpr double kAtBoundRatio = 1.06;           // a pole within this ratio of a bound is "at" it (report)
-// Extrapolation check: |Q~| at kExtrapolationPoints log-spaced k in (kmax, kExtrapolationSpan kmax]
-// (rotor harmonics reach a few times the data band); above kExtrapolationWarn x the entry's
-// largest data value the summary warns.
+// Extrapolation check: the lag terms' sum |Q~ - C0 - C1 ik| at kExtrapolationPoints log-spaced k in
+// (kmax, kExtrapolationSpan kmax] (rotor harmonics reach a few times the data band); above
+// kExtrapolationWarn x the entry's weight scale (its largest data value, or its noise) the
+// summary warns.
 constexpr int kExtrapolationPoints = 8;
 constexpr double kExtrapolationSpan = 5.0;
 constexpr double kExtrapolationWarn = 3.0;
@@ -858,7 +859,7 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
   sum.within_2sigma = sum.sigma_entries ? static_cast<double>(within) / static_cast<double>(sum.sigma_entries) : 0.0;
   if (sum.extrapolation.error > kExtrapolationWarn)
     sum.warnings.push_back(fmt::format(
-        "above the data band the fit's lag terms reach {:.3g} x the largest data value of {}/{} (M = {:g}, alpha = {:g} "
+        "above the data band the fit's lag terms reach {:.3g} x the largest data value (or noise) of {}/{} (M = {:g}, alpha = {:g} "
         "deg, k = {:.3g}): pole pairs with large opposite residues fit the data and not beyond; fewer poles "
         "(--target-within-2sigma 0.95) or a lower --gamma-max extrapolate more safely",
         sum.extrapolation.error, name(sum.extrapolation.load), name(sum.extrapolation.motion), sum.extrapolation.mach,
