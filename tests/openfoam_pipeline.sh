@@ -69,11 +69,12 @@ for r in osc:
     print(r["file"].split("/")[-2], "cl amp %.2f %% phase %.2f deg nrmse %.2f %%" %
           (cl["amplitude_error_pct"], cl["phase_error_deg"], cl["nrmse_pct"]))
     # the ROM reproduces the CFD lift it was fitted to (RANS at M 0.5, 1 deg): amplitude within
-    # 5 % of peak-to-peak, phase within 8 deg. Measured (2 grid-shared poles from 3 frequencies,
-    # alpha 0 and 4, default noise-aware weights): amplitude -2.4 .. +2.4 %, phase -5.6 .. +6.7 deg
-    # (with scale weights only, --noise-fraction 0: -4.2 .. +8.6 %, -3.8 .. +2.5 deg). Two poles
-    # for three frequencies cannot follow all of them (both poles end at their bounds; the fit
-    # summary puts the errors at up to 180 data sigmas): see sample_cfd/openfoam/README.md.
+    # 5 % of peak-to-peak, phase within 8 deg. Measured with the 5 committed frequencies (0.05,
+    # 0.075, 0.1, 0.15, 0.2; 4 grid-shared poles, alpha 0 and 4, default weights): amplitude
+    # -1.8 .. +2.9 %, phase -1.4 .. +2.5 deg. With the first 3 frequencies (2 poles): -2.4 ..
+    # +2.4 %, -5.6 .. +6.7 deg (scale weights only: -4.2 .. +8.6 %, -3.8 .. +2.5 deg); the fit
+    # is limited by the model either way (70 % / 47 % of the entries within 2 sigma): see
+    # sample_cfd/openfoam/README.md.
     assert abs(cl["amplitude_error_pct"]) < 5 and abs(cl["phase_error_deg"]) < 8, r
 PY
 echo "openfoam_pipeline: ok"

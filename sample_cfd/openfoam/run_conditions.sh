@@ -60,7 +60,9 @@ name_of() {  # alpha motion k [steps cycles]
   local a; a=$(printf '%02d' "${1#-}"); [[ "$1" == -* ]] && a="m$a"
   if [[ "$2" == steady ]]; then echo "M0.50_a${a}_steady"
   else
-    local n="M0.50_a${a}_k$(printf '%.2f' "$3")_$2"
+    # k with 2 decimals when they are exact (k0.05, k0.10, k0.20), else 3 (k0.075)
+    local kn; kn=$(printf '%.2f' "$3"); [[ "$(printf '%.3f' "$3")" == "${kn}0" ]] || kn=$(printf '%.3f' "$3")
+    local n="M0.50_a${a}_k${kn}_$2"
     [[ "${4:-$STEPS}" != "$STEPS" ]] && n="${n}_dt${4}"
     echo "$n"
   fi
@@ -88,6 +90,15 @@ add 6 steady
 # with the first half cycle of the T/400 run (same initial state: the difference is the
 # time-step error, including that of the start transient)
 add 0 pitch 0.1 800 0.5 no
+# session 2: two more reduced frequencies (so that the fit can use more than 2 poles)
+add 0 pitch 0.075
+add 0 plunge 0.075
+add 0 pitch 0.15
+add 0 plunge 0.15
+add 4 pitch 0.075
+add 4 plunge 0.075
+add 4 pitch 0.15
+add 4 plunge 0.15
 
 field() { local IFS='|'; read -r -a f <<< "$1"; echo "${f[$2]}"; }
 
