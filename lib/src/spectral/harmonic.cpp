@@ -258,7 +258,6 @@ struct Window {
     return {y.data() + i0, static_cast<Eigen::Index>(i1 - i0)};
   }
   Vec By(std::span<const double> y) const { return rows().transpose() * view(y); }
-  Vec solve(std::span<const double> y) const { return ldlt.solve(By(y)); }
 };
 
 // One signal projected on a window: b = B'y and s = sum (y_i - c)^2, centred on a value c of the
