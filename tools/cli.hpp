@@ -1,10 +1,23 @@
 // Shared pieces of the thin CLI: every subcommand lives in its own cmd_<name>.cpp, binds an
 // options struct of the library, calls the library, and prints the Summary.
+//
+// CLI11 is compiled in one translation unit only (main.cpp): a subcommand declares its arguments
+// through Command and Argument below, which forward to CLI11 there. Do not include <CLI/CLI.hpp>
+// in a cmd_<name>.cpp (it costs about 8 s of compilation per file).
 #pragma once
-#include <CLI/CLI.hpp>
+#include <cstddef>
+#include <deque>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 #include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
 
 namespace aerorom::cli {
 
@@ -14,10 +27,67 @@ struct Common {
   bool quiet = false;  // --quiet: no progress on stderr
 };
 
+/// A check on the value of an argument (CLI11's IsMember, Range, PositiveNumber).
+struct Check {
+  enum class Kind { one_of, range, positive } kind = Kind::positive;
+  std::vector<std::string> choices;  // one_of
+  double lower = 0, upper = 0;       // range, closed
+  bool integer = false;              // range: of integers (the help says INT, not FLOAT)
+};
+Check one_of(std::vector<std::string> choices);
+Check in_range(int lower, int upper);
+Check in_range(double lower, double upper);
+Check positive();
+
+/// One argument of a command: the methods chain as CLI11's Option methods do.
+class Argument {
+ public:
+  explicit Argument(CLI::Option* o) : o_(o) {}
+  Argument* required();
+  Argument* check(const Check& c);
+  Argument* delimiter(char c);
+  /// The default shown in the help (and validated by the checks given before it), as CLI11
+  /// writes it (operator<< for numbers).
+  template <class T>
+  Argument* default_val(const T& v) {
+    std::ostringstream s;
+    s << v;
+    return default_str(s.str());
+  }
+  Argument* default_str(const std::string& v);
+
+ private:
+  CLI::Option* o_;
+};
+
+/// A subcommand: its positional arguments, options and flags.
+class Command {
+ public:
+  explicit Command(CLI::App* app) : app_(app) {}
+  Command(const Command&) = delete;
+  Command& operator=(const Command&) = delete;
+  Argument* add_option(const std::string& name, std::string& v, const std::string& help);
+  Argument* add_option(const std::string& name, int& v, const std::string& help);
+  Argument* add_option(const std::string& name, double& v, const std::string& help);
+  Argument* add_option(const std::string& name, std::optional<int>& v, const std::string& help);
+  Argument* add_option(const std::string& name, std::optional<double>& v, const std::string& help);
+  Argument* add_option(const std::string& name, std::vector<std::string>& v, const std::string& help);
+  Argument* add_option(const std::string& name, std::vector<double>& v, const std::string& help);
+  Argument* add_flag(const std::string& name, bool& v, const std::string& help);
+  /// How many times the option was given on the command line.
+  std::size_t count(const std::string& name) const;
+  const std::string& name() const;
+
+ private:
+  Argument* keep(CLI::Option* o);
+  CLI::App* app_;
+  std::deque<Argument> args_;  // stable addresses
+};
+
 /// setup(sub, common) adds options to `sub` and returns the function that runs the command
 /// (returns the process exit code). Exceptions of type aerorom::Error become a one-line
 /// message on stderr (and {"status":"error",...} on stdout with --json) and exit code 1.
-using Setup = std::function<std::function<int()>(CLI::App& sub, const Common& common)>;
+using Setup = std::function<std::function<int()>(Command& sub, const Common& common)>;
 
 /// Called from a static initialiser in each cmd_<name>.cpp:
 ///   static const bool reg = aerorom::cli::register_command("ingest", "...", setup);

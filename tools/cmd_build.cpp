@@ -16,7 +16,7 @@ struct Options {
 };
 const bool registered = aerorom::cli::register_command(
     "build", "Ingest a case's CFD runs and fit the ROM: CASE.json -> model table (aerorom-model/1)",
-    [](CLI::App& sub, const aerorom::cli::Common& c) {
+    [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
       auto o = std::make_shared<Options>();
       sub.add_option("case", o->manifest, "case manifest (aerorom-case/1 JSON)")->required();
       sub.add_option("-o,--output", o->output, "model table to write (.h5)")->required();

@@ -9,7 +9,7 @@
 namespace {
 const bool registered = aerorom::cli::register_command(
     "eval", "ROM loads for a recorded motion (CSV time_s, alpha_deg, plunge_c, [flap_deg|microflap_c], [mach])",
-    [](CLI::App& sub, const aerorom::cli::Common& c) {
+    [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
       auto o = std::make_shared<aerorom::EvalOptions>();
       auto linear = std::make_shared<bool>(false);
       auto strict = std::make_shared<bool>(false);

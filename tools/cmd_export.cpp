@@ -17,9 +17,9 @@ struct Options {
 };
 const bool registered = aerorom::cli::register_command(
     "export", "Export a model table: C81 (cl, cd, cm over alpha x Mach) or an OpenFAST AeroDyn airfoil file",
-    [](CLI::App& sub, const aerorom::cli::Common& c) {
+    [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
       auto o = std::make_shared<Options>();
-      sub.add_option("format", o->format, "c81 | openfast")->required()->check(CLI::IsMember({"c81", "openfast"}));
+      sub.add_option("format", o->format, "c81 | openfast")->required()->check(aerorom::cli::one_of({"c81", "openfast"}));
       sub.add_option("model", o->model, "model table (aerorom-model/1 .h5)")->required();
       sub.add_option("-o,--output", o->output, "file to write (.c81 / .dat)")->required();
       sub.add_option("--mach", o->openfast.mach, "openfast: Mach of the table (PCHIP between grid Machs)");

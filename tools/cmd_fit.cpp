@@ -14,7 +14,7 @@ struct Options {
 };
 const bool registered = aerorom::cli::register_command(
     "fit", "Fit Roger's rational-function ROM to a spectra file and write the model table (aerorom-model/1)",
-    [](CLI::App& sub, const aerorom::cli::Common& c) {
+    [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
       auto o = std::make_shared<Options>();
       sub.add_option("spectra", o->spectra, "spectra file from `aerorom ingest` (.h5)")->required();
       sub.add_option("-o,--output", o->output, "model table to write (.h5)")->required();

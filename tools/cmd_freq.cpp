@@ -59,7 +59,7 @@ std::vector<double> parse_k(const std::string& s) {
 
 const bool registered = aerorom::cli::register_command(
     "freq", "Fitted Q~(ik) of a model at any (Mach, alpha), as CSV k,load,motion,re,im (--bode: + magnitude, phase)",
-    [](CLI::App& sub, const aerorom::cli::Common& c) {
+    [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
       auto o = std::make_shared<Options>();
       sub.add_option("model", o->model, "model table from `aerorom fit` (.h5)")->required();
       sub.add_option("--mach", o->mach, "Mach number (scheduled by PCHIP between grid points)")->required();

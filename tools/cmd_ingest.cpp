@@ -16,7 +16,7 @@ struct Options {
 };
 const bool registered = aerorom::cli::register_command(
     "ingest", "Read a case's CFD runs and write the Q(ik) spectra + static polars (aerorom-spectra/1)",
-    [](CLI::App& sub, const aerorom::cli::Common& c) {
+    [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
       auto o = std::make_shared<Options>();
       sub.add_option("case", o->manifest, "case manifest (aerorom-case/1 JSON)")->required();
       sub.add_option("-o,--output", o->output, "spectra file to write (.h5)")->required();

@@ -11,7 +11,7 @@ struct Options {
 };
 const bool registered = aerorom::cli::register_command(
     "inspect", "Summarise a spectra (ingest) or model (fit) file: grid, weak points, errors",
-    [](CLI::App& sub, const aerorom::cli::Common& c) {
+    [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
       auto o = std::make_shared<Options>();
       sub.add_option("file", o->file, "aerorom .h5 file")->required();
       return [o, &c]() {

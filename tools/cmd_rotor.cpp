@@ -16,14 +16,14 @@ struct Options {
 };
 const bool registered = aerorom::cli::register_command(
     "rotor", "Trim the rotor of a config on its model tables: periodic blade response, hub loads, N_b/rev vibration",
-    [](CLI::App& sub, const aerorom::cli::Common& c) {
+    [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
       auto o = std::make_shared<Options>();
       sub.add_option("config", o->config, "rotor config (aerorom-rotor/1 JSON)")->required();
       sub.add_option("-o,--output", o->output, "output directory (CSV, summary.json, plots/)")->default_val(o->output);
       sub.add_option("--mu", o->r.mu, "advance ratio")->default_val(o->r.mu);
-      sub.add_option("--trim", o->trim, "trim: propulsive | windtunnel")->check(CLI::IsMember({"propulsive", "windtunnel"}))
+      sub.add_option("--trim", o->trim, "trim: propulsive | windtunnel")->check(aerorom::cli::one_of({"propulsive", "windtunnel"}))
           ->default_val(o->trim);
-      sub.add_option("--inflow", o->inflow, "inflow: drees | uniform")->check(CLI::IsMember({"drees", "uniform"}))
+      sub.add_option("--inflow", o->inflow, "inflow: drees | uniform")->check(aerorom::cli::one_of({"drees", "uniform"}))
           ->default_val(o->inflow);
       sub.add_option("--shaft-angle", o->r.shaft_angle_deg, "wind-tunnel trim: shaft angle, deg (forward tilt +)")
           ->default_val(o->r.shaft_angle_deg);

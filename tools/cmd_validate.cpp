@@ -14,7 +14,7 @@ struct Options {
 };
 const bool registered = aerorom::cli::register_command(
     "validate", "Run the ROM through a case's CFD motions and report the errors against the CFD and the quasi-steady baseline (metrics.json, plots, index.html)",
-    [](CLI::App& sub, const aerorom::cli::Common& c) {
+    [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
       auto o = std::make_shared<Options>();
       sub.add_option("model", o->model, "model table (aerorom-model/1 .h5)")->required();
       sub.add_option("case", o->manifest, "case manifest (aerorom-case/1 JSON)")->required();

@@ -18,29 +18,29 @@ struct FitFlags {
   bool fixed_poles = false, no_spectra = false;
 };
 
-inline void add_fit_flags(CLI::App& sub, FitFlags& f) {
+inline void add_fit_flags(aerorom::cli::Command& sub, FitFlags& f) {
   // No default_val: n_poles stays 0 (the default order, FitOptions::n_poles) unless given.
   sub.add_option("--poles", f.fit.n_poles,
                  "Number of lag poles (Bode-style start, then refined); n poles need n + 1 data frequencies. "
                  "Default: on spectra with uncertainties, the fewest poles up to 6 (capped to K - 1 for K data "
                  "frequencies) putting 95 % of the entries within 2 sigma of the data; without uncertainties 6, "
                  "capped to K - 1 (a warning says when either falls short)")
-      ->check(CLI::Range(1, 30));
+      ->check(in_range(1, 30));
   sub.add_option("--pole-list", f.pole_list, "Explicit initial poles, comma-separated (e.g. 0.015,0.05,0.11,0.35)");
   sub.add_option("--pole-sharing", f.sharing, "grid: one pole set for the whole grid; point: one set per (M, alpha)")
-      ->check(CLI::IsMember({"grid", "point"}))
+      ->check(one_of({"grid", "point"}))
       ->default_val(f.sharing);
   sub.add_option("--target-error", f.fit.target_error,
                  "Automatic order: the fewest poles (1..10) with max relative error <= E everywhere");
   sub.add_option("--target-within-2sigma", f.fit.target_within_2sigma,
                  "Automatic order on the data noise: the fewest poles putting at least this share of the entries "
                  "within 2 sigma of the data (e.g. 0.95)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(in_range(0.0, 1.0));
   sub.add_option("--gamma-min", f.fit.gamma_min,
                  "Lower pole bound (> 0 keeps the model damped). Default: kmin / 8 of the data band")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub.add_option("--gamma-max", f.fit.gamma_max, "Upper pole bound. Default: 10 kmax of the data band")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub.add_option("--min-pole-ratio", f.fit.min_pole_ratio, "Smallest ratio between consecutive poles")
       ->default_val(f.fit.min_pole_ratio);
   sub.add_option("--constrain-k", f.fit.constrain_k, "Data frequencies where Q~ = Q exactly (comma-separated)")
@@ -50,7 +50,7 @@ inline void add_fit_flags(CLI::App& sub, FitFlags& f) {
                  "Values whose uncertainty exceeds this fraction of their entry's scale are weighted by it "
                  "(0: scale weights only)")
       ->default_val(f.fit.noise_fraction)
-      ->check(CLI::Range(0.0, 0.999));
+      ->check(in_range(0.0, 0.999));
   sub.add_flag("--use-uncertainty", f.fit.use_uncertainty, "Weight every data value by 1 / its uncertainty");
   sub.add_flag("--reduce-poles", f.fit.reduce_poles,
                "When the data frequencies determine fewer poles than asked, reduce and warn instead of failing");

@@ -1,5 +1,8 @@
-// aerorom: one binary, subcommands registered by tools/cmd_*.cpp.
+// aerorom: one binary, subcommands registered by tools/cmd_*.cpp. The one translation unit that
+// compiles CLI11: Command and Argument (cli.hpp) forward to it.
 #include <unistd.h>
+
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -24,6 +27,66 @@ std::vector<Entry>& registry() {
 }
 }  // namespace
 
+Check one_of(std::vector<std::string> choices) { return {Check::Kind::one_of, std::move(choices)}; }
+Check in_range(int lower, int upper) { return {Check::Kind::range, {}, double(lower), double(upper), true}; }
+Check in_range(double lower, double upper) { return {Check::Kind::range, {}, lower, upper, false}; }
+Check positive() { return {}; }
+
+Argument* Argument::required() {
+  o_->required();
+  return this;
+}
+
+Argument* Argument::check(const Check& c) {
+  switch (c.kind) {
+    case Check::Kind::one_of: o_->check(CLI::IsMember(c.choices)); break;
+    case Check::Kind::range:
+      if (c.integer) o_->check(CLI::Range(static_cast<int>(c.lower), static_cast<int>(c.upper)));
+      else o_->check(CLI::Range(c.lower, c.upper));
+      break;
+    case Check::Kind::positive: o_->check(CLI::PositiveNumber); break;
+  }
+  return this;
+}
+
+Argument* Argument::delimiter(char c) {
+  o_->delimiter(c);
+  return this;
+}
+
+Argument* Argument::default_str(const std::string& v) {
+  o_->default_val(v);
+  return this;
+}
+
+Argument* Command::keep(CLI::Option* o) { return &args_.emplace_back(o); }
+Argument* Command::add_option(const std::string& name, std::string& v, const std::string& help) {
+  return keep(app_->add_option(name, v, help));
+}
+Argument* Command::add_option(const std::string& name, int& v, const std::string& help) {
+  return keep(app_->add_option(name, v, help));
+}
+Argument* Command::add_option(const std::string& name, double& v, const std::string& help) {
+  return keep(app_->add_option(name, v, help));
+}
+Argument* Command::add_option(const std::string& name, std::optional<int>& v, const std::string& help) {
+  return keep(app_->add_option(name, v, help));
+}
+Argument* Command::add_option(const std::string& name, std::optional<double>& v, const std::string& help) {
+  return keep(app_->add_option(name, v, help));
+}
+Argument* Command::add_option(const std::string& name, std::vector<std::string>& v, const std::string& help) {
+  return keep(app_->add_option(name, v, help));
+}
+Argument* Command::add_option(const std::string& name, std::vector<double>& v, const std::string& help) {
+  return keep(app_->add_option(name, v, help));
+}
+Argument* Command::add_flag(const std::string& name, bool& v, const std::string& help) {
+  return keep(app_->add_flag(name, v, help));
+}
+std::size_t Command::count(const std::string& name) const { return app_->count(name); }
+const std::string& Command::name() const { return app_->get_name(); }
+
 bool register_command(const std::string& name, const std::string& help, Setup setup) {
   registry().push_back({name, help, std::move(setup)});
   return true;
@@ -47,6 +110,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   struct Bound {
     CLI::App* sub;
+    std::unique_ptr<Command> command;
     std::unique_ptr<Common> common;
     std::function<int()> run;
   };
@@ -58,8 +122,9 @@ int main(int argc, char** argv) {
     auto common = std::make_unique<Common>();
     sub->add_flag("--json", common->json, "Print a machine-readable summary on stdout");
     sub->add_flag("-q,--quiet", common->quiet, "No progress output on stderr");
-    auto run = e.setup(*sub, *common);
-    bound.push_back({sub, std::move(common), std::move(run)});
+    auto command = std::make_unique<Command>(sub);
+    auto run = e.setup(*command, *common);
+    bound.push_back({sub, std::move(command), std::move(common), std::move(run)});
   }
   try {
     app.parse(argc, argv);
