@@ -1,4 +1,4 @@
-// Roger rational-function fit (design §4, R3.2-3.11): Bode-style initial poles, constrained
+// Roger rational-function fit (design §4; R3.2-3.11, docs/references.md): Bode-style initial poles, constrained
 // weighted linear least squares per (load, motion) entry, Ceres pole refinement by variable
 // projection. Spectra in, ModelData out, FitSummary as the report (Options in, Summary out).
 #pragma once

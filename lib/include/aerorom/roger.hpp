@@ -1,4 +1,4 @@
-// Roger's rational-function form of the transfer matrix (design §4, R3.2): the basis and its
+// Roger's rational-function form of the transfer matrix (design §4; R3.2, docs/references.md): the basis and its
 // evaluation, shared by the fit (rfa) and the model table.
 #pragma once
 #include "aerorom/api.h"

@@ -1,4 +1,4 @@
-// Runtime ROM (design §4, §8; R3.18-3.19, R3.23): the scheduled Roger state space of one blade
+// Runtime ROM (design §4, §8; R3.18-3.19, R3.23, docs/references.md): the scheduled Roger state space of one blade
 // section in time, with time-varying freestream (reduced-time formulation), and `eval`
 // (ROM response to a recorded motion file).
 //

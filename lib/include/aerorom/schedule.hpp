@@ -1,4 +1,4 @@
-// Shape-preserving PCHIP (Fritsch-Carlson; R3.24-3.30) in 1-D and tensor-product 2-D/3-D.
+// Shape-preserving PCHIP (Fritsch-Carlson; R3.24-3.30, docs/references.md) in 1-D and tensor-product 2-D/3-D.
 #pragma once
 #include "aerorom/api.h"
 #include <cstddef>
