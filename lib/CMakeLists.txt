@@ -6,11 +6,11 @@
 #   roger     Roger basis and evaluator                          (runtime)
 #   schedule  PCHIP 1-D and tensor grids                         (runtime)
 #   table     model table: HDF5 I/O, ModelTable, Q~ at (M, alpha) (runtime part + inspect, sigma)
-#   rom       SectionRom state-space ROM, C API                  (runtime part + eval of motions)
+#   rom       SectionRom state-space ROM, C API                  (runtime)
 #   ingest    case manifests, time-history readers, motions      (toolchain)
-#   spectral  harmonic analysis, spectra and their HDF5 I/O      (toolchain)
+#   spectral  harmonic analysis (toolchain), HDF5 I/O of spectra (runtime: tables embed them)
 #   rfa       Roger fit with Ceres                               (toolchain)
-#   report    validation, metrics, plots, exports                (toolchain)
+#   report    validation, eval of motions, metrics, plots, exports (toolchain)
 #   rotor     embedded rotor solver: blade beam modes, ...           (toolchain)
 #
 # Targets:
@@ -21,13 +21,17 @@
 
 set(AEROROM_CORE_RUNTIME_SOURCES
   src/core/h5.cpp
+  src/core/safety.cpp
   src/core/types.cpp
   src/core/util.cpp)
 set(AEROROM_CORE_SOURCES
+  src/core/options.cpp
   src/core/progress.cpp
   src/core/theory.cpp)
 set(AEROROM_CORE_TESTS
   src/core/h5_test.cpp
+  src/core/options_test.cpp
+  src/core/safety_test.cpp
   src/core/theory_test.cpp)
 
 set(AEROROM_ROGER_RUNTIME_SOURCES
@@ -46,14 +50,14 @@ set(AEROROM_TABLE_SOURCES
   src/table/inspect_model.cpp
   src/table/sigma_error.cpp)
 set(AEROROM_TABLE_TESTS
+  src/table/frequency_response_test.cpp
   src/table/model_io_test.cpp
   src/table/model_table_test.cpp)
 
 set(AEROROM_ROM_RUNTIME_SOURCES
   src/rom/capi.cpp
   src/rom/section_rom.cpp)
-set(AEROROM_ROM_SOURCES
-  src/rom/eval.cpp)
+set(AEROROM_ROM_SOURCES)
 set(AEROROM_ROM_TESTS
   src/rom/capi_test.cpp
   src/rom/section_rom_test.cpp)
@@ -67,13 +71,18 @@ set(AEROROM_INGEST_TESTS
   src/ingest/motion_test.cpp
   src/ingest/readers_test.cpp)
 
+# The one spectra serialiser: runtime, since model tables hold their spectra in that layout.
+set(AEROROM_SPECTRAL_RUNTIME_SOURCES
+  src/spectral/spectra_io.cpp)
 set(AEROROM_SPECTRAL_SOURCES
   src/spectral/assemble.cpp
   src/spectral/harmonic.cpp
   src/spectral/ingest.cpp
+  src/spectral/ingest_options.cpp
   src/spectral/inspect_spectra.cpp
-  src/spectral/spectra_io.cpp
   src/spectral/zero_extrapolation.cpp)
+set(AEROROM_SPECTRAL_RUNTIME_SOURCES
+  src/spectral/spectra_io.cpp)
 set(AEROROM_SPECTRAL_TESTS
   src/spectral/harmonic_test.cpp
   src/spectral/ingest_test.cpp
@@ -92,6 +101,7 @@ set(AEROROM_RFA_TESTS
   src/rfa/rfa_test.cpp)
 
 set(AEROROM_REPORT_SOURCES
+  src/report/eval.cpp
   src/report/export.cpp
   src/report/gnuplot.cpp
   src/report/metrics.cpp
@@ -124,7 +134,8 @@ set(AEROROM_RUNTIME_SOURCES
   ${AEROROM_ROGER_RUNTIME_SOURCES}
   ${AEROROM_SCHEDULE_RUNTIME_SOURCES}
   ${AEROROM_TABLE_RUNTIME_SOURCES}
-  ${AEROROM_ROM_RUNTIME_SOURCES})
+  ${AEROROM_ROM_RUNTIME_SOURCES}
+  ${AEROROM_SPECTRAL_RUNTIME_SOURCES})
 set(AEROROM_TOOLCHAIN_SOURCES
   ${AEROROM_CORE_SOURCES}
   ${AEROROM_TABLE_SOURCES}
@@ -145,7 +156,13 @@ set(AEROROM_UNIT_TESTS
   ${AEROROM_REPORT_TESTS}
   ${AEROROM_ROTOR_TESTS})
 
-set(AEROROM_PUBLIC_INCLUDE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# aerorom/version.h is generated; the public headers are lib/include/aerorom/*.
+configure_file(include/aerorom/version.h.in ${PROJECT_BINARY_DIR}/include/aerorom/version.h @ONLY)
+set(AEROROM_PUBLIC_INCLUDE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set(AEROROM_VERSION_DEFINE $<BUILD_INTERFACE:AEROROM_VERSION="${PROJECT_VERSION}">)
 
 # Runtime objects: fmt header-only (no libfmt at load time), no Ceres, no threads.
 add_library(aerorom_runtime_objects OBJECT ${AEROROM_RUNTIME_SOURCES})
@@ -153,10 +170,10 @@ target_include_directories(aerorom_runtime_objects
   PUBLIC ${AEROROM_PUBLIC_INCLUDE}
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(aerorom_runtime_objects
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt-header-only)
 target_compile_options(aerorom_runtime_objects PRIVATE ${AEROROM_WARNINGS})
-target_compile_definitions(aerorom_runtime_objects PUBLIC AEROROM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(aerorom_runtime_objects PUBLIC ${AEROROM_VERSION_DEFINE})
 
 add_library(aerorom_toolchain_objects OBJECT ${AEROROM_TOOLCHAIN_SOURCES})
 target_include_directories(aerorom_toolchain_objects
@@ -164,28 +181,42 @@ target_include_directories(aerorom_toolchain_objects
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${FAST_FLOAT_INCLUDE_DIR} ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(aerorom_toolchain_objects
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE Ceres::ceres Boost::headers)
+  PRIVATE Ceres::ceres Boost::headers OpenSSL::Crypto)
 target_compile_options(aerorom_toolchain_objects PRIVATE ${AEROROM_WARNINGS})
-target_compile_definitions(aerorom_toolchain_objects PUBLIC AEROROM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(aerorom_toolchain_objects PUBLIC ${AEROROM_VERSION_DEFINE})
 
 add_library(aerorom_runtime SHARED $<TARGET_OBJECTS:aerorom_runtime_objects>)
 add_library(aerorom::runtime ALIAS aerorom_runtime)
-set_target_properties(aerorom_runtime PROPERTIES OUTPUT_NAME aerorom_runtime
+set_target_properties(aerorom_runtime PROPERTIES OUTPUT_NAME aerorom_runtime EXPORT_NAME runtime
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(aerorom_runtime PUBLIC ${AEROROM_PUBLIC_INCLUDE})
 target_link_libraries(aerorom_runtime
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC nlohmann_json::nlohmann_json
   PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
 target_link_options(aerorom_runtime PRIVATE LINKER:--no-undefined LINKER:--as-needed)
-target_compile_definitions(aerorom_runtime PUBLIC AEROROM_VERSION="${PROJECT_VERSION}")
 
 add_library(aerorom STATIC $<TARGET_OBJECTS:aerorom_runtime_objects> $<TARGET_OBJECTS:aerorom_toolchain_objects>)
 add_library(aerorom::aerorom ALIAS aerorom)
+set_target_properties(aerorom PROPERTIES EXPORT_NAME aerorom)
 target_include_directories(aerorom PUBLIC ${AEROROM_PUBLIC_INCLUDE})
 target_link_libraries(aerorom
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
-         Ceres::ceres ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
-target_compile_definitions(aerorom PUBLIC AEROROM_VERSION="${PROJECT_VERSION}")
+         Ceres::ceres OpenSSL::Crypto ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
+target_compile_definitions(aerorom PUBLIC ${AEROROM_VERSION_DEFINE})
+
+# Fortran module `aerorom` (iso_c_binding over aerorom.h): libaerorom_fortran.a + aerorom.mod.
+if(CMAKE_Fortran_COMPILER)
+  add_library(aerorom_fortran STATIC fortran/aerorom.f90)
+  add_library(aerorom::fortran ALIAS aerorom_fortran)
+  set_target_properties(aerorom_fortran PROPERTIES EXPORT_NAME fortran
+    Fortran_MODULE_DIRECTORY ${PROJECT_BINARY_DIR}/include/aerorom/fortran)
+  target_include_directories(aerorom_fortran PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include/aerorom/fortran>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/aerorom/fortran>)
+  target_link_libraries(aerorom_fortran PUBLIC aerorom_runtime)
+endif()
+
+include(install.cmake)
 
 if(AEROROM_BUILD_TESTS)
   add_executable(aerorom_unit_tests ${AEROROM_UNIT_TESTS})

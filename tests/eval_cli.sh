@@ -58,12 +58,12 @@ r = open("nomach.csv").read().splitlines()[-1].split(",")
 assert abs(float(r[1]) - 2 * math.pi * math.radians(-2.5) / math.sqrt(0.75)) < 1e-9, r
 PY
 
-# out of grid: alpha 15 deg is beyond 8 (coefficients) and 12 (polars): clamped, flagged, warning
+# out of grid: alpha 15 deg is beyond 8 (coefficients) and 12 + 2 (polars and their linear margin): flagged, warning
 printf 'time_s,alpha_deg,plunge_c,mach\n0,15,0,0.4\n0.001,15,0,0.4\n0.002,15,0,0.4\n' > high.csv
 "$AEROROM" eval model.h5 --motion high.csv -o high_loads.csv --json > high.json
 grep -q '"status": "warning"' high.json
 grep -q '"out_of_grid_samples": 3' high.json
-tail -1 high_loads.csv | grep -q ',10$'   # alpha (2) + polar alpha (8)
+tail -1 high_loads.csv | grep -q ',42$'   # alpha (2) + polar alpha (8) + post-stall polar extension (32)
 if "$AEROROM" eval model.h5 --motion high.csv -o strict.csv --strict-grid 2> err.txt; then echo "strict accepted"; exit 1; fi
 grep -q "outside the model grid" err.txt; [[ ! -e strict.csv ]]
 
@@ -72,8 +72,8 @@ printf 'time_s,plunge_c,mach\n0,0,0.4\n' > nocol.csv
 printf 'time_s,alpha_deg,plunge_c,mach\n0,1,0,0.4\n0.001,abc,0,0.4\n0.002,1,0,0.4\n' > nonnum.csv
 printf 'time_s,alpha_deg,plunge_c,mach\n0,1,0,0.4\n0.001,1,0,0.4\n0.001,1,0,0.4\n' > time.csv
 printf 'time_s,alpha_deg,plunge_c,mach\n0,1,0,0.4\n0.001,nan,0,0.4\n0.002,1,0,0.4\n' > nan.csv
-for c in "nocol.csv:missing column 'alpha_deg'" "nonnum.csv:line 3, column 'alpha_deg'" \
-         "time.csv:does not increase" "nan.csv:NaN" "absent.csv:cannot open"; do
+for c in "nocol.csv:missing column 'alpha_deg'" "nonnum.csv:line 3, column alpha_deg" \
+         "time.csv:does not increase" "nan.csv:NaN" "absent.csv:not found"; do
   f=${c%%:*}; msg=${c#*:}
   if "$AEROROM" eval model.h5 --motion "$f" -o out.csv 2> err.txt; then echo "$f accepted"; exit 1; fi
   grep -q "$f" err.txt || { echo "$f: message does not name the file"; cat err.txt; exit 1; }

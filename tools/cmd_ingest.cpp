@@ -5,6 +5,7 @@
 
 #include "aerorom/error.hpp"
 #include "aerorom/ingest.hpp"
+#include "aerorom/safety.hpp"
 #include "cli.hpp"
 
 namespace {
@@ -19,19 +20,26 @@ const bool registered = aerorom::cli::register_command(
       auto o = std::make_shared<Options>();
       sub.add_option("case", o->manifest, "case manifest (aerorom-case/1 JSON)")->required();
       sub.add_option("-o,--output", o->output, "spectra file to write (.h5)")->required();
-      sub.add_flag("--allow-transient", o->ingest.allow_transient,
-                   "Warn instead of failing when a run's last two cycles differ by more than the tolerance");
-      sub.add_option("--cycle-tolerance", o->ingest.cycle_tolerance,
-                     "Relative cycle-to-cycle change of the load amplitude taken as periodic")
-          ->default_val(o->ingest.cycle_tolerance);
+      // Help texts, defaults and ranges from the options table (validation uses the same table).
+      const auto help = [](std::string_view name) {
+        return aerorom::help_text(*aerorom::find_option(aerorom::ingest_options_table(), name));
+      };
+      sub.add_flag("--allow-transient", o->ingest.allow_transient, help("allow_transient"));
+      sub.add_option("--cycle-tolerance", o->ingest.cycle_tolerance, help("cycle_tolerance"));
       sub.add_flag("--no-transient-fit", o->no_transient_fit, "Only cut start transients, never fit and remove them");
-      sub.add_option("--min-cycles", o->ingest.min_cycles, "Whole cycles a run must hold")->default_val(o->ingest.min_cycles);
-      sub.add_option("--max-condition", o->ingest.max_condition, "Largest condition number of a grid point's motion set")
-          ->default_val(o->ingest.max_condition);
-      sub.add_option("--threads", o->ingest.threads, "Worker threads (0 = all cores)")->default_val(0);
+      sub.add_option("--min-cycles", o->ingest.min_cycles, help("min_cycles"));
+      sub.add_option("--max-condition", o->ingest.max_condition, help("max_condition"));
+      sub.add_option("--threads", o->ingest.threads, help("threads"));
       return [o, &c]() {
         o->ingest.fit_transient = !o->no_transient_fit;
+        using aerorom::Range;
+        aerorom::check_range(o->ingest.cycle_tolerance, Range{0, 1, true, true}, "command line", "--cycle-tolerance");
+        aerorom::check_range(o->ingest.min_cycles, Range::closed(2, 1e6), "command line", "--min-cycles");
+        aerorom::check_range(o->ingest.max_condition, Range{1, 1e300, true, false}, "command line", "--max-condition");
+        aerorom::check_range(o->ingest.threads, Range::closed(0, 4096), "command line", "--threads", "0 = all cores");
         o->ingest.validate();
+        aerorom::note_input(o->manifest);
+        aerorom::check_output(o->output);  // before the work, not after it
         aerorom::ProgressBar bar("ingest", aerorom::cli::show_progress(c));
         o->ingest.progress = bar.fn();
         aerorom::IngestSummary sum;

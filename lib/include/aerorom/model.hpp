@@ -2,6 +2,7 @@
 // Produced by fit (lib/src/rfa), written/read as `aerorom-model/1` (lib/src/table, schemas/model.md),
 // evaluated by the runtime (lib/src/rom).
 #pragma once
+#include "aerorom/api.h"
 #include <map>
 #include <optional>
 #include <string>
@@ -18,6 +19,7 @@ enum class PoleSharing { grid, point };
 struct ModelData {
   std::string case_name, airfoil, control_surface = "none";
   double control_x_c = 0, chord_m = 0, speed_of_sound_mps = 0;
+  std::optional<double> reynolds;  // chord Reynolds number of the data, when the case gives it
   std::vector<double> mach;
   std::vector<double> alpha_deg;
   std::vector<Load> loads;
@@ -35,8 +37,8 @@ struct ModelData {
 
 /// Write / read an `aerorom-model/1` HDF5 file. The reader checks the layout and refuses an
 /// unknown major version with an actionable message.
-void write_model(const std::string& path, const ModelData& m);
-ModelData read_model(const std::string& path);
+AEROROM_API void write_model(const std::string& path, const ModelData& m);
+AEROROM_API ModelData read_model(const std::string& path);
 
 /// The fit error in units of the data's own 1-sigma uncertainty, from the spectra stored in a
 /// model (entries at k > 0 with sigma > 0): per (Mach, alpha) the largest |Q~ - Q| / sigma over

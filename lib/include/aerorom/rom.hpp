@@ -30,6 +30,7 @@
 // No allocation in reset(), step(), derivatives() or loads(): every buffer is sized in the
 // constructor.
 #pragma once
+#include "aerorom/api.h"
 #include <array>
 #include <cstddef>
 #include <memory>
@@ -51,6 +52,7 @@ inline constexpr unsigned kOutOfGridAlpha = 2u;       // coefficient schedule, a
 inline constexpr unsigned kOutOfGridPolarMach = 4u;   // static polar, Mach
 inline constexpr unsigned kOutOfGridPolarAlpha = 8u;  // static polar, effective alpha W0/U
 inline constexpr unsigned kOutOfGridPolarDelta = 16u; // static polar, delta D0/U
+inline constexpr unsigned kPolarPostStall = 32u;      // static polar past the linear margin: post-stall extension
 
 enum class StaticForm { nonlinear, linear };
 
@@ -80,7 +82,7 @@ struct SectionLoads {
   double operator[](Load l) const { return f[static_cast<std::size_t>(l)]; }
 };
 
-class SectionRom {
+class AEROROM_API SectionRom {
  public:
   struct Options {
     // Static form: nonlinear (default; steady loads = static polars) or the reference's linear C0 h.
@@ -147,6 +149,7 @@ class SectionRom {
   std::vector<int> load_kind_;     // Load enum value of each model load
   int iW0_ = -1, iD0_ = -1;        // model motion index of W0 / D0 (-1 absent)
   std::vector<double> x_;          // lag states
+  std::vector<double> x_next_;     // lag states being computed by step() (swapped in on success)
   // coefficient vectors: [term][load][motion] (ModelTable layout) followed by [pole]
   std::vector<double> coef_prev_, coef_, coef_tmp_;
   std::vector<double> h_prev_, h_, dh_, hdot_, fs_;
@@ -186,15 +189,5 @@ struct EvalSummary {
 /// Read the motion, step a SectionRom through it (rates by second-order differences of the
 /// samples; accelerations given to the C1 term), write the loads CSV atomically.
 EvalSummary eval_motion(const EvalOptions& o);
-
-/// A motion record (our CSV columns; load columns, if any, are ignored).
-struct MotionRecord {
-  std::string file;
-  std::vector<double> time_s, alpha_deg, plunge_c, delta, mach;  // delta: flap deg | microflap c
-  bool has_mach = false;
-};
-/// Read a motion CSV. control_surface = none | plain_flap | microflap decides which delta column
-/// is required (flap_deg / microflap_c). Errors name the file, line and column.
-MotionRecord read_motion_csv(const std::string& path, const std::string& control_surface);
 
 }  // namespace aerorom

@@ -2,6 +2,8 @@
 // Produced by ingest (lib/src/ingest, lib/src/spectral), consumed by fit (lib/src/rfa).
 // File layout `aerorom-spectra/1`: schemas/spectra.md.
 #pragma once
+#include "aerorom/api.h"
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +44,7 @@ struct Spectra {
   std::string control_surface = "none";  // none | plain_flap | microflap
   double control_x_c = 0;
   double chord_m = 0, speed_of_sound_mps = 0;
+  std::optional<double> reynolds;        // chord Reynolds number of the data, when the case gives it
   std::string source_manifest;           // path as given
   std::string source_manifest_sha256;    // hash of the manifest bytes
   std::string ingest_options;            // JSON text of the ingest options used ("{}" when unknown)
@@ -59,7 +62,7 @@ struct Spectra {
 };
 
 /// Write / read an `aerorom-spectra/1` HDF5 file (atomic: temp file + rename).
-void write_spectra(const std::string& path, const Spectra& s);
-Spectra read_spectra(const std::string& path);
+AEROROM_API void write_spectra(const std::string& path, const Spectra& s);
+AEROROM_API Spectra read_spectra(const std::string& path);
 
 }  // namespace aerorom

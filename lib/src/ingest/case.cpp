@@ -3,7 +3,6 @@
 // reader checks what a schema cannot: files exist, runs are not duplicated.
 #include <array>
 #include <cmath>
-#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -13,9 +12,14 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <cerrno>
+#include <openssl/evp.h>
 
 #include "aerorom/case.hpp"
 #include "aerorom/error.hpp"
+#include "aerorom/safety.hpp"
 #include "aerorom/types.hpp"
 
 namespace aerorom {
@@ -34,62 +38,17 @@ std::string join(const std::array<std::string_view, N>& a) {
   return s;
 }
 
-// --- SHA-256 (FIPS 180-4), compact; tested against the standard "abc" / empty vectors. ---
-struct Sha256 {
-  std::uint32_t h[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                        0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  static std::uint32_t rotr(std::uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
-  void block(const unsigned char* p) {
-    static constexpr std::uint32_t K[64] = {
-        0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
-        0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
-        0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
-        0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
-        0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
-        0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
-        0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
-        0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
-    std::uint32_t w[64];
-    for (int i = 0; i < 16; ++i)
-      w[i] = (std::uint32_t(p[4 * i]) << 24) | (std::uint32_t(p[4 * i + 1]) << 16) |
-             (std::uint32_t(p[4 * i + 2]) << 8) | std::uint32_t(p[4 * i + 3]);
-    for (int i = 16; i < 64; ++i) {
-      std::uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
-      std::uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);
-      w[i] = w[i - 16] + s0 + w[i - 7] + s1;
-    }
-    std::uint32_t a = h[0], b = h[1], c = h[2], d = h[3], e = h[4], f = h[5], g = h[6], hh = h[7];
-    for (int i = 0; i < 64; ++i) {
-      std::uint32_t S1 = rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25);
-      std::uint32_t ch = (e & f) ^ (~e & g);
-      std::uint32_t t1 = hh + S1 + ch + K[i] + w[i];
-      std::uint32_t S0 = rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22);
-      std::uint32_t mj = (a & b) ^ (a & c) ^ (b & c);
-      std::uint32_t t2 = S0 + mj;
-      hh = g; g = f; f = e; e = d + t1; d = c; c = b; b = a; a = t1 + t2;
-    }
-    h[0] += a; h[1] += b; h[2] += c; h[3] += d; h[4] += e; h[5] += f; h[6] += g; h[7] += hh;
-  }
-};
 
 }  // namespace
 
 std::string sha256_hex(std::string_view bytes) {
-  Sha256 s;
-  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
-  std::size_t n = bytes.size(), i = 0;
-  for (; i + 64 <= n; i += 64) s.block(p + i);
-  unsigned char tail[128] = {};
-  std::size_t r = n - i;
-  for (std::size_t j = 0; j < r; ++j) tail[j] = p[i + j];
-  tail[r] = 0x80;
-  std::size_t tl = (r + 9 <= 64) ? 64 : 128;
-  std::uint64_t bits = std::uint64_t(n) * 8;
-  for (int j = 0; j < 8; ++j) tail[tl - 1 - j] = static_cast<unsigned char>(bits >> (8 * j));
-  s.block(tail);
-  if (tl == 128) s.block(tail + 64);
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  if (EVP_Digest(bytes.data(), bytes.size(), md, &len, EVP_sha256(), nullptr) != 1 || len != 32)
+    throw Error("SHA-256: OpenSSL EVP_Digest failed");
   std::string out;
-  for (auto v : s.h) out += fmt::format("{:08x}", v);
+  out.reserve(2 * len);
+  for (unsigned int i = 0; i < len; ++i) out += fmt::format("{:02x}", md[i]);
   return out;
 }
 
@@ -110,8 +69,15 @@ std::optional<MotionKind> parse_motion_kind(std::string_view s) {
 bool is_oscillatory(MotionKind m) { return m != MotionKind::steady && m != MotionKind::general; }
 
 namespace {
-
 using nlohmann::json;
+
+// A JSON value for a message: scalars capped and quoted, containers by their kind only (a value
+// nested 100 000 deep is never serialised).
+std::string shown(const json& v) {
+  if (v.is_object()) return "an object";
+  if (v.is_array()) return "an array";
+  return aerorom::quoted(v.is_string() ? v.get<std::string>() : v.dump());
+}
 
 struct Ctx {
   const std::string& file;
@@ -126,8 +92,8 @@ struct Ctx {
       bool ok = false;
       for (auto a : allowed) ok = ok || it.key() == a;
       if (!ok)
-        fail(where.empty() ? it.key() : where + "." + it.key(),
-             fmt::format("unknown field '{}'; expected one of: {}", it.key(), list));
+        fail(where.empty() ? sanitized(it.key()) : where + "." + sanitized(it.key()),
+             fmt::format("unknown field {}; expected one of: {}", aerorom::quoted(it.key()), list));
     }
     for (auto r : required)
       if (!obj.contains(r))
@@ -136,12 +102,12 @@ struct Ctx {
   }
   double number(const json& obj, const std::string& where, const char* key) const {
     const json& v = obj.at(key);
-    if (!v.is_number()) fail(where, fmt::format("expected a number, found {}", v.dump()));
+    if (!v.is_number()) fail(where, fmt::format("expected a number, found {}", shown(v)));
     return v.get<double>();
   }
   std::string string(const json& obj, const std::string& where, const char* key) const {
     const json& v = obj.at(key);
-    if (!v.is_string()) fail(where, fmt::format("expected a string, found {}", v.dump()));
+    if (!v.is_string()) fail(where, fmt::format("expected a string, found {}", shown(v)));
     return v.get<std::string>();
   }
 };
@@ -152,6 +118,176 @@ std::string field(const std::string& parent, const char* key) {
 
 std::string fmt_opt(const std::optional<double>& v) { return v ? fmt::format("{}", *v) : "none"; }
 
+// "control_surface": {"type": none | plain_flap | microflap, "x_c": ...}
+void parse_control_surface(const Ctx& cx, const json& j, Case& c) {
+  if (!j.contains("control_surface")) return;
+  const json& cs = j["control_surface"];
+  if (!cs.is_object())
+    cx.fail("control_surface", "expected an object {\"type\": none | plain_flap | microflap, \"x_c\": ...}");
+  cx.check_keys(cs, "control_surface", {"type", "x_c"}, {"type"});
+  c.control_surface = cx.string(cs, "control_surface.type", "type");
+  if (c.control_surface != "none" && c.control_surface != "plain_flap" && c.control_surface != "microflap")
+    cx.fail("control_surface.type",
+            fmt::format("unknown control surface '{}'; expected none, plain_flap or microflap", c.control_surface));
+  if (c.control_surface != "none") {
+    if (!cs.contains("x_c"))
+      cx.fail("control_surface.x_c",
+              fmt::format("missing required field 'x_c' (chordwise {} position, fraction of c)",
+                          c.control_surface == "plain_flap" ? "hinge" : "microflap"));
+    c.control_x_c = cx.number(cs, "control_surface.x_c", "x_c");
+    if (!(c.control_x_c > 0 && c.control_x_c < 1))
+      cx.fail("control_surface.x_c", fmt::format("x_c = {}; expected a chord fraction in (0, 1)", c.control_x_c));
+  } else if (cs.contains("x_c")) {
+    cx.fail("control_surface.x_c", "x_c given but the control surface type is none");
+  }
+}
+
+// "loads": cl, cm, cd, chm (default cl, cm, cd); chm needs a control surface.
+void parse_loads(const Ctx& cx, const json& j, Case& c) {
+  const bool has_cs = c.control_surface != "none";
+  if (j.contains("loads")) {
+    const json& l = j["loads"];
+    if (!l.is_array() || l.empty()) cx.fail("loads", "expected a non-empty array of cl, cm, cd, chm");
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      std::string w = fmt::format("loads[{}]", i);
+      if (!l[i].is_string()) cx.fail(w, fmt::format("expected one of cl, cm, cd, chm, found {}", shown(l[i])));
+      auto s = l[i].get<std::string>();
+      if (!parse_load(s)) cx.fail(w, fmt::format("unknown load '{}'; expected one of cl, cm, cd, chm", s));
+      for (const auto& prev : c.loads)
+        if (prev == s) cx.fail(w, fmt::format("load '{}' listed twice", s));
+      if (s == "chm" && !has_cs) cx.fail(w, "hinge moment 'chm' needs a control_surface (plain_flap or microflap)");
+      c.loads.push_back(s);
+    }
+  } else {
+    c.loads = {"cl", "cm", "cd"};
+  }
+}
+
+// The fields of one run (its file name, format, condition, motion and analytic motion), each
+// range-checked; the file is resolved and the run compared with the others by the caller.
+void parse_run_fields(const Ctx& cx, const json& rj, const std::string& w, CaseRun& r) {
+  cx.check_keys(rj, w,
+                {"file", "format", "mach", "alpha_deg", "k", "motion", "pitch_axis_c", "amplitude_deg",
+                 "amplitude_c", "phase_deg", "delta_mean", "moment_ref_c", "t0_s", "time_step_s"},
+                {"file", "mach"});
+  r.file = cx.string(rj, field(w, "file"), "file");
+  if (r.file.empty()) cx.fail(field(w, "file"), "empty file name");
+  if (rj.contains("format")) {
+    auto s = cx.string(rj, field(w, "format"), "format");
+    auto f = parse_run_format(s);
+    if (!f) cx.fail(field(w, "format"), fmt::format("unknown format '{}'; expected one of {}", s, join(kFormatNames)));
+    r.format = *f;
+  }
+  const bool polar = r.format == RunFormat::polar;
+  r.mach = cx.number(rj, field(w, "mach"), "mach");
+  if (!(r.mach > 0 && r.mach < 1))
+    cx.fail(field(w, "mach"), fmt::format("Mach {} is outside (0, 1); expected a subsonic freestream Mach number", r.mach));
+  if (rj.contains("alpha_deg")) {
+    r.alpha_deg = check_range(cx.number(rj, field(w, "alpha_deg"), "alpha_deg"), Range::closed(-180, 180),
+                              cx.file, field(w, "alpha_deg"), "mean angle of attack, deg");
+  } else if (!polar) {
+    cx.fail(field(w, "alpha_deg"), "missing required field 'alpha_deg' (mean angle of attack, deg)");
+  }
+  if (rj.contains("motion")) {
+    auto s = cx.string(rj, field(w, "motion"), "motion");
+    auto m = parse_motion_kind(s);
+    if (!m)
+      cx.fail(field(w, "motion"), fmt::format("unknown motion '{}'; expected one of {}", s, join(kMotionKindNames)));
+    r.motion = *m;
+  } else if (!polar) {
+    cx.fail(field(w, "motion"), fmt::format("missing required field 'motion'; expected one of {}", join(kMotionKindNames)));
+  }
+  if (polar && r.motion != MotionKind::steady)
+    cx.fail(field(w, "motion"), "a polar file holds static data: motion must be \"steady\"");
+  if (rj.contains("k")) {
+    r.k = cx.number(rj, field(w, "k"), "k");
+    if (!(*r.k > 0)) cx.fail(field(w, "k"), fmt::format("reduced frequency {}; expected k > 0", *r.k));
+    if (r.motion == MotionKind::steady)
+      cx.fail(field(w, "k"), "k given for a steady run; remove it or give an oscillatory motion");
+  } else if (is_oscillatory(r.motion)) {
+    cx.fail(field(w, "k"), fmt::format("missing reduced frequency k (> 0), required for motion '{}'", name(r.motion)));
+  }
+  auto opt = [&](const char* key, std::optional<double>& dst) {
+    if (rj.contains(key)) dst = cx.number(rj, field(w, key), key);
+  };
+  auto num = [&](const char* key, double& dst) {
+    if (rj.contains(key)) dst = cx.number(rj, field(w, key), key);
+  };
+  num("pitch_axis_c", r.pitch_axis_c);
+  check_range(r.pitch_axis_c, Range::closed(-2, 3), cx.file, field(w, "pitch_axis_c"), "x/c from the leading edge");
+  if (r.k) check_range(*r.k, Range::positive(100), cx.file, field(w, "k"), "a reduced frequency omega b / U");
+  opt("amplitude_deg", r.amplitude_deg);
+  opt("amplitude_c", r.amplitude_c);
+  opt("phase_deg", r.phase_deg);
+  num("delta_mean", r.delta_mean);
+  if (rj.contains("moment_ref_c")) {
+    r.moment_ref_c = cx.number(rj, field(w, "moment_ref_c"), "moment_ref_c");
+    r.moment_ref_c_given = true;
+  }
+  num("t0_s", r.t0_s);
+  opt("time_step_s", r.time_step_s);
+  if (r.amplitude_deg && !(*r.amplitude_deg > 0))
+    cx.fail(field(w, "amplitude_deg"), fmt::format("amplitude {} deg; expected > 0 (use phase_deg for sign)", *r.amplitude_deg));
+  if (r.amplitude_c && !(*r.amplitude_c > 0))
+    cx.fail(field(w, "amplitude_c"), fmt::format("amplitude {} c; expected > 0 (use phase_deg for sign)", *r.amplitude_c));
+  if (r.time_step_s && !(*r.time_step_s > 0))
+    cx.fail(field(w, "time_step_s"), fmt::format("time step {} s; expected > 0", *r.time_step_s));
+  if (r.time_step_s && r.format != RunFormat::su2)
+    cx.fail(field(w, "time_step_s"), "time_step_s is only used for format \"su2\" (history without Cur_Time)");
+}
+
+// The run's motion against the case's control surface.
+void check_run_control_surface(const Ctx& cx, const std::string& w, const CaseRun& r, const Case& c) {
+  const bool has_cs = c.control_surface != "none";
+  const auto& cs = c.control_surface;
+  if (r.motion == MotionKind::flap && cs != "plain_flap")
+    cx.fail(field(w, "motion"), fmt::format("motion 'flap' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
+  if (r.motion == MotionKind::microflap && cs != "microflap")
+    cx.fail(field(w, "motion"), fmt::format("motion 'microflap' needs control_surface.type \"microflap\" (case has '{}')", cs));
+  if (r.motion == MotionKind::D0 && !has_cs)
+    cx.fail(field(w, "motion"), "motion 'D0' needs a control_surface (plain_flap or microflap)");
+  if (r.motion == MotionKind::D1 && cs != "plain_flap")
+    cx.fail(field(w, "motion"), fmt::format("motion 'D1' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
+  if (r.delta_mean != 0 && !has_cs)
+    cx.fail(field(w, "delta_mean"), "delta_mean given but the case has no control_surface");
+}
+
+// Foreign formats carry no motion columns: the motion must be described analytically.
+void check_foreign_motion(const Ctx& cx, const std::string& w, const CaseRun& r) {
+  const bool foreign = r.format == RunFormat::openfoam || r.format == RunFormat::openfoam_foundation ||
+                       r.format == RunFormat::su2;
+  if (!foreign) return;
+  switch (r.motion) {
+    case MotionKind::pitch:
+    case MotionKind::flap:
+      if (!r.amplitude_deg)
+        cx.fail(field(w, "amplitude_deg"),
+                fmt::format("missing amplitude_deg: format '{}' has no motion columns, so a {} run must give its "
+                            "amplitude (deg)", name(r.format), name(r.motion)));
+      break;
+    case MotionKind::plunge:
+    case MotionKind::microflap:
+      if (!r.amplitude_c)
+        cx.fail(field(w, "amplitude_c"),
+                fmt::format("missing amplitude_c: format '{}' has no motion columns, so a {} run must give its "
+                            "amplitude (fraction of chord)", name(r.format), name(r.motion)));
+      break;
+    case MotionKind::steady: break;
+    default:
+      cx.fail(field(w, "motion"),
+              fmt::format("motion '{}' needs recorded motion columns; format '{}' has none (use pitch, plunge, flap, "
+                          "microflap or steady, or convert the run to our csv format)", name(r.motion), name(r.format)));
+  }
+}
+
+CaseRun parse_run(const Ctx& cx, const json& rj, const std::string& w, const Case& c) {
+  CaseRun r;
+  parse_run_fields(cx, rj, w, r);
+  check_run_control_surface(cx, w, r, c);
+  check_foreign_motion(cx, w, r);
+  return r;
+}
+
 }  // namespace
 
 Case parse_case(const std::string& json_text, const std::string& manifest_path) {
@@ -159,6 +295,8 @@ Case parse_case(const std::string& json_text, const std::string& manifest_path) 
   json j;
   try {
     j = json::parse(json_text);
+  } catch (const json::out_of_range& e) {
+    cx.fail("", fmt::format("not valid JSON: {} (a number too large for a double?)", aerorom::sanitized(e.what())));
   } catch (const json::parse_error& e) {
     std::size_t line = 1;
     for (std::size_t i = 0; i < std::min<std::size_t>(e.byte, json_text.size()); ++i) line += json_text[i] == '\n';
@@ -173,10 +311,10 @@ Case parse_case(const std::string& json_text, const std::string& manifest_path) 
   // The format first, so that a manifest of another version gets the version message.
   if (!j.contains("format")) cx.fail("format", "missing required field 'format'; expected \"aerorom-case/1\"");
   if (!j["format"].is_string() || j["format"].get<std::string>() != "aerorom-case/1")
-    cx.fail("format", fmt::format("unsupported format {}; expected \"aerorom-case/1\"", j["format"].dump()));
+    cx.fail("format", fmt::format("unsupported format {}; expected \"aerorom-case/1\"", shown(j["format"])));
   cx.check_keys(j, "",
-                {"format", "name", "airfoil", "description", "chord_m", "speed_of_sound_mps", "control_surface",
-                 "loads", "runs"},
+                {"format", "name", "airfoil", "description", "chord_m", "speed_of_sound_mps", "reynolds",
+                 "control_surface", "loads", "runs"},
                 {"name", "chord_m", "speed_of_sound_mps", "runs"});
 
   c.name = cx.string(j, "name", "name");
@@ -187,46 +325,15 @@ Case parse_case(const std::string& json_text, const std::string& manifest_path) 
   c.speed_of_sound_mps = cx.number(j, "speed_of_sound_mps", "speed_of_sound_mps");
   if (!(c.speed_of_sound_mps > 0))
     cx.fail("speed_of_sound_mps", fmt::format("speed of sound {} m/s; expected > 0", c.speed_of_sound_mps));
-
-  if (j.contains("control_surface")) {
-    const json& cs = j["control_surface"];
-    if (!cs.is_object())
-      cx.fail("control_surface", "expected an object {\"type\": none | plain_flap | microflap, \"x_c\": ...}");
-    cx.check_keys(cs, "control_surface", {"type", "x_c"}, {"type"});
-    c.control_surface = cx.string(cs, "control_surface.type", "type");
-    if (c.control_surface != "none" && c.control_surface != "plain_flap" && c.control_surface != "microflap")
-      cx.fail("control_surface.type",
-              fmt::format("unknown control surface '{}'; expected none, plain_flap or microflap", c.control_surface));
-    if (c.control_surface != "none") {
-      if (!cs.contains("x_c"))
-        cx.fail("control_surface.x_c",
-                fmt::format("missing required field 'x_c' (chordwise {} position, fraction of c)",
-                            c.control_surface == "plain_flap" ? "hinge" : "microflap"));
-      c.control_x_c = cx.number(cs, "control_surface.x_c", "x_c");
-      if (!(c.control_x_c > 0 && c.control_x_c < 1))
-        cx.fail("control_surface.x_c", fmt::format("x_c = {}; expected a chord fraction in (0, 1)", c.control_x_c));
-    } else if (cs.contains("x_c")) {
-      cx.fail("control_surface.x_c", "x_c given but the control surface type is none");
-    }
+  if (j.contains("reynolds")) {
+    c.reynolds = cx.number(j, "reynolds", "reynolds");
+    if (!(*c.reynolds >= 1e2 && *c.reynolds <= 1e10))
+      cx.fail("reynolds", fmt::format("Reynolds number {}; expected the chord Reynolds number U c / nu in [1e2, 1e10]",
+                                      *c.reynolds));
   }
-  const bool has_cs = c.control_surface != "none";
 
-  if (j.contains("loads")) {
-    const json& l = j["loads"];
-    if (!l.is_array() || l.empty()) cx.fail("loads", "expected a non-empty array of cl, cm, cd, chm");
-    for (std::size_t i = 0; i < l.size(); ++i) {
-      std::string w = fmt::format("loads[{}]", i);
-      if (!l[i].is_string()) cx.fail(w, fmt::format("expected one of cl, cm, cd, chm, found {}", l[i].dump()));
-      auto s = l[i].get<std::string>();
-      if (!parse_load(s)) cx.fail(w, fmt::format("unknown load '{}'; expected one of cl, cm, cd, chm", s));
-      for (const auto& prev : c.loads)
-        if (prev == s) cx.fail(w, fmt::format("load '{}' listed twice", s));
-      if (s == "chm" && !has_cs) cx.fail(w, "hinge moment 'chm' needs a control_surface (plain_flap or microflap)");
-      c.loads.push_back(s);
-    }
-  } else {
-    c.loads = {"cl", "cm", "cd"};
-  }
+  parse_control_surface(cx, j, c);
+  parse_loads(cx, j, c);
 
   const json& runs = j["runs"];
   if (!runs.is_array() || runs.empty()) cx.fail("runs", "expected a non-empty array of runs");
@@ -241,120 +348,19 @@ Case parse_case(const std::string& json_text, const std::string& manifest_path) 
     const std::string w = fmt::format("runs[{}]", i);
     const json& rj = runs[i];
     if (!rj.is_object()) cx.fail(w, "expected a run object {\"file\": ..., \"mach\": ..., ...}");
-    cx.check_keys(rj, w,
-                  {"file", "format", "mach", "alpha_deg", "k", "motion", "pitch_axis_c", "amplitude_deg",
-                   "amplitude_c", "phase_deg", "delta_mean", "moment_ref_c", "t0_s", "time_step_s"},
-                  {"file", "mach"});
-    CaseRun r;
+    CaseRun r = parse_run(cx, rj, w, c);
     r.index = i;
-    r.file = cx.string(rj, field(w, "file"), "file");
-    if (r.file.empty()) cx.fail(field(w, "file"), "empty file name");
-    if (rj.contains("format")) {
-      auto s = cx.string(rj, field(w, "format"), "format");
-      auto f = parse_run_format(s);
-      if (!f) cx.fail(field(w, "format"), fmt::format("unknown format '{}'; expected one of {}", s, join(kFormatNames)));
-      r.format = *f;
-    }
     const bool polar = r.format == RunFormat::polar;
-    const bool foreign = r.format == RunFormat::openfoam || r.format == RunFormat::openfoam_foundation ||
-                         r.format == RunFormat::su2;
-    r.mach = cx.number(rj, field(w, "mach"), "mach");
-    if (!(r.mach > 0 && r.mach < 1))
-      cx.fail(field(w, "mach"), fmt::format("Mach {} is outside (0, 1); expected a subsonic freestream Mach number", r.mach));
-    if (rj.contains("alpha_deg")) {
-      r.alpha_deg = cx.number(rj, field(w, "alpha_deg"), "alpha_deg");
-    } else if (!polar) {
-      cx.fail(field(w, "alpha_deg"), "missing required field 'alpha_deg' (mean angle of attack, deg)");
-    }
-    if (rj.contains("motion")) {
-      auto s = cx.string(rj, field(w, "motion"), "motion");
-      auto m = parse_motion_kind(s);
-      if (!m)
-        cx.fail(field(w, "motion"), fmt::format("unknown motion '{}'; expected one of {}", s, join(kMotionKindNames)));
-      r.motion = *m;
-    } else if (!polar) {
-      cx.fail(field(w, "motion"), fmt::format("missing required field 'motion'; expected one of {}", join(kMotionKindNames)));
-    }
-    if (polar && r.motion != MotionKind::steady)
-      cx.fail(field(w, "motion"), "a polar file holds static data: motion must be \"steady\"");
-    if (rj.contains("k")) {
-      r.k = cx.number(rj, field(w, "k"), "k");
-      if (!(*r.k > 0)) cx.fail(field(w, "k"), fmt::format("reduced frequency {}; expected k > 0", *r.k));
-      if (r.motion == MotionKind::steady)
-        cx.fail(field(w, "k"), "k given for a steady run; remove it or give an oscillatory motion");
-    } else if (is_oscillatory(r.motion)) {
-      cx.fail(field(w, "k"), fmt::format("missing reduced frequency k (> 0), required for motion '{}'", name(r.motion)));
-    }
-    auto opt = [&](const char* key, std::optional<double>& dst) {
-      if (rj.contains(key)) dst = cx.number(rj, field(w, key), key);
-    };
-    auto num = [&](const char* key, double& dst) {
-      if (rj.contains(key)) dst = cx.number(rj, field(w, key), key);
-    };
-    num("pitch_axis_c", r.pitch_axis_c);
-    opt("amplitude_deg", r.amplitude_deg);
-    opt("amplitude_c", r.amplitude_c);
-    opt("phase_deg", r.phase_deg);
-    num("delta_mean", r.delta_mean);
-    if (rj.contains("moment_ref_c")) {
-      r.moment_ref_c = cx.number(rj, field(w, "moment_ref_c"), "moment_ref_c");
-      r.moment_ref_c_given = true;
-    }
-    num("t0_s", r.t0_s);
-    opt("time_step_s", r.time_step_s);
-    if (r.amplitude_deg && !(*r.amplitude_deg > 0))
-      cx.fail(field(w, "amplitude_deg"), fmt::format("amplitude {} deg; expected > 0 (use phase_deg for sign)", *r.amplitude_deg));
-    if (r.amplitude_c && !(*r.amplitude_c > 0))
-      cx.fail(field(w, "amplitude_c"), fmt::format("amplitude {} c; expected > 0 (use phase_deg for sign)", *r.amplitude_c));
-    if (r.time_step_s && !(*r.time_step_s > 0))
-      cx.fail(field(w, "time_step_s"), fmt::format("time step {} s; expected > 0", *r.time_step_s));
-    if (r.time_step_s && r.format != RunFormat::su2)
-      cx.fail(field(w, "time_step_s"), "time_step_s is only used for format \"su2\" (history without Cur_Time)");
-
-    // Control surface consistency.
-    const auto& cs = c.control_surface;
-    if (r.motion == MotionKind::flap && cs != "plain_flap")
-      cx.fail(field(w, "motion"), fmt::format("motion 'flap' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
-    if (r.motion == MotionKind::microflap && cs != "microflap")
-      cx.fail(field(w, "motion"), fmt::format("motion 'microflap' needs control_surface.type \"microflap\" (case has '{}')", cs));
-    if (r.motion == MotionKind::D0 && !has_cs)
-      cx.fail(field(w, "motion"), "motion 'D0' needs a control_surface (plain_flap or microflap)");
-    if (r.motion == MotionKind::D1 && cs != "plain_flap")
-      cx.fail(field(w, "motion"), fmt::format("motion 'D1' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
-    if (r.delta_mean != 0 && !has_cs)
-      cx.fail(field(w, "delta_mean"), "delta_mean given but the case has no control_surface");
-
-    // Foreign formats carry no motion columns: the motion must be described analytically.
-    if (foreign) {
-      switch (r.motion) {
-        case MotionKind::pitch:
-        case MotionKind::flap:
-          if (!r.amplitude_deg)
-            cx.fail(field(w, "amplitude_deg"),
-                    fmt::format("missing amplitude_deg: format '{}' has no motion columns, so a {} run must give its "
-                                "amplitude (deg)", name(r.format), name(r.motion)));
-          break;
-        case MotionKind::plunge:
-        case MotionKind::microflap:
-          if (!r.amplitude_c)
-            cx.fail(field(w, "amplitude_c"),
-                    fmt::format("missing amplitude_c: format '{}' has no motion columns, so a {} run must give its "
-                                "amplitude (fraction of chord)", name(r.format), name(r.motion)));
-          break;
-        case MotionKind::steady: break;
-        default:
-          cx.fail(field(w, "motion"),
-                  fmt::format("motion '{}' needs recorded motion columns; format '{}' has none (use pitch, plunge, flap, "
-                              "microflap or steady, or convert the run to our csv format)", name(r.motion), name(r.format)));
-      }
-    }
 
     std::filesystem::path p(r.file);
     r.path = (p.is_absolute() ? p : dir / p).lexically_normal().string();
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(r.path, ec))
-      cx.fail(field(w, "file"), fmt::format("file '{}' not found (looked for {}; paths are relative to the manifest)",
-                                            r.file, r.path));
+    if (!std::filesystem::is_regular_file(r.path, ec)) {
+      const int err = std::filesystem::exists(r.path, ec) ? (std::filesystem::is_directory(r.path, ec) ? EISDIR : 0)
+                                                          : (::access(r.path.c_str(), F_OK) == 0 ? 0 : errno);
+      cx.fail(field(w, "file"), fmt::format("{}: {} (paths are relative to the manifest)", display_path(r.path),
+                                            err ? open_error_text(r.path, err) : "not a regular file"));
+    }
 
     if (const auto [same, fresh_file] = seen_file.try_emplace(r.path, i); !fresh_file)
       cx.fail(w, fmt::format("duplicate of runs[{}] (the same file {}); expected each run once", same->second, r.file));
@@ -376,11 +382,7 @@ Case parse_case(const std::string& json_text, const std::string& manifest_path) 
 }
 
 Case load_case(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the case manifest (file missing or unreadable)");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_case(ss.str(), path);
+  return parse_case(read_text_file(path, 64u << 20, "case manifest"), path);
 }
 
 }  // namespace aerorom

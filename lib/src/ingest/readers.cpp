@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "aerorom/error.hpp"
+#include "aerorom/safety.hpp"
 #include "aerorom/timehistory.hpp"
 
 namespace aerorom {
@@ -43,10 +44,21 @@ std::string_view read_file(const std::string& path) {
     }
   } f{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
   struct stat st {};
-  if (f.fd < 0 || ::fstat(f.fd, &st) != 0) throw InputError(path, "", "cannot open the file (missing or unreadable)");
+  if (f.fd < 0) throw InputError(path, "", open_error_text(path, errno));
+  if (::fstat(f.fd, &st) != 0) throw InputError(path, "", "cannot stat the file");
+  if (S_ISDIR(st.st_mode)) throw InputError(path, "", "is a directory, expected a time-history file");
+  if (!S_ISREG(st.st_mode)) throw InputError(path, "", "is not a regular file (a device or pipe?)");
+  note_input(path);
+  const auto size = static_cast<std::size_t>(std::max<off_t>(st.st_size, 0));
+  constexpr std::size_t kLineCap = 1u << 16;  // no header or data line is longer than 64 KiB
+  if (size > kLineCap) {  // refuse a file without line breaks before reading all of it
+    char head[kLineCap];
+    const ssize_t r = ::pread(f.fd, head, kLineCap, 0);
+    if (r > 0 && std::memchr(head, '\n', static_cast<std::size_t>(r)) == nullptr)
+      throw InputError(path, "line 1", fmt::format("longer than {} bytes: not a text table (binary file?)", kLineCap));
+  }
   thread_local std::unique_ptr<char[]> buf;
   thread_local std::size_t cap = 0;
-  const auto size = static_cast<std::size_t>(std::max<off_t>(st.st_size, 0));
   if (cap < size) {
     cap = std::max(size, 2 * cap);
     buf.reset(new char[cap]);  // default-initialised: not zero-filled
@@ -60,7 +72,9 @@ std::string_view read_file(const std::string& path) {
     got += static_cast<std::size_t>(r);
   }
   if (got == 0) throw InputError(path, "", "empty file; expected a header line and data rows");
-  return {buf.get(), got};
+  std::string_view text(buf.get(), got);
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // UTF-8 byte-order mark
+  return text;
 }
 
 bool blank(char ch) { return ch == ' ' || ch == '\t' || ch == '\r'; }
@@ -234,13 +248,13 @@ void parse_rows(const std::string& file, Lines& ln, bool whitespace, bool skip_h
         if (cell.empty() && !whitespace && p == end)
           throw InputError(file, fmt::format("line {}", ln.line),
                            fmt::format("{} columns; expected {} as in the header", col, nc));
-        throw InputError(file, fmt::format("line {}, column {}", ln.line, t.names[col]),
-                         fmt::format("'{}' is not a number; expected a decimal number", cell));
+        throw InputError(file, fmt::format("line {}, column {}", ln.line, sanitized(t.names[col])),
+                         fmt::format("{} is not a number; expected a decimal number", aerorom::quoted(cell)));
       }
       if (!std::isfinite(v))
-        throw InputError(file, fmt::format("line {}, column {}", ln.line, t.names[col]),
-                         fmt::format("value '{}' is NaN or infinite; expected a finite number",
-                                     std::string_view(p, static_cast<std::size_t>(q - p))));
+        throw InputError(file, fmt::format("line {}, column {}", ln.line, sanitized(t.names[col])),
+                         fmt::format("value {} is NaN or infinite; expected a finite number",
+                                     aerorom::quoted(std::string_view(p, static_cast<std::size_t>(q - p)))));
       t.cols[col].push_back(v);
       p = after;
       if (!whitespace) {
@@ -327,7 +341,7 @@ TimeHistory read_csv_history(const std::string& path, const std::string& control
                                                             "microflap_c", "cl", "cm", "cd", "chm", "mach", ""};
     if (n.empty() || std::find(known.begin(), known.end() - 1, n) == known.end() - 1)
       throw InputError(path, fmt::format("line {}, column {}", ln.line, i + 1),
-                       fmt::format("unknown column '{}'; expected {}", n, expected));
+                       fmt::format("unknown column {}; expected {}", aerorom::quoted(n), expected));
     for (std::size_t j = 0; j < i; ++j)
       if (t.names[j] == n)
         throw InputError(path, fmt::format("line {}, column {}", ln.line, n), "column appears twice in the header");
@@ -407,7 +421,7 @@ TimeHistory read_openfoam(const std::string& path) {
       auto r = fast_float::from_chars(p, e, out[static_cast<std::size_t>(i)]);
       if (r.ec != std::errc() || r.ptr == p)
         throw InputError(path, fmt::format("line {}, header {}", ln.line, key),
-                         fmt::format("'{}' is not a vector; expected (x y z)", v));
+                         fmt::format("{} is not a vector; expected (x y z)", aerorom::quoted(v)));
       p = r.ptr;
     }
     return out;
@@ -418,7 +432,7 @@ TimeHistory read_openfoam(const std::string& path) {
     auto r = fast_float::from_chars(v.data(), v.data() + v.size(), d);
     if (r.ec != std::errc() || r.ptr == v.data())
       throw InputError(path, fmt::format("line {}, header {}", ln.line, key),
-                       fmt::format("'{}' is not a number", v));
+                       fmt::format("{} is not a number", aerorom::quoted(v)));
     return d;
   };
   std::size_t data_start = 0, data_line = 0;
@@ -571,12 +585,15 @@ Polar read_polar_csv(const std::string& path) {
     const auto& n = t.names[i];
     if (n != "alpha_deg" && n != "cl" && n != "cm" && n != "cd" && n != "chm")
       throw InputError(path, fmt::format("line {}, column {}", ln.line, i + 1),
-                       fmt::format("unknown column '{}'; expected {}", n, expected));
+                       fmt::format("unknown column {}; expected {}", aerorom::quoted(n), expected));
   }
   const std::size_t ca = need(path, t, "alpha_deg", expected);
   for (auto c : {"cl", "cm", "cd"}) need(path, t, c, expected);
   parse_rows(path, ln, false, true, t);
   require_increasing(path, t, ca);
+  for (std::size_t i = 0; i < t.cols[need(path, t, "cd", expected)].size(); ++i)
+    if (!(t.cols[need(path, t, "cd", expected)][i] > 0))
+      throw InputError(path, fmt::format("data row {}, column cd", i + 1), "drag coefficient <= 0; expected cd > 0");
   Polar p;
   p.file = path;
   p.alpha_deg = std::move(t.cols[ca]);
@@ -586,6 +603,62 @@ Polar read_polar_csv(const std::string& path) {
       p.load.push_back(std::move(t.cols[c]));
     }
   return p;
+}
+
+// Cheap physical plausibility of the loads: drag is positive, and at attached angles it is far
+// below the lift magnitude. Failing either almost always means swapped or mislabelled columns.
+void check_plausible(const TimeHistory& th, const std::string& path, double alpha_deg) {
+  if (!th.has(Load::cd)) return;
+  auto mean_abs = [](const std::vector<double>& v, bool absolute) {
+    double s = 0;
+    for (double x : v) s += absolute ? std::abs(x) : x;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  };
+  const double cd = mean_abs(th.of(Load::cd), false);
+  if (!(cd > 0))
+    throw InputError(path, "column cd", fmt::format("mean drag coefficient {:.4g} <= 0; expected cd > 0 (are the cl / cd "
+                                                    "columns swapped or the drag direction reversed?)", cd));
+  if (!th.has(Load::cl) || std::abs(alpha_deg) > 8) return;
+  const double cl = mean_abs(th.of(Load::cl), true);
+  if (cl > 0.1 && cd > cl)
+    throw InputError(path, "column cd", fmt::format("mean cd {:.4g} exceeds mean |cl| {:.4g} at alpha {:g} deg, an attached "
+                                                    "angle; are the cl / cd columns swapped?", cd, cl, alpha_deg));
+}
+
+// A recorded oscillatory motion must move by more than its own noise, at the frequency its k
+// implies (omega = 2 k U / c). Otherwise the spectra would divide loads by noise, or the harmonic
+// analysis would cut cycles of the wrong length.
+void check_motion(const TimeHistory& th, const CaseRun& run, const Case& c) {
+  const bool pitch = run.motion == MotionKind::pitch, plunge = run.motion == MotionKind::plunge;
+  const bool flap = run.motion == MotionKind::flap || run.motion == MotionKind::microflap;
+  if (!(pitch || plunge || flap) || !run.k || th.time_s.size() < 8) return;
+  const std::vector<double>& x = pitch ? th.alpha_deg : plunge ? th.plunge_c : th.delta;
+  const char* column = pitch ? "alpha_deg" : plunge ? "plunge_c" : "the control deflection";
+  const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+  const double p2p = *hi - *lo, mid = 0.5 * (*hi + *lo);
+  double d2 = 0;
+  for (std::size_t i = 1; i + 1 < x.size(); ++i) d2 += std::pow(x[i + 1] - 2 * x[i] + x[i - 1], 2);
+  const double noise = std::sqrt(d2 / static_cast<double>(x.size() - 2));
+  if (!(p2p > 10 * noise) || p2p == 0)
+    throw InputError(th.file, fmt::format("column {}", column),
+                     fmt::format("a {} run whose motion does not rise above its noise (peak-to-peak {:.3g}, "
+                                 "sample-to-sample noise {:.3g}); the loads cannot be attributed to it",
+                                 name(run.motion), p2p, noise));
+  std::size_t crossings = 0;  // with 10 % hysteresis
+  int side = 0;
+  for (double v : x) {
+    const int s = v > mid + 0.1 * p2p ? 1 : v < mid - 0.1 * p2p ? -1 : 0;
+    if (s != 0 && side != 0 && s != side) ++crossings;
+    if (s != 0) side = s;
+  }
+  const double T = th.time_s.back() - th.time_s.front();
+  const double f_rec = static_cast<double>(crossings) / (2 * T);
+  const double f_k = *run.k * run.mach * c.speed_of_sound_mps / (std::numbers::pi * c.chord_m);
+  if (crossings >= 4 && (f_rec < 0.8 * f_k || f_rec > 1.25 * f_k))
+    throw InputError(th.file, fmt::format("runs[{}].k", run.index),
+                     fmt::format("the recorded motion ({}) oscillates at {:.4g} Hz, but k = {:g} at Mach {:g} means "
+                                 "{:.4g} Hz (omega = 2 k U / c); check the run's k, or the unit of time_s (seconds)",
+                                 column, f_rec, *run.k, run.mach, f_k));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -613,6 +686,8 @@ TimeHistory read_run(const CaseRun& run, const Case& c) {
   }
   if (th.mach.empty()) th.mach.assign(n, run.mach);
   if (n < 3) throw InputError(run.path, "", fmt::format("{} samples; expected at least 3", n));
+  check_plausible(th, run.path, run.alpha_deg);
+  if (!foreign) check_motion(th, run, c);
 
   // Reference checks for OpenFOAM: coefficients are normalised by lRef and magUInf.
   constexpr double kRefRelTol = 1e-2;  // 1 %: header values are written with >= 6 digits

@@ -1,4 +1,4 @@
-// Acceptance tests of the Roger fit (issue 3): manufactured Roger data, exact Theodorsen data,
+// Acceptance tests of the Roger fit: manufactured Roger data, exact Theodorsen data,
 // cost guarantee, data-limited order, equality constraints, Bode start, scheduled response.
 #include <gtest/gtest.h>
 
@@ -18,11 +18,11 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Poles of manufactured data recovered to this relative accuracy (issue 3 acceptance).
+// Poles of manufactured data recovered to this relative accuracy.
 constexpr double kPoleTol = 1e-6;
-// Coefficients of manufactured data recovered to this (relative to max(1, |C|); issue 3).
+// Coefficients of manufactured data recovered to this (relative to max(1, |C|)).
 constexpr double kCoefTol = 1e-8;
-// Exact Theodorsen data, 6 refined poles: max |Q~ - Q| / max|Q| over 0.02..0.2 (issue 3).
+// Exact Theodorsen data, 6 refined poles: max |Q~ - Q| / max|Q| over 0.02..0.2.
 constexpr double kTheodorsenTol = 6e-5;
 // Equality constraint met to round-off (relative to the entry scale).
 constexpr double kConstraintTol = 1e-12;
@@ -109,7 +109,7 @@ TEST(RfaBasis, RogerEvalMatchesBasis) {
   cplx sum = 0;
   for (std::size_t t = 0; t < c.size(); ++t) sum += c[t] * b[t];
   EXPECT_NEAR(std::abs(sum - roger_eval(k, g, c)), 0.0, 1e-15);
-  // ik/(ik + g) = (k^2 + i k g)/(g^2 + k^2) (R3.6)
+  // ik/(ik + g) = (k^2 + i k g)/(g^2 + k^2) (R3.6, docs/references.md)
   EXPECT_NEAR(b[2].real(), k * k / (k * k + 0.05 * 0.05), 1e-15);
   EXPECT_NEAR(b[2].imag(), k * 0.05 / (k * k + 0.05 * 0.05), 1e-15);
   EXPECT_EQ(roger_eval(0.0, g, c), cplx(1.0, 0.0));
