@@ -58,6 +58,10 @@ PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::
   for (std::size_t j = 0; j < g0.size(); ++j) p[j] = std::clamp(S.to_param(g0[j]), -kStartParam, kStartParam);
   ceres::Problem problem;
   for (auto* P : pts) problem.AddResidualBlock(make_point_cost(S, *P, n), nullptr, p.data());
+  for (int j = 0; j < n; ++j) {
+    problem.SetParameterLowerBound(p.data(), j, -kMaxParam);
+    problem.SetParameterUpperBound(p.data(), j, kMaxParam);
+  }
   if (n > 1) {
     const double w = kPenaltyGain * std::sqrt(2 * r.initial_cost) + 1e-12;
     problem.AddResidualBlock(make_distinct_cost(S, n, std::log(o.min_pole_ratio), w), nullptr, p.data());

@@ -16,6 +16,9 @@ namespace aerorom::fitting {
 
 constexpr int kStride = 6;                  // Jet width of the dynamic autodiff
 constexpr double kAtBoundRatio = 1.06;      // a pole within this ratio of a bound is "at" it (report)
+// Bound of the pole parameters in the refinement: sigmoid(-12) = 6e-6 of the log pole range, i.e.
+// a pole within 0.005 % of gamma_min / gamma_max (kept off the flat tail of the sigmoid).
+constexpr double kMaxParam = 12.0;
 // An entry whose |Q| is within this many of its 1-sigma of zero at every data k > 0 is noise only:
 // it does not steer the poles (its coefficients are fitted on the final poles).
 constexpr double kNoiseOnlySigmas = 4.0;
@@ -49,18 +52,26 @@ struct Setup {
   std::vector<Point> points;   // groups of the grid points, in grid order
   std::size_t n_grid = 0;      // grid points
   double gmin = 0, gmax = 0;  // pole bounds (automatic ones resolved from the data band)
-  // Pole parameterisation: log gamma = lg_min + lg_span * sigmoid(p), p unbounded, so
-  // gamma_min < gamma < gamma_max smoothly (no active-bound projections in the trust region).
+  // Pole parameterisation: log gamma = lg_min + lg_span * sigmoid(p), so gamma_min < gamma <
+  // gamma_max smoothly. The sigmoid is evaluated in its overflow-free form on either side of 0,
+  // and the refinement bounds p to +-kMaxParam (where sigmoid is flat a pole would otherwise run
+  // off to p -> -inf with a vanishing gradient and never come back).
   double lg_min = 0, lg_span = 1;
   template <class T>
-  T log_gamma(const T& p) const { return T(lg_min) + T(lg_span) / (T(1.0) + exp(-p)); }
+  T log_gamma(const T& p) const {
+    if (p < T(0.0)) {
+      const T e = exp(p);
+      return T(lg_min) + T(lg_span) * e / (T(1.0) + e);
+    }
+    return T(lg_min) + T(lg_span) / (T(1.0) + exp(-p));
+  }
   double dlog_gamma(double p) const {  // d log gamma / dp
-    const double sg = 1.0 / (1.0 + std::exp(-p));
-    return lg_span * sg * (1.0 - sg);
+    const double e = std::exp(-std::abs(p));
+    return lg_span * e / ((1.0 + e) * (1.0 + e));
   }
   double to_param(double g) const {
     const double sg = std::clamp((std::log(g) - lg_min) / lg_span, 1e-9, 1.0 - 1e-9);
-    return std::log(sg / (1.0 - sg));
+    return std::clamp(std::log(sg / (1.0 - sg)), -kMaxParam, kMaxParam);
   }
 };
 

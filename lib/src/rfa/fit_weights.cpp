@@ -72,11 +72,6 @@ void split_groups(const Spectra& s, const FitOptions& o, Point P, std::vector<Po
     // entries, and the analytic variable-projection Jacobian applies)
     G.uniform = !o.use_uncertainty;
     for (Eigen::Index e = 0; e < G.W.cols() && G.uniform; ++e) G.uniform = (G.W.col(e).array() == G.W(0, e)).all();
-    if (!G.uniform) {  // autodiff path: every entry of the group steers the poles
-      for (std::size_t e = 0; e < E; ++e)
-        if (G.in[e]) G.Wr.col(static_cast<Eigen::Index>(e)) = G.W.col(static_cast<Eigen::Index>(e));
-      std::fill(G.noise_only.begin(), G.noise_only.end(), 0);
-    }
     out.push_back(std::move(G));
   }
 }
