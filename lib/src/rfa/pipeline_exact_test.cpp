@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <numbers>
 
+#include "aerorom/case.hpp"
 #include "aerorom/ingest.hpp"
 #include "aerorom/model_table.hpp"
+#include "aerorom/report.hpp"
 #include "aerorom/rfa.hpp"
 #include "aerorom/theory.hpp"
 #include "spectral/thin_airfoil_case.hpp"
@@ -28,27 +30,37 @@ struct PathResult {
   double zero_w1_error = 0; // |Re Q_cl,W1(0) - 2 pi| / 2 pi
   double band_error = 0;    // max |Q~ - Q_exact| / 2 pi over k in [0.02, 0.2] (data k and between)
   std::string worst;
+  Spectra spectra;
   FitSummary fit;
+  ModelData model;
 };
+
+PathResult run_path(const ThinAirfoilCase& c, const std::string& label, const FitOptions& fo);
 
 const char* tag(StartTransient s) { return s == StartTransient::none ? "none" : s == StartTransient::fast ? "fast" : "slow"; }
 
 PathResult run_path(const ThinAirfoilCase& c, const std::string& label, int poles) {
+  FitOptions fo;
+  fo.n_poles = poles;
+  return run_path(c, label, fo);
+}
+
+PathResult run_path(const ThinAirfoilCase& c, const std::string& label, const FitOptions& fo) {
   const fs::path dir = fs::temp_directory_path() / ("aerorom_pipeline_exact_" + label);
   const std::string manifest = c.write(dir);
   IngestOptions io;
   io.threads = 2;
   IngestSummary isum;
-  const Spectra s = ingest(manifest, io, &isum);
   PathResult r;
+  r.spectra = ingest(manifest, io, &isum);
+  const Spectra& s = r.spectra;
   for (std::size_t q = 1; q < s.k.size(); ++q)
     for (std::size_t l = 0; l < 2; ++l)
       for (std::size_t h = 0; h < 2; ++h)
         r.ingest_error = std::max(r.ingest_error, std::abs(s.Q(0, 0, q, l, h) - thin_airfoil_q(s.k[q], s.loads[l], s.motions[h])) / kTwoPi);
   r.zero_w1_error = std::abs(s.Q(0, 0, 0, 0, 1).real() - kTwoPi) / kTwoPi;
-  FitOptions fo;
-  fo.n_poles = poles;
-  const ModelData m = fit(s, fo, &r.fit);
+  r.model = fit(s, fo, &r.fit);
+  const ModelData& m = r.model;
   std::vector<double> kb;
   for (double k = 0.02; k <= 0.2 + 1e-12; k += 0.005) kb.push_back(k);
   const FrequencyResponse fr = frequency_response(m, c.mach, c.alpha0, kb);
@@ -59,8 +71,8 @@ PathResult run_path(const ThinAirfoilCase& c, const std::string& label, int pole
         if (e > r.band_error)
           r.band_error = e, r.worst = fmt::format("{}/{} at k = {:g}", name(fr.loads[l]), name(fr.motions[h]), kb[q]);
       }
-  std::printf("%s: ingest %.3g, Q_cl,W1(0) %.3g, 6-pole band error %.3g (%s); %s, %d iterations; poles %s\n", label.c_str(),
-              r.ingest_error, r.zero_w1_error, r.band_error, r.worst.c_str(), r.fit.termination.c_str(), r.fit.iterations,
+  std::printf("%s: ingest %.3g, Q_cl,W1(0) %.3g, %d-pole band error %.3g (%s); %s, %d iterations; poles %s\n", label.c_str(),
+              r.ingest_error, r.zero_w1_error, m.n_poles, r.band_error, r.worst.c_str(), r.fit.termination.c_str(), r.fit.iterations,
               fmt::format("{}", fmt::join(r.fit.final_poles.at(0), ", ")).c_str());
   fs::remove_all(dir);
   return r;
@@ -97,4 +109,73 @@ TEST_P(PipelineExact, NoiseFreeIngestExactWhateverTheStart) {
   c.start = GetParam();
   const PathResult r = run_path(c, std::string("exact_") + tag(GetParam()), 6);
   EXPECT_LE(r.ingest_error, 1e-8);
+}
+
+// Two pitch runs at different amplitudes (1 and 2 deg) at every (M, alpha, k), with the plunge
+// run: the three are one least-squares stack of the motion matrix. Noise-free, the stacked Q is
+// exact (each run normalised by its own recorded motion); with noise, the 2-deg run lowers the
+// uncertainty of every cl/cm entry below that of the 1-deg pitch and plunge pair alone; the
+// default 6-pole fit of the stack reaches the band accuracy.
+TEST(PipelineExactStack, TwoPitchAmplitudesInOneLeastSquaresFit) {
+  ThinAirfoilCase c;
+  c.extra_pitch_amplitudes = {2.0};
+  const PathResult exact = run_path(c, "stack_exact", 6);
+  EXPECT_LE(exact.ingest_error, 1e-8);
+  c.noise = 2e-6;
+  const PathResult stacked = run_path(c, "stack_noisy", 6);
+  c.extra_pitch_amplitudes.clear();
+  const PathResult single = run_path(c, "stack_single", 6);
+  const Spectra &a = stacked.spectra, &b = single.spectra;
+  ASSERT_EQ(a.uncertainty.shape, a.Q.shape);
+  ASSERT_EQ(b.uncertainty.shape, b.Q.shape);
+  // mean of sigma(stacked) / sigma(pair) over k > 0 and cl/cm, per motion column
+  double mean_ratio[2] = {0, 0};
+  const double count = 2.0 * static_cast<double>(a.k.size() - 1);
+  for (std::size_t q = 1; q < a.k.size(); ++q)
+    for (std::size_t l = 0; l < 2; ++l)
+      for (std::size_t h = 0; h < 2; ++h) mean_ratio[h] += a.uncertainty(0, 0, q, l, h) / b.uncertainty(0, 0, q, l, h) / count;
+  std::printf("uncertainty stacked / pair, mean: W0 %.3f, W1 %.3f\n", mean_ratio[0], mean_ratio[1]);
+  // W1 is separated from the pitch runs: with the 2-deg run the pitch noise variance drops to
+  // 1 / (1 + 2^2), the plunge run's share stays, sigma ~ sqrt((1/5 + 1) / 2) = 0.77; W0 comes
+  // from the plunge run and keeps its sigma (each estimate scatters by ~20 %, the mean less)
+  EXPECT_LT(mean_ratio[1], 0.88);
+  EXPECT_LT(mean_ratio[0], 1.15);
+  EXPECT_LE(stacked.band_error, kBandTol) << stacked.worst;
+}
+
+// An unseen multi-harmonic pitch motion (fundamental k = 0.05, harmonics 1-3) reaching 0.5 deg
+// past the steady data (alpha 0..4 deg): the default fit and the default (nonlinear static)
+// form, run through validate, against the exact periodic thin-airfoil response.
+TEST(PipelineExactValidate, MultiHarmonicPastTheSteadyData) {
+  ThinAirfoilCase c;
+  c.noise = 2e-6;
+  c.start = StartTransient::fast;
+  PathResult r = run_path(c, "validate_fit", FitOptions{});
+  std::vector<ThinAirfoilCase::Harmonic> h = {{1, 1.6, 0.0}, {2, 0.6, 0.5}, {3, 0.35, 1.1}};
+  // scale the amplitudes so that the motion peaks at alpha0 + 2.5 deg = 4.5 deg
+  double peak = 0;
+  for (int i = 0; i < 20000; ++i) {
+    double a = 0;
+    for (const auto& x : h) a += x.amp_deg * std::sin(x.order * 2 * std::numbers::pi * i / 20000 + x.phase_rad);
+    peak = std::max(peak, a);
+  }
+  for (auto& x : h) x.amp_deg *= 2.5 / peak;
+  const fs::path dir = fs::temp_directory_path() / "aerorom_pipeline_exact_validate";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const Case vc = load_case(c.write_general(dir, 0.05, h, 800));
+  ValidateOptions o;
+  o.output_dir = (dir / "report").string();
+  o.plots = false;
+  const ValidateReport v = validate(r.model, vc, o);
+  ASSERT_EQ(v.runs.size(), 1u);
+  const RunReport& run = v.runs[0];
+  ASSERT_EQ(run.loads.at(0), "cl");
+  ASSERT_TRUE(run.metrics[0].nrmse_pct);
+  std::printf("multi-harmonic pitch to 4.5 deg, %d poles: cl NRMSE %.4f %%, cm NRMSE %.4f %%\n", r.model.n_poles,
+              *run.metrics[0].nrmse_pct, run.metrics[1].nrmse_pct.value_or(-1));
+  EXPECT_LE(*run.metrics[0].nrmse_pct, 0.3);
+  ASSERT_TRUE(run.quasi_steady[0] && run.quasi_steady[0]->nrmse_pct);
+  EXPECT_FALSE(run.rom_loses(0));
+  fs::remove_all(dir);
 }

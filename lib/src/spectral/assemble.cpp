@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
+#include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
 
 #include "aerorom/error.hpp"
@@ -12,6 +13,10 @@ namespace {
 // A motion column takes part in an undetermined direction when its component in a null
 // (or near-null) right singular vector exceeds this.
 constexpr double kNullComponent = 0.3;
+// An over-determined point's misfit enters the uncertainty only when the runs disagree beyond
+// their own noise: a chi-square test at this confidence (a consistent stack, e.g. two pitch
+// amplitudes of a linear system, then keeps the lower uncertainty its extra runs give).
+constexpr double kMisfitConfidence = 0.999;
 
 std::string run_list(const std::vector<PointRun>& runs) {
   std::string s;
@@ -90,7 +95,16 @@ PointSolution solve_point(const std::string& where, const std::vector<PointRun>&
     }
     Eigen::VectorXcd q = P * f;
     double resvar = 0;
-    if (R > m) resvar = (H * q - f).squaredNorm() / static_cast<double>(R - m);
+    if (R > m) {
+      // E|r|^2 of the residual r = (I - H P) f from the runs' own noise, against the actual
+      // |r|^2: 2 (R - m) |r|^2 / E|r|^2 ~ chi-square with 2 (R - m) degrees of freedom
+      const double rss = (H * q - f).squaredNorm();
+      const CMat Mres = CMat::Identity(R, R) - H * P;
+      const double expected = (Mres.cwiseAbs2() * s.cwiseAbs2()).sum();
+      const double dof = 2.0 * static_cast<double>(R - m);
+      const double limit = boost::math::quantile(boost::math::chi_squared(dof), kMisfitConfidence) / dof;
+      if (expected > 0 ? rss > limit * expected : rss > 0) resvar = rss / static_cast<double>(R - m);
+    }
     for (Eigen::Index j = 0; j < m; ++j) {
       double v = 0;
       for (Eigen::Index r = 0; r < R; ++r) v += std::norm(P(j, r)) * s(r) * s(r);

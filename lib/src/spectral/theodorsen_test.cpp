@@ -122,3 +122,25 @@ TEST(SpectralAssemble, PitchAloneCannotSeparateW0AndW1) {
     EXPECT_NE(std::string(e.what()).find("condition number"), std::string::npos) << e.what();
   }
 }
+
+// An over-determined point (pitch at two amplitudes and plunge): runs that agree within their
+// noise keep the propagated uncertainty; a second pitch amplitude whose response is off by 100 x
+// its noise (a nonlinear response) raises sigma of every entry it enters to cover the misfit.
+TEST(SpectralAssemble, MisfitOfAStackEntersSigmaOnlyBeyondTheNoise) {
+  Synth s;
+  const std::vector<Motion> mo = {Motion::W0, Motion::W1};
+  Synth big = s;
+  big.A *= 2;
+  std::vector<PointRun> runs = {run(s, 0.1, true, 3), run(big, 0.1, true, 4), run(s, 0.1, false, 5)};
+  const PointSolution ok = solve_point("p", runs, 2, mo, 1e6);
+  // propagated only: sum_r |P_jr|^2 sigma_r^2 (what the runs' noise gives)
+  const PointSolution pair = solve_point("p", {runs[0], runs[2]}, 2, mo, 1e6);
+  for (std::size_t e = 0; e < 4; ++e) EXPECT_LE(ok.sigma[e], 1.1 * pair.sigma[e]) << e;
+  EXPECT_LT(ok.sigma[1], 0.9 * pair.sigma[1]);  // cl/W1: the larger pitch run adds information
+  runs[1].UF[0] *= 1.0 + 100 * runs[1].sigma[0] / std::abs(runs[1].UF[0]);  // cl of the 2-deg run off
+  const PointSolution off = solve_point("p", runs, 2, mo, 1e6);
+  const auto exact = thin_airfoil(0.1);
+  EXPECT_GT(off.sigma[1], 10 * ok.sigma[1]);
+  EXPECT_LE(std::abs(off.Q[1] - exact[1]), 3 * off.sigma[1]);  // the misfit is covered
+  EXPECT_EQ(off.sigma[2], ok.sigma[2]);                        // cm: the runs still agree
+}

@@ -99,6 +99,46 @@ struct ThinAirfoilCase {
                      chord, sound, with_cd ? R"("cl", "cm", "cd")" : R"("cl", "cm")", runs);
     return manifest.string();
   }
+
+  /// One harmonic of an unseen pitch motion about c/4: amp_deg sin(order w t + phase_rad).
+  struct Harmonic {
+    int order = 1;
+    double amp_deg = 0, phase_rad = 0;
+  };
+  /// Writes the pitch motion alpha = alpha0 + sum_j harmonic_j (fundamental k, `cycles` cycles of
+  /// `steps_per_cycle` steps) as a "general" run `general.csv` with its exact periodic
+  /// thin-airfoil loads (the superposition of the harmonics' responses; cd constant, no noise,
+  /// no start transient), and a validation manifest `validation.json` naming it, into dir (which
+  /// must exist). Returns the manifest path.
+  std::string write_general(const std::filesystem::path& dir, double k, const std::vector<Harmonic>& harmonics,
+                            int steps_per_cycle) const {
+    constexpr double kPi = std::numbers::pi, kDeg = kPi / 180;
+    const double U = mach * sound, b = chord / 2, w = k * U / b, dt = 2 * kPi / w / steps_per_cycle;
+    std::ofstream o(dir / "general.csv");
+    o << (with_cd ? "time_s,alpha_deg,plunge_c,cl,cm,cd\n" : "time_s,alpha_deg,plunge_c,cl,cm\n");
+    for (int i = 0; i <= cycles * steps_per_cycle; ++i) {
+      const double t = i * dt;
+      double alpha = alpha0, cl = 2 * kPi * alpha0 * kDeg, cm = 0;
+      for (const auto& h : harmonics) {
+        const double wj = h.order * w, kj = h.order * k, A = h.amp_deg * kDeg;
+        alpha += h.amp_deg * std::sin(wj * t + h.phase_rad);
+        // A sin(wj t + phi) = Re(-i A e^{i phi} e^{i wj t}): W0 = U alpha, W1 = b alphadot
+        const cplx ph = std::exp(cplx(0, h.phase_rad)), e = std::exp(cplx(0, wj * t));
+        const cplx H0 = U * A * cplx(0, -1) * ph, H1 = b * A * wj * ph;
+        cl += std::real((thin_airfoil_q(kj, Load::cl, Motion::W0) * H0 + thin_airfoil_q(kj, Load::cl, Motion::W1) * H1) * e) / U;
+        cm += std::real((thin_airfoil_q(kj, Load::cm, Motion::W0) * H0 + thin_airfoil_q(kj, Load::cm, Motion::W1) * H1) * e) / U;
+      }
+      o << fmt::format("{:.17g},{:.17g},0,{:.17g},{:.17g}", t, alpha, cl, cm);
+      o << (with_cd ? fmt::format(",{:.17g}\n", cd) : std::string("\n"));
+    }
+    const auto manifest = dir / "validation.json";
+    std::ofstream m(manifest);
+    m << fmt::format(R"({{"format": "aerorom-case/1", "name": "thin-airfoil-validation", "airfoil": "flat plate",
+  "chord_m": {}, "speed_of_sound_mps": {}, "loads": [{}], "runs": [
+{{"file": "general.csv", "mach": {}, "alpha_deg": {}, "k": {}, "motion": "general"}}]}})",
+                     chord, sound, with_cd ? R"("cl", "cm", "cd")" : R"("cl", "cm")", mach, alpha0, k);
+    return manifest.string();
+  }
 };
 
 }  // namespace aerorom::testing
