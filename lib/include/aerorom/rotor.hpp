@@ -233,6 +233,59 @@ RotorSolution solve_rotor(const RotorConfig& cfg,
                           const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
                           const RotorOptions& options, const TrimState* start = nullptr);
 
+/// What a re-trim starts from: an earlier solution's trim, its trim Jacobian and its periodic
+/// blade state. Taken from RotorSolver::warm_start(); a default-constructed one is a cold start.
+struct RotorWarmStart {
+  bool valid = false;             // false: the default start (initial trim estimate, blade at rest)
+  TrimState trim;
+  Eigen::MatrixXd jacobian;       // trim Jacobian (residuals / C_W per unknown); empty = finite differences
+  std::vector<double> blade;      // state of the coupled blade at psi = 0 (modal and aerodynamic states)
+};
+
+/// The N_b/rev hub loads of one re-trimmed periodic solution (non-dimensional, as RotorSolution).
+struct RotorVibration {
+  std::array<Harmonic, 6> hub{};  // FHX, FHY, FHZ, MHX, MHY, MHZ
+  double J = 0;                   // vibration_objective(hub)
+  bool converged = false;         // trim to trim_tolerance and periodic to periodicity
+  double residual_max = 0, periodicity = 0;
+  int trim_iterations = 0, revolutions = 0, jacobians = 0;
+  TrimState trim;
+  /// {FHX cos, FHX sin, FHY cos, FHY sin, ..., MHZ cos, MHZ sin} (12 values).
+  Eigen::VectorXd vector() const;
+};
+
+/// One operating point of a rotor kept between solutions (modes, blade model, last periodic
+/// state and trim Jacobian), for repeated re-trims with changed control-surface deflections.
+/// A re-trim warm-started from a nearby solution reuses its Jacobian (Broyden updates, no finite
+/// differences unless a step diverges) and its periodic blade state. Not thread-safe.
+class RotorSolver {
+ public:
+  RotorSolver(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+              const RotorOptions& options);
+  ~RotorSolver();
+  RotorSolver(const RotorSolver&) = delete;
+  RotorSolver& operator=(const RotorSolver&) = delete;
+
+  /// Deflections of the control surfaces for the next solves: `offset`, `cos_n`, `sin_n` of each
+  /// entry (one per surface of the config, in its order; name, geometry and table are ignored).
+  /// Throws Error for a wrong count or non-finite values (nothing changed then).
+  void set_deflections(const std::vector<ControlSurface>& surfaces);
+  const std::vector<ControlSurface>& deflections() const;
+
+  /// Re-trim and solve the periodic response from `start` (null: from this solver's last
+  /// solution, or the default start before the first). Returns the N_b/rev hub loads.
+  RotorVibration vibration(const RotorWarmStart* start = nullptr);
+  /// As vibration(), with the full solution (time histories, section loads).
+  RotorSolution solve(const RotorWarmStart* start = nullptr);
+  /// The warm start of the last solution (invalid before the first solve).
+  RotorWarmStart warm_start() const;
+  const BladeModes& modes() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Write trim.csv, blade.csv, sections.csv, hub.csv (atomically) and, unless plots is false,
 /// gnuplot figures (tip response, section lift over (r, psi), 4/rev hub-load bars) into `dir`.
 void write_rotor_outputs(const RotorSolution& s, const std::string& dir, bool plots = true);

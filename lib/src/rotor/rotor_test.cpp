@@ -10,7 +10,7 @@
 using namespace aerorom;
 
 namespace {
-// Quasi-steady thin-airfoil table: static cl = 2 pi alpha (no Mach dependence), cm = cd = 0,
+// Quasi-steady thin-airfoil table: static cl = 2 pi alpha + 10 delta (no Mach dependence), cm = cd = 0,
 // every Roger coefficient zero, so the section loads are exactly blade-element theory.
 std::shared_ptr<const ModelTable> thin_airfoil_table() {
   ModelData m = table_testing::make_test_model(false);
@@ -23,7 +23,8 @@ std::shared_ptr<const ModelTable> thin_airfoil_table() {
   s.values = NdArray<double>({s.mach.size(), s.alpha_deg.size(), s.delta.size(), 3});
   for (std::size_t i = 0; i < s.mach.size(); ++i)
     for (std::size_t j = 0; j < s.alpha_deg.size(); ++j)
-      for (std::size_t d = 0; d < 2; ++d) s.values(i, j, d, 0) = 2 * std::numbers::pi * s.alpha_deg[j] * std::numbers::pi / 180;
+      for (std::size_t d = 0; d < 2; ++d)  // microflap: cl rises by 10 per unit height / chord
+        s.values(i, j, d, 0) = 2 * std::numbers::pi * s.alpha_deg[j] * std::numbers::pi / 180 + 10 * s.delta[d];
   return std::make_shared<const ModelTable>(std::move(m));
 }
 }  // namespace
@@ -82,4 +83,53 @@ TEST(RotorConfigCheck, RejectsBadValuesNamingTheField) {
   o.steps_per_rev = 360;
   o.mu = 0.7;
   EXPECT_THROW(o.validate(4), Error);
+}
+
+TEST(RotorSolverApi, WarmStartedRetrimWithSurfaceInputsMatchesAColdSolve) {
+  RotorConfig c;
+  c.tables["airfoil"] = {"unused.h5", ""};
+  c.surfaces.push_back({"microflap", 0.75, 0.12, "airfoil"});
+  std::map<std::string, std::shared_ptr<const ModelTable>> tables{{"airfoil", thin_airfoil_table()}};
+  RotorOptions o;
+  o.mu = 0.15;
+  o.trim = TrimMode::windtunnel;
+  o.shaft_angle_deg = -3;
+  RotorSolver solver(c, tables, o);
+  const RotorVibration v0 = solver.vibration();
+  ASSERT_TRUE(v0.converged);
+  EXPECT_EQ(v0.jacobians, 1);
+  const RotorWarmStart base = solver.warm_start();
+  ASSERT_TRUE(base.valid);
+  // A 4/rev microflap input: re-trimmed from the base solution with its Jacobian.
+  std::vector<ControlSurface> d = solver.deflections();
+  d[0].cos_n[2] = 0.004;
+  solver.set_deflections(d);
+  const RotorVibration v1 = solver.vibration(&base);
+  ASSERT_TRUE(v1.converged);
+  EXPECT_LE(v1.residual_max, o.trim_tolerance);
+  EXPECT_EQ(v1.jacobians, 0);
+  EXPECT_LT(v1.revolutions, v0.revolutions / 2);
+  const Eigen::VectorXd z0 = v0.vector(), z1 = v1.vector();
+  ASSERT_EQ(z1.size(), 12);
+  EXPECT_EQ(z1[5], v1.hub[2].s);
+  EXPECT_GT(std::abs(z1[4] - z0[4]), 10 * std::abs(z0[4]) + 1e-6);  // the input moves the 4/rev vertical shear
+  // The same deflection solved cold gives the same hub loads, to the trim tolerance.
+  RotorConfig c1 = c;
+  c1.surfaces[0].cos_n[2] = 0.004;
+  const RotorSolution cold = solve_rotor(c1, tables, o);
+  ASSERT_TRUE(cold.converged);
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_NEAR(v1.hub[i].c, cold.hub_4p[i].c, 1e-6 * c.CW) << i;
+    EXPECT_NEAR(v1.hub[i].s, cold.hub_4p[i].s, 1e-6 * c.CW) << i;
+  }
+  EXPECT_NEAR(v1.trim.theta0, cold.trim.theta0, 1e-6);
+  // A wrong surface count or value is refused and changes nothing.
+  EXPECT_THROW(solver.set_deflections({}), Error);
+  d[0].cos_n[2] = 2;
+  EXPECT_THROW(solver.set_deflections(d), Error);
+  EXPECT_EQ(solver.deflections()[0].cos_n[2], 0.004);
+  // A warm start of another rotor's size is refused.
+  RotorWarmStart bad = base;
+  bad.blade.resize(3);
+  EXPECT_THROW(solver.vibration(&bad), Error);
 }

@@ -39,17 +39,120 @@ TrimState initial_trim(const RotorConfig& c, const RotorOptions& o) {
 }
 }  // namespace
 
-RotorSolution solve_rotor(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
-                          const RotorOptions& o, const TrimState* start) {
+namespace {
+const RotorConfig& checked(const RotorConfig& cfg, const RotorOptions& o) {
   cfg.validate();
   o.validate(cfg.blades);
+  return cfg;
+}
+}  // namespace
+
+struct RotorSolver::Impl {
+  RotorConfig cfg;
+  RotorOptions o;
+  BladeModes modes;
+  rotor::BladeModel blade;
+  rotor::Trim trim;
+  bool solved = false;
+  TrimState last;
+
+  Impl(const RotorConfig& c, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+       const RotorOptions& opt)
+      : cfg(checked(c, opt)), o(opt), modes(blade_modes(cfg.structure)), blade(cfg, modes, tables), trim(cfg, o, blade) {}
+
+  // Trim from `start` (see RotorSolver::vibration); on failure the kept state is restored.
+  void run(const RotorWarmStart* start) {
+    const rotor::State y0 = trim.state();
+    const Eigen::MatrixXd J0 = trim.jacobian_matrix();
+    TrimState t = solved ? last : initial_trim(cfg, o);
+    const Eigen::MatrixXd* J = solved ? &J0 : nullptr;
+    if (start) {
+      if (start->valid && !start->blade.empty() && start->blade.size() != blade.n_states())
+        throw Error(fmt::format("rotor warm start: the blade state holds {} values, this rotor has {}",
+                                start->blade.size(), blade.n_states()));
+      t = start->valid ? start->trim : initial_trim(cfg, o);
+      J = start->valid && start->jacobian.size() ? &start->jacobian : nullptr;
+      trim.set_state(start->valid && !start->blade.empty() ? start->blade : blade.initial_state());
+    }
+    try {
+      last = trim.solve(t, J);
+    } catch (...) {
+      trim.set_state(y0);
+      trim.set_jacobian(J0);
+      throw;
+    }
+    solved = true;
+  }
+};
+
+RotorSolver::RotorSolver(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+                         const RotorOptions& options)
+    : impl_(std::make_unique<Impl>(cfg, tables, options)) {}
+
+RotorSolver::~RotorSolver() = default;
+
+const BladeModes& RotorSolver::modes() const { return impl_->modes; }
+
+const std::vector<ControlSurface>& RotorSolver::deflections() const { return impl_->cfg.surfaces; }
+
+void RotorSolver::set_deflections(const std::vector<ControlSurface>& surfaces) {
+  RotorConfig c = impl_->cfg;
+  if (surfaces.size() != c.surfaces.size())
+    throw Error(fmt::format("rotor deflections: {} surfaces given, the rotor has {}", surfaces.size(), c.surfaces.size()));
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    c.surfaces[i].offset = surfaces[i].offset;
+    c.surfaces[i].cos_n = surfaces[i].cos_n;
+    c.surfaces[i].sin_n = surfaces[i].sin_n;
+  }
+  c.validate();  // names the bad field; nothing changed on a throw
+  impl_->cfg.surfaces = c.surfaces;
+}
+
+RotorWarmStart RotorSolver::warm_start() const {
+  RotorWarmStart w;
+  if (!impl_->solved) return w;
+  w.valid = true;
+  w.trim = impl_->last;
+  w.jacobian = impl_->trim.jacobian_matrix();
+  w.blade = impl_->trim.state();
+  return w;
+}
+
+Eigen::VectorXd RotorVibration::vector() const {
+  Eigen::VectorXd z(12);
+  for (std::size_t i = 0; i < 6; ++i) {
+    z[static_cast<Eigen::Index>(2 * i)] = hub[i].c;
+    z[static_cast<Eigen::Index>(2 * i + 1)] = hub[i].s;
+  }
+  return z;
+}
+
+RotorVibration RotorSolver::vibration(const RotorWarmStart* start) {
+  Impl& m = *impl_;
+  m.run(start);
+  RotorVibration v;
+  v.hub = harmonics(hub_loads(m.trim.record().root, m.cfg.blades), m.cfg.blades);
+  v.J = vibration_objective(v.hub);
+  v.converged = m.trim.converged;
+  v.residual_max = m.trim.residual.cwiseAbs().maxCoeff();
+  v.periodicity = m.trim.periodicity;
+  v.trim_iterations = m.trim.iterations;
+  v.revolutions = m.trim.revolutions;
+  v.jacobians = m.trim.jacobians;
+  v.trim = m.last;
+  return v;
+}
+
+RotorSolution RotorSolver::solve(const RotorWarmStart* start) {
+  Impl& m = *impl_;
+  m.run(start);
+  const rotor::Trim& trim = m.trim;
+  const rotor::BladeModel& blade = m.blade;
   RotorSolution s;
-  s.config = cfg;
-  s.options = o;
-  s.modes = blade_modes(cfg.structure);
-  rotor::BladeModel blade(s.config, s.modes, tables);
-  rotor::Trim trim(s.config, s.options, blade);
-  s.trim = trim.solve(start ? *start : initial_trim(cfg, o));
+  s.config = m.cfg;
+  s.options = m.o;
+  s.modes = m.modes;
+  s.trim = m.last;
   s.converged = trim.converged;
   s.trim_iterations = trim.iterations;
   s.revolutions = trim.revolutions;
@@ -62,6 +165,7 @@ RotorSolution solve_rotor(const RotorConfig& cfg, const std::map<std::string, st
   s.CH = trim.loads.CH;
   s.CY = trim.loads.CY;
   s.CQ = -trim.loads.CMz;
+  const RotorConfig& cfg = m.cfg;
   const double omega = cfg.rpm * 2 * std::numbers::pi / 60;
   s.force_unit_N = cfg.blade_mass_kg * omega * omega * cfg.radius_m;
   s.moment_unit_Nm = s.force_unit_N * cfg.radius_m;
@@ -96,6 +200,16 @@ RotorSolution solve_rotor(const RotorConfig& cfg, const std::map<std::string, st
   s.hub_4p = harmonics(s.hub, cfg.blades);
   s.J = vibration_objective(s.hub_4p);
   return s;
+}
+
+RotorSolution solve_rotor(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+                          const RotorOptions& o, const TrimState* start) {
+  RotorSolver solver(cfg, tables, o);
+  if (!start) return solver.solve();
+  RotorWarmStart w;
+  w.valid = true;
+  w.trim = *start;
+  return solver.solve(&w);
 }
 
 nlohmann::json RotorSolution::json() const {

@@ -130,13 +130,19 @@ Eigen::MatrixXd Trim::jacobian(const Eigen::VectorXd& u, const Eigen::VectorXd& 
   return J;
 }
 
-TrimState Trim::solve(TrimState t) {
+TrimState Trim::solve(TrimState t, const Eigen::MatrixXd* J0) {
   base_ = t;
   Eigen::VectorXd u = pack(t);
+  iterations = revolutions = jacobians = 0;
+  converged = false;
+  rotor_u_.resize(0);  // the controls or surfaces may have changed since the cached response
   rmax_ = 1;
   residual = evaluate(u, true);
-  Eigen::MatrixXd J;
   int since = o_.jacobian_refresh;
+  if (J0 && J0->rows() == residual.size() && J0->cols() == u.size() && J0->allFinite()) {
+    J_ = *J0;
+    since = 0;
+  }
   for (iterations = 0;; ++iterations) {
     double rmax = residual.cwiseAbs().maxCoeff();
     if (rmax <= o_.trim_tolerance && last_tol_ > 1e-9) {  // accept only on a tight periodic solution
@@ -156,14 +162,14 @@ TrimState Trim::solve(TrimState t) {
     }
     if (iterations >= o_.max_trim_iterations) break;
     if (since >= o_.jacobian_refresh) {
-      J = jacobian(u, residual);
+      J_ = jacobian(u, residual);
       since = 0;
     }
-    const Eigen::VectorXd du = -o_.relaxation * J.colPivHouseholderQr().solve(residual);
+    const Eigen::VectorXd du = -o_.relaxation * J_.colPivHouseholderQr().solve(residual);
     if (!du.allFinite()) throw NumericError("rotor trim: singular trim Jacobian");
     const Eigen::VectorXd r_new = evaluate(u + du, true);
     if (r_new.cwiseAbs().maxCoeff() > 2 * rmax) since = o_.jacobian_refresh;  // refresh next time
-    J += ((r_new - residual) - J * du) * du.transpose() / du.squaredNorm();  // Broyden
+    J_ += ((r_new - residual) - J_ * du) * du.transpose() / du.squaredNorm();  // Broyden
     ++since;
     u += du;
     residual = r_new;

@@ -19,10 +19,16 @@ double tail_thrust(const RotorConfig& c, double theta0t, double mu);
 class Trim {
  public:
   Trim(const RotorConfig& cfg, const RotorOptions& o, BladeModel& blade);
-  /// Solve from `t`; returns the trimmed state. The blade state and record of the last residual are kept.
-  TrimState solve(TrimState t);
+  /// Solve from `t` with the Jacobian `J0` (residuals / C_W per unknown, as jacobian() returns;
+  /// null or mis-sized: finite differences) and the blade starting from its kept periodic state.
+  /// Returns the trimmed state. The blade state, the record of the last residual and the last
+  /// (Broyden-updated) Jacobian are kept for the next solve.
+  TrimState solve(TrimState t, const Eigen::MatrixXd* J0 = nullptr);
   const RevolutionRecord& record() const { return rec_; }
   const State& state() const { return y_; }
+  void set_state(const State& y) { y_ = y; }
+  void set_jacobian(const Eigen::MatrixXd& J) { J_ = J; }
+  const Eigen::MatrixXd& jacobian_matrix() const { return J_; }
   Eigen::VectorXd residual;
   int iterations = 0, revolutions = 0, jacobians = 0;
   double periodicity = 0;
@@ -38,6 +44,7 @@ class Trim {
   const RotorOptions& o_;
   BladeModel& blade_;
   State y_;
+  Eigen::MatrixXd J_;
   RevolutionRecord rec_;
   TrimState base_;
   Eigen::VectorXd rotor_u_;  // rotor-side unknowns of the cached response
