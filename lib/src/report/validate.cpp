@@ -42,6 +42,7 @@
 #include "aerorom/safety.hpp"
 #include "aerorom/safety.hpp"
 #include "aerorom/timehistory.hpp"
+#include "report/html.hpp"
 
 namespace aerorom {
 namespace fs = std::filesystem;
@@ -51,70 +52,19 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // Periodic start: a lag state whose per-period decay 1 - Phi is below this is treated as
 // undamped over the record and started at rest (x = r / (1 - Phi) would be ill-conditioned).
 constexpr double kMinDecayPerPeriod = 1e-9;
-// Longest user string put into a plot title (characters).
-constexpr std::size_t kMaxLabel = 100;
 
-std::string html_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&#39;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
 
-// A user string made inert for a gnuplot script: the one sanitiser for user strings (control
-// characters, newlines included, quotes, backslashes and invalid UTF-8 escaped; at most kMaxLabel
-// bytes), then as a single-quoted literal ('' stands for '; a backslash is literal there).
-std::string gnuplot_label(const std::string& s) {
-  std::string o = "'";
-  for (char c : sanitized(s, kMaxLabel)) o += c == '\'' ? std::string("''") : std::string(1, c);
-  return o + "'";
-}
+
+using report::gnuplot_label;
+using report::html_escape;
+using report::PlotScript;
+using report::StagedReport;
 
 void write_file(const fs::path& p, const std::string& text) { write_text_safely(p.string(), text); }
 
 std::string fnum(double v) { return fmt::format("{:.10g}", v); }
 std::string pnum(double v) { return std::isfinite(v) ? fmt::format("{:.7g}", v) : std::string("NaN"); }  // plot data
 
-// The plots of a report, one gnuplot body each, rendered to one format (PNG, or SVG); split into
-// `parts` scripts data/plots_<i>.gp that gnuplot processes draw at once, and plots.gp that loads
-// them all (to redraw the report's plots by hand).
-struct PlotScript {
-  bool svg = false;
-  std::vector<std::string> chunks;
-  const char* ext() const { return svg ? ".svg" : ".png"; }
-  // Writes the scripts into `out` and returns the part scripts' paths relative to it.
-  std::vector<std::string> write(const fs::path& out, std::size_t parts) const {
-    parts = std::max<std::size_t>(1, std::min(parts, chunks.size()));
-    std::vector<std::string> text(parts), names;
-    for (std::size_t i = 0; i < chunks.size(); ++i) text[i % parts] += chunks[i];
-    std::string all;
-    for (std::size_t p = 0; p < parts; ++p) {
-      names.push_back(fmt::format("data/plots_{}.gp", p + 1));
-      write_file(out / names.back(), text[p]);
-      all += fmt::format("load '{}'\n", names.back());
-    }
-    write_file(out / "plots.gp", all);
-    return names;
-  }
-  void add(const std::string& name, int w, int h, const std::string& body) {
-    if (svg)
-      chunks.push_back(fmt::format("reset\nset terminal svg size {},{} dynamic noenhanced font 'Helvetica,12' background rgb 'white'\n"
-                          "set output 'plots/{}.svg'\n{}\nunset multiplot\nset output\n",
-                          w, h, name, body));
-    else
-      chunks.push_back(fmt::format("reset\nset terminal pngcairo size {},{} noenhanced font 'Helvetica,10' background rgb 'white'\n"
-                          "set output 'plots/{}.png'\n{}\nunset multiplot\nset output\n",
-                          w, h, name, body));
-  }
-};
 
 bool is_delta_motion(MotionKind m) {
   return m == MotionKind::flap || m == MotionKind::microflap || m == MotionKind::D0 || m == MotionKind::D1;
@@ -127,66 +77,6 @@ std::optional<std::size_t> find_node(const std::vector<double>& axis, double v) 
 }
 
 
-// The report directory: written aside (a fresh sibling directory) and swapped in by commit(), so
-// a failing validate leaves the previous report untouched; the aside directory is removed on
-// every error path. Only the report's own entries are replaced in an existing directory (other
-// files there stay); entries of the previous report that the new one lacks are removed.
-class StagedReport {
- public:
-  explicit StagedReport(const fs::path& final_dir) : final_(final_dir) {
-    if (!final_.has_filename()) final_ = final_.parent_path();  // "report/" -> "report"
-    std::error_code ec;
-    if (fs::exists(final_, ec) && !fs::is_directory(final_, ec))
-      throw Error(fmt::format("the report directory {} exists and is not a directory", final_.string()));
-    fs::path parent = final_.parent_path();
-    if (parent.empty()) parent = ".";
-    fs::create_directories(parent, ec);
-    std::string leaf = final_.filename().string();
-    leaf.insert(0, 1, '.');
-    leaf += ".partial-XXXXXX";
-    std::string tmpl = (parent / leaf).string();
-    if (!::mkdtemp(tmpl.data()))
-      throw Error(fmt::format("cannot create a directory beside {}: {}", final_.string(), std::strerror(errno)));
-    tmp_ = tmpl;
-    const ::mode_t mask = ::umask(0);  // mkdtemp's 0700 -> the usual directory mode
-    ::umask(mask);
-    ::chmod(tmp_.c_str(), 0777 & ~mask);
-  }
-  StagedReport(const StagedReport&) = delete;
-  StagedReport& operator=(const StagedReport&) = delete;
-  ~StagedReport() {
-    std::error_code ec;
-    if (!tmp_.empty()) fs::remove_all(tmp_, ec);
-  }
-  const fs::path& dir() const { return tmp_; }
-  void commit() {
-    std::error_code ec;
-    if (!fs::exists(final_, ec)) {
-      fs::rename(tmp_, final_);
-      tmp_.clear();
-      return;
-    }
-    // index.html last: it is present only with the rest of its report
-    // (gnuplot.log: written by earlier versions)
-    for (const char* e : {"data", "plots", "plots.gp", "gnuplot.log", "metrics.json", "runs.html", "index.html"}) {
-      const fs::path src = tmp_ / e, dst = final_ / e;
-      if (!fs::exists(src, ec)) {
-        fs::remove_all(dst, ec);  // stale: the new report has no such entry
-        continue;
-      }
-      if (fs::is_directory(dst, ec) && fs::is_directory(src, ec) &&
-          ::renameat2(AT_FDCWD, src.c_str(), AT_FDCWD, dst.c_str(), RENAME_EXCHANGE) == 0)
-        continue;  // the old entry is now in tmp_, removed below
-      if (fs::exists(dst, ec) && fs::is_directory(dst, ec)) fs::remove_all(dst);
-      fs::rename(src, dst);
-    }
-    fs::remove_all(tmp_, ec);
-    tmp_.clear();
-  }
-
- private:
-  fs::path final_, tmp_;
-};
 
 }  // namespace
 
@@ -765,11 +655,7 @@ std::string run_title(const RunReport& r) {
                      r.k ? fmt::format(", k {:g}", *r.k) : "");
 }
 
-void html_figure(std::string& h, const std::string& p, const std::string& ext, const std::string& cap, int w) {
-  h += fmt::format("<figure><a href=\"{0}{1}\"><img src=\"{0}{1}\" loading=\"lazy\" width=\"{3}\" alt=\"{2}\"></a>"
-                   "<figcaption>{2}</figcaption></figure>\n",
-                   html_escape(p), ext, html_escape(cap), w);
-}
+using report::html_figure;
 
 // The summary box (above the fold): status, warnings, key figures per load, links.
 void html_summary(std::string& h, const ModelData& model, const Case& c, const ValidateReport& rep) {
@@ -1012,16 +898,23 @@ void html_fit_sigma(std::string& h, const ModelData& model, const SigmaErrorMap&
   h += "</table>\n";
 }
 
-std::string html_head(const std::string& title) {
+}  // namespace
+
+std::string report::html_head(const std::string& title) {
   return fmt::format("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" "
                      "content=\"width=device-width\">\n<title>{}</title>\n<style>\n{}</style>\n</head>\n<body>\n",
                      html_escape(title), kCss);
 }
-std::string html_foot() {
+std::string report::html_foot() {
   const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   return fmt::format("<p><small>aerorom {} &mdash; generated {}</small></p>\n</body>\n</html>\n", AEROROM_VERSION,
                      std::string(std::ctime(&now)).substr(0, 24));
 }
+
+namespace {
+using report::html_foot;
+using report::html_head;
+
 
 // index.html: self-contained (inline CSS and JS, relative image paths, images loaded lazily).
 std::string html_index(const ModelData& model, const Case& c, const ValidateReport& rep, const ValidateOptions& o,
