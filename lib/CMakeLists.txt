@@ -114,6 +114,9 @@ set(AEROROM_ROTOR_SOURCES
   src/rotor/blade.cpp
   src/rotor/blade_rhs.cpp
   src/rotor/config.cpp
+  src/rotor/control.cpp
+  src/rotor/control_outputs.cpp
+  src/rotor/control_report.cpp
   src/rotor/hhc.cpp
   src/rotor/hub.cpp
   src/rotor/modes.cpp
@@ -123,6 +126,7 @@ set(AEROROM_ROTOR_SOURCES
   src/rotor/solve.cpp
   src/rotor/trim.cpp)
 set(AEROROM_ROTOR_TESTS
+  src/rotor/control_test.cpp
   src/rotor/hhc_test.cpp
   src/rotor/hub_test.cpp
   src/rotor/modes_test.cpp

@@ -1,9 +1,12 @@
-// `aerorom rotor ROTOR.json -o out/`: trim the rotor on its model tables and write its periodic
-// response, hub loads and plots.
+// `aerorom rotor ROTOR.json -o out/ [--sweep] [--hhc [--relaxed A]]`: trim the rotor on its model
+// tables and write its periodic response, hub loads and plots; optionally the open-loop phase
+// sweep and closed-loop HHC of its control surfaces (CSV files and report/index.html).
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "aerorom/error.hpp"
+#include "aerorom/hhc.hpp"
 #include "aerorom/rotor.hpp"
 #include "cli.hpp"
 
@@ -12,8 +15,37 @@ struct Options {
   std::string config, output = "rotor_out", trim = "propulsive", inflow = "drees";
   std::vector<std::string> tables;
   aerorom::RotorOptions r;
-  bool no_plots = false;
+  bool no_plots = false, sweep = false, hhc = false;
+  double relaxed = 0;
+  std::vector<int> harmonics = {2, 3, 4, 5};
+  std::string saturation = "optimize";
+  aerorom::PhaseSweepOptions sw;
+  aerorom::RotorHhcOptions h;
 };
+
+void add_control_options(CLI::App& sub, Options& o) {
+  sub.add_flag("--sweep", o.sweep, "open-loop phase sweep delta = A [1 - cos(n psi + phi_c)] of every control surface");
+  sub.add_option("--amplitude", o.sw.amplitude, "sweep amplitude A (microflap: chord fraction; plain flap: rad)")
+      ->default_val(o.sw.amplitude);
+  sub.add_option("--phase-step", o.sw.phase_step_deg, "sweep phase step, deg")->default_val(o.sw.phase_step_deg);
+  sub.add_option("--harmonics", o.harmonics, "harmonics of the sweep and of the HHC inputs, per rev")->delimiter(',')
+      ->default_str("2,3,4,5");
+  sub.add_flag("--hhc", o.hhc, "closed-loop higher-harmonic control of the N_b/rev hub loads");
+  sub.add_option("--relaxed", o.relaxed, "relaxed HHC law with this relaxation factor (default: classical law)");
+  sub.add_option("--max-updates", o.h.max_updates, "HHC: at most this many updates")->default_val(o.h.max_updates);
+  sub.add_option("--j-tolerance", o.h.j_tolerance, "HHC: stop when J changes by less than this fraction of the baseline J")
+      ->default_val(o.h.j_tolerance);
+  sub.add_option("--reidentify", o.h.reidentify_every, "HHC: re-identify T every N updates (0: once)")
+      ->default_val(o.h.reidentify_every);
+  sub.add_option("--perturbation", o.h.perturbation, "HHC: finite-difference step / amplitude limit")
+      ->default_val(o.h.perturbation);
+  sub.add_option("--saturation", o.saturation, "HHC limits: optimize (constrained update) | truncate")
+      ->check(CLI::IsMember({"optimize", "truncate"}))->default_val(o.saturation);
+  sub.add_option("--microflap-height", o.h.limits.microflap_height, "microflap deflection range [0, height], chord fraction")
+      ->default_val(o.h.limits.microflap_height);
+  sub.add_option("--plain-flap-limit", o.h.limits.plain_flap_limit_deg, "plain flap deflection limit, +- deg")
+      ->default_val(o.h.limits.plain_flap_limit_deg);
+}
 const bool registered = aerorom::cli::register_command(
     "rotor", "Trim the rotor of a config on its model tables: periodic blade response, hub loads, N_b/rev vibration",
     [](CLI::App& sub, const aerorom::cli::Common& c) {
@@ -32,11 +64,19 @@ const bool registered = aerorom::cli::register_command(
       sub.add_option("--relaxation", o->r.relaxation, "trim step relaxation factor")->default_val(o->r.relaxation);
       sub.add_option("--table", o->tables, "replace a table of the config: NAME=FILE (model .h5)");
       sub.add_flag("--no-plots", o->no_plots, "CSV and summary only (no gnuplot)");
+      add_control_options(sub, *o);
       return [o, &c]() {
         o->r.trim = o->trim == "windtunnel" ? aerorom::TrimMode::windtunnel : aerorom::TrimMode::propulsive;
         o->r.inflow = o->inflow == "uniform" ? aerorom::InflowModel::uniform : aerorom::InflowModel::drees;
         const auto cfg = aerorom::read_rotor_config(o->config);
         o->r.validate(cfg.blades);
+        o->sw.harmonics = o->h.harmonics = o->harmonics;
+        o->sw.limits = o->h.limits;
+        if (o->relaxed != 0) o->h.law = aerorom::rotor::HhcLaw::relaxed, o->h.relaxation = o->relaxed;
+        o->h.saturation = o->saturation == "truncate" ? aerorom::rotor::HhcSaturation::truncate
+                                                      : aerorom::rotor::HhcSaturation::optimize;
+        if (o->sweep) o->sw.validate();
+        if (o->hhc) o->h.validate();
         std::map<std::string, std::string> overrides;
         for (const auto& t : o->tables) {
           const auto eq = t.find('=');
@@ -47,6 +87,8 @@ const bool registered = aerorom::cli::register_command(
         const bool talk = !c.quiet;
         if (talk) std::fprintf(stderr, "rotor: loading model tables\n");
         const auto tables = aerorom::load_rotor_tables(cfg, overrides);
+        if (o->sweep) aerorom::check_phase_sweep(cfg, tables, o->sw);
+        if (o->hhc) (void)aerorom::control_limits(cfg, tables, o->h.limits);
         if (talk) o->r.log = [](const std::string& s) { std::fprintf(stderr, "\rrotor: %s\n", s.c_str()); };
         if (aerorom::cli::show_progress(c))  // a terminal: one self-overwriting line per revolution
           o->r.per_revolution = [](int rev, double change) {
@@ -54,8 +96,19 @@ const bool registered = aerorom::cli::register_command(
           };
         const auto s = aerorom::solve_rotor(cfg, tables, o->r);
         aerorom::write_rotor_outputs(s, o->output, !o->no_plots);
+        auto line = [](const std::string& t) { std::fprintf(stderr, "\rrotor: %s\n", t.c_str()); };
+        if (talk) o->sw.log = o->h.log = line;
+        std::optional<aerorom::PhaseSweepSummary> sweep;
+        std::optional<aerorom::RotorHhcSummary> hhc;
+        if (o->sweep) sweep = aerorom::phase_sweep(cfg, tables, o->r, o->sw, s);
+        if (sweep) aerorom::write_sweep_csv(*sweep, o->output);
+        if (o->hhc) hhc = aerorom::rotor_hhc(cfg, tables, o->r, o->h, s);
+        if (hhc) aerorom::write_hhc_csv(*hhc, o->output);
+        if (!o->no_plots) aerorom::write_control_report(o->output, cfg.name, sweep ? &*sweep : nullptr, hhc ? &*hhc : nullptr);
         if (c.json) {
           auto j = s.json();
+          if (sweep) j["sweep"] = sweep->json();
+          if (hhc) j["hhc"] = hhc->json();
           j["status"] = s.converged ? "ok" : "error";
           j["output_dir"] = o->output;
           aerorom::cli::print_json(j);
@@ -65,6 +118,8 @@ const bool registered = aerorom::cli::register_command(
                       o->trim.c_str(), o->r.mu, s.converged ? "trimmed" : "NOT trimmed", s.trim_iterations,
                       s.residual_max, s.periodicity, cfg.blades, s.hub_4p[2].amplitude(),
                       s.hub_4p[2].amplitude() * s.force_unit_N, s.J, o->output.c_str());
+          if (sweep) std::printf("rotor: %s\n", sweep->message.c_str());
+          if (hhc) std::printf("rotor: %s\n", hhc->loop.message.c_str());
         }
         return s.converged ? 0 : 1;
       };

@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "aerorom/rotor.hpp"
 #include "aerorom/types.hpp"
 
 namespace aerorom::rotor {
@@ -212,3 +213,128 @@ HhcSummary run_hhc(const PlantFn& z, const Eigen::VectorXd& u0, const HhcOptions
                    const Eigen::MatrixXd& T_given = Eigen::MatrixXd());
 
 }  // namespace aerorom::rotor
+
+// ---------------------------------------------------------------------------------------------
+// The control loop on the rotor: open-loop phase sweeps and closed-loop HHC of a RotorConfig's
+// control surfaces (every point a re-trimmed periodic solution, warm-started from the baseline).
+
+namespace aerorom {
+
+/// Deflection range of the config's control surfaces, by the kind of each surface's model table:
+/// a microflap deploys one way, delta in [0, microflap_height] (the HHC split: offset and
+/// authority microflap_height / 2); a plain flap moves +- plain_flap_limit_deg.
+struct ControlLimits {
+  double microflap_height = 0.015;   // delta_max / chord, in (0, 0.05]
+  double plain_flap_limit_deg = 4;   // deg, in (0, 20]
+  void validate() const;             // throws Error naming the field
+};
+
+/// The limits of every surface of `cfg` (in its deflection unit: chord fraction or rad), from the
+/// kind of its table ("microflap" or "plain_flap"; Error for a table without a control surface).
+std::vector<rotor::SurfaceLimits> control_limits(
+    const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+    const ControlLimits& limits);
+
+/// Open-loop phase sweep (reference Eq. 7.1): every surface deflects
+/// delta = A [1 - cos(n psi + phi_c)] for one harmonic n at a time and phi_c = 0, step, .. < 360.
+struct PhaseSweepOptions {
+  std::vector<int> harmonics = {2, 3, 4, 5};  // n, per rev, each in [2, 5], distinct
+  double amplitude = 0.0075;    // A in the surfaces' unit (chord fraction / rad); 2 A within each surface's range
+  double phase_step_deg = 30;   // phi_c step, deg, in [1, 180]
+  ControlLimits limits;         // the range 2 A is checked against
+  std::function<void(const std::string&)> log;  // one line per point; may be empty
+  void validate() const;        // throws Error naming the field
+};
+
+/// The N_b/rev hub loads of one solution: amplitudes, and J with the reference weights.
+struct HubVibration {
+  std::array<Harmonic, 6> hub{};  // FHX, FHY, FHZ, MHX, MHY, MHZ (non-dimensional)
+  double J = 0;
+  bool trimmed = false;           // the trim converged and the response is periodic
+  double residual_max = 0;        // trim residual / C_W
+  int trim_iterations = 0;
+};
+
+struct PhaseSweepPoint {
+  int n = 0;               // per rev
+  double phase_deg = 0;    // phi_c
+  HubVibration v;
+  double reduction_pct = 0;  // 100 (1 - F_HZ4 / F_HZ4 of the baseline)
+};
+
+struct PhaseSweepSummary {
+  Status status = Status::ok;  // warning: a point did not trim
+  std::string message;
+  double amplitude = 0, phase_step_deg = 0;
+  HubVibration baseline;       // surfaces as configured (no sweep deflection)
+  HubVibration offset;         // every surface held at the constant A (the sweep's mean deflection)
+  std::vector<PhaseSweepPoint> points;  // harmonic-major, phase ascending
+  struct Best {
+    int n = 0;
+    double phase_deg = 0, FHZ4 = 0, reduction_pct = 0;
+  };
+  std::vector<Best> best;      // per harmonic: the phase of the smallest F_HZ4
+  int solves = 0, untrimmed = 0;
+  double seconds = 0;
+  double force_unit_N = 0, moment_unit_Nm = 0;
+  int blades = 4;
+  nlohmann::json json() const;  // the `sweep` table
+};
+
+/// The sweep's checks that need the tables: every surface has a range, and [0, 2 A] lies in it.
+void check_phase_sweep(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+                       const PhaseSweepOptions& sweep);
+
+/// Sweep about `baseline` (a solution of cfg with `o`; its trim is every point's start).
+PhaseSweepSummary phase_sweep(const RotorConfig& cfg,
+                              const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+                              const RotorOptions& o, const PhaseSweepOptions& sweep, const RotorSolution& baseline);
+
+/// Closed-loop HHC of the N_b/rev hub loads: z = the cosine and sine components of the six hub
+/// loads, Q = the reference's weights (1 shears, 10 moments, Eq. 6.29), R = input_weight I; u = the
+/// 2..5/rev harmonics of every surface (Eq. 6.27) within its limits; each plant evaluation a
+/// re-trimmed periodic solution warm-started from the baseline's trim.
+struct RotorHhcOptions {
+  std::vector<int> harmonics = {2, 3, 4, 5};   // per rev, each in [2, 5], distinct
+  rotor::HhcLaw law = rotor::HhcLaw::classical;  // Eq. 6.12, or relaxed (Eqs. 6.13-6.15)
+  double relaxation = 0.5;                     // relaxed law's factor, in (0, 1]
+  rotor::HhcSaturation saturation = rotor::HhcSaturation::optimize;  // constrained update (Chapter VIII)
+  int max_updates = 6;                         // in [1, 100]
+  double j_tolerance = 1e-2;                   // stop when |J_k - J_k-1| <= this J_0, in (0, 0.5]
+  double perturbation = 0.1;                   // FD step / amplitude limit, in (0, 1]
+  int reidentify_every = 0;                    // fresh T every this many updates (0: once), in [0, 100]
+  double input_weight = 0;                     // R = input_weight I (on u in the surfaces' unit), >= 0
+  ControlLimits limits;
+  std::function<void(const std::string&)> log;  // one line per plant evaluation and update; may be empty
+  void validate() const;                       // throws Error naming the field
+};
+
+struct RotorHhcSummary {
+  rotor::HhcSummary loop;           // J per update, u, z, T, clippings, evaluations
+  rotor::HhcInputs inputs;          // layout and limits of u
+  std::vector<std::string> surfaces;  // names
+  std::vector<std::string> kinds;     // per surface: "microflap" (chord fraction) or "plain_flap" (rad)
+  double J_undeflected = 0;         // the solution the loop started from (surfaces as configured)
+  std::vector<HubVibration> updates;  // per loop.J entry (0: u = 0, surfaces at their offsets)
+  int untrimmed = 0;                // plant evaluations whose trim did not converge
+  double seconds = 0;
+  double force_unit_N = 0, moment_unit_Nm = 0;
+  int blades = 4;
+  nlohmann::json json() const;      // the `hhc` object
+};
+
+RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+                          const RotorOptions& o, const RotorHhcOptions& hhc, const RotorSolution& baseline);
+
+/// sweep.csv (atomic) into `dir`.
+void write_sweep_csv(const PhaseSweepSummary& s, const std::string& dir);
+/// hhc.csv (J and u per update), hhc_inputs.csv (amplitude and phase per harmonic), hhc_hub.csv
+/// (baseline vs controlled N_b/rev loads), hhc_deflection.csv (one revolution), atomic, into `dir`.
+void write_hhc_csv(const RotorHhcSummary& s, const std::string& dir);
+/// The control report `dir`/report/index.html (staged, swapped in at the end) with the phase-sweep
+/// curves, the N_b/rev hub-load bars, the deflection over one revolution and J per update (any of
+/// the two summaries may be null).
+void write_control_report(const std::string& dir, const std::string& title, const PhaseSweepSummary* sweep,
+                          const RotorHhcSummary* hhc);
+
+}  // namespace aerorom

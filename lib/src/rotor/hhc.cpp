@@ -1,6 +1,6 @@
 // Higher-harmonic control: transfer-matrix identification, classical and relaxed updates, input
 // limits and the closed loop (hhc.hpp; Chapter VI and VIII of the reference).
-#include "rotor/hhc.hpp"
+#include "aerorom/hhc.hpp"
 
 #include <fmt/format.h>
 

@@ -1,6 +1,6 @@
 // HHC control law on exactly linear plants (Chapter VI: classical one-step convergence, relaxed
 // geometric convergence) and on saturated ones (Chapter VIII: commands never leave the limits).
-#include "rotor/hhc.hpp"
+#include "aerorom/hhc.hpp"
 
 #include <gtest/gtest.h>
 

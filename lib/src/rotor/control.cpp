@@ -1,0 +1,262 @@
+// The control loop on the rotor: surface limits from the tables, the open-loop phase sweep
+// (Eq. 7.1) and closed-loop HHC (Chapter VI) with every plant evaluation a re-trimmed periodic
+// solution of the rotor (solve_rotor, warm-started from a nearby trim).
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <numbers>
+#include <set>
+
+#include "aerorom/hhc.hpp"
+#include "aerorom/model_table.hpp"
+
+namespace aerorom {
+namespace {
+constexpr double kDeg = std::numbers::pi / 180;
+
+void check_harmonics(const std::vector<int>& h, const char* what) {
+  if (h.empty()) throw Error(fmt::format("{}: harmonics must not be empty", what));
+  std::set<int> seen;
+  for (int n : h) {
+    if (n < 2 || n > 5) throw Error(fmt::format("{}: harmonics must be in [2, 5] per rev (got {})", what, n));
+    if (!seen.insert(n).second) throw Error(fmt::format("{}: harmonics lists {} twice", what, n));
+  }
+}
+
+void check(double v, double lo, double hi, bool lo_open, const char* what, const char* field) {
+  if (!std::isfinite(v) || v > hi || (lo_open ? v <= lo : v < lo))
+    throw Error(fmt::format("{}: {} must be in {}{}, {}] (got {})", what, field, lo_open ? "(" : "[", lo, hi, v));
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Solver options of the inner solves: the caller's settings without its progress callbacks.
+RotorOptions quiet(RotorOptions o) {
+  o.progress = {};
+  o.log = {};
+  o.per_revolution = {};
+  return o;
+}
+
+HubVibration vibration(const RotorSolution& s) {
+  HubVibration v;
+  v.hub = s.hub_4p;
+  v.J = s.J;
+  v.trimmed = s.converged;
+  v.residual_max = s.residual_max;
+  v.trim_iterations = s.trim_iterations;
+  return v;
+}
+}  // namespace
+
+void ControlLimits::validate() const {
+  check(microflap_height, 0, 0.05, true, "control limits", "microflap_height");
+  check(plain_flap_limit_deg, 0, 20, true, "control limits", "plain_flap_limit_deg");
+}
+
+std::vector<rotor::SurfaceLimits> control_limits(const RotorConfig& cfg,
+                                                 const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+                                                 const ControlLimits& limits) {
+  limits.validate();
+  std::vector<rotor::SurfaceLimits> out;
+  for (std::size_t i = 0; i < cfg.surfaces.size(); ++i) {
+    const auto& sf = cfg.surfaces[i];
+    const auto it = tables.find(sf.table);
+    if (it == tables.end() || !it->second) throw Error(fmt::format("control: surfaces[{}].table '{}' is not loaded", i, sf.table));
+    const std::string& kind = it->second->data().control_surface;
+    if (kind == "microflap")
+      out.push_back(rotor::SurfaceLimits::microflap(limits.microflap_height));
+    else if (kind == "plain_flap")
+      out.push_back(rotor::SurfaceLimits::symmetric(limits.plain_flap_limit_deg * kDeg));
+    else
+      throw Error(fmt::format("control: surfaces[{}] ('{}'): its table has no control surface (kind '{}')", i, sf.name, kind));
+  }
+  if (out.empty()) throw Error("control: the rotor config has no control surface");
+  return out;
+}
+
+void PhaseSweepOptions::validate() const {
+  check_harmonics(harmonics, "phase sweep");
+  check(amplitude, 0, 0.5, true, "phase sweep", "amplitude");
+  check(phase_step_deg, 1, 180, false, "phase sweep", "phase_step_deg");
+  limits.validate();
+}
+
+void check_phase_sweep(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+                       const PhaseSweepOptions& sw) {
+  sw.validate();
+  const auto lim = control_limits(cfg, tables, sw.limits);
+  for (std::size_t i = 0; i < lim.size(); ++i)  // the sweep's deflection spans [0, 2 A]
+    if (2 * sw.amplitude > lim[i].offset + lim[i].authority + 1e-15 || lim[i].offset - lim[i].authority > 1e-15)
+      throw Error(fmt::format("phase sweep: amplitude {} gives deflections [0, {}] outside the range [{}, {}] of surfaces[{}]",
+                              sw.amplitude, 2 * sw.amplitude, lim[i].offset - lim[i].authority,
+                              lim[i].offset + lim[i].authority, i));
+}
+
+PhaseSweepSummary phase_sweep(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+                              const RotorOptions& o, const PhaseSweepOptions& sw, const RotorSolution& baseline) {
+  check_phase_sweep(cfg, tables, sw);
+  const auto t0 = std::chrono::steady_clock::now();
+  PhaseSweepSummary s;
+  s.amplitude = sw.amplitude;
+  s.phase_step_deg = sw.phase_step_deg;
+  s.baseline = vibration(baseline);
+  s.force_unit_N = baseline.force_unit_N;
+  s.moment_unit_Nm = baseline.moment_unit_Nm;
+  s.blades = cfg.blades;
+  const RotorOptions inner = quiet(o);
+  std::vector<double> phases;
+  for (double p = 0; p < 360 - 1e-9; p += sw.phase_step_deg) phases.push_back(p);
+  const std::size_t total = 1 + sw.harmonics.size() * phases.size();
+  // delta = A [1 - cos(n psi + phi)] = A - A cos(phi) cos(n psi) + A sin(phi) sin(n psi)
+  auto solve = [&](int n, double phi_deg) {
+    RotorConfig c = cfg;
+    for (auto& sf : c.surfaces) {
+      sf.offset = sw.amplitude;
+      sf.cos_n.fill(0);
+      sf.sin_n.fill(0);
+      if (n > 0) {
+        sf.cos_n[static_cast<std::size_t>(n - 2)] = -sw.amplitude * std::cos(phi_deg * kDeg);
+        sf.sin_n[static_cast<std::size_t>(n - 2)] = sw.amplitude * std::sin(phi_deg * kDeg);
+      }
+    }
+    const HubVibration v = vibration(solve_rotor(c, tables, inner, &baseline.trim));
+    ++s.solves;
+    if (!v.trimmed) ++s.untrimmed;
+    return v;
+  };
+  const double F0 = s.baseline.hub[2].amplitude();
+  auto reduction = [&](const HubVibration& v) { return F0 > 0 ? 100 * (1 - v.hub[2].amplitude() / F0) : 0.0; };
+  s.offset = solve(0, 0);
+  if (sw.log)
+    sw.log(fmt::format("sweep 1/{}: constant deflection {:.4g}: F_HZ{} {:.4e} ({:+.1f} %)", total, sw.amplitude, cfg.blades,
+                       s.offset.hub[2].amplitude(), -reduction(s.offset)));
+  for (int n : sw.harmonics) {
+    PhaseSweepSummary::Best best{n, 0, 0, 0};
+    for (double p : phases) {
+      PhaseSweepPoint pt{n, p, solve(n, p), 0};
+      pt.reduction_pct = reduction(pt.v);
+      if (s.points.empty() || s.points.back().n != n || pt.v.hub[2].amplitude() < best.FHZ4)
+        best = {n, p, pt.v.hub[2].amplitude(), pt.reduction_pct};
+      s.points.push_back(pt);
+      if (sw.log)
+        sw.log(fmt::format("sweep {}/{}: {}/rev, phi_c {:5.1f} deg: F_HZ{} {:.4e} ({:+.1f} %){}", s.points.size() + 1, total, n,
+                           p, cfg.blades, pt.v.hub[2].amplitude(), -pt.reduction_pct, pt.v.trimmed ? "" : ", NOT trimmed"));
+    }
+    s.best.push_back(best);
+  }
+  s.seconds = seconds_since(t0);
+  std::string best_text;
+  for (const auto& b : s.best) best_text += fmt::format("{}{}/rev {:.1f} % at {:g} deg", best_text.empty() ? "" : ", ", b.n, b.reduction_pct, b.phase_deg);
+  s.status = s.untrimmed > 0 ? Status::warning : Status::ok;
+  s.message = fmt::format("phase sweep, A = {:g}: largest F_HZ{} reduction {}; {} solves in {:.1f} s{}", sw.amplitude,
+                          cfg.blades, best_text, s.solves, s.seconds,
+                          s.untrimmed ? fmt::format(", {} did not trim", s.untrimmed) : std::string());
+  return s;
+}
+
+void RotorHhcOptions::validate() const {
+  check_harmonics(harmonics, "rotor HHC");
+  check(relaxation, 0, 1, true, "rotor HHC", "relaxation");
+  if (max_updates < 1 || max_updates > 100) throw Error(fmt::format("rotor HHC: max_updates must be in [1, 100] (got {})", max_updates));
+  check(j_tolerance, 0, 0.5, true, "rotor HHC", "j_tolerance");
+  check(perturbation, 0, 1, true, "rotor HHC", "perturbation");
+  if (reidentify_every < 0 || reidentify_every > 100)
+    throw Error(fmt::format("rotor HHC: reidentify_every must be in [0, 100] (got {})", reidentify_every));
+  check(input_weight, 0, 1e12, false, "rotor HHC", "input_weight");
+  limits.validate();
+}
+
+namespace {
+// The config with surface s deflected by the HHC inputs u (offset + harmonics of `in`).
+RotorConfig with_inputs(const RotorConfig& cfg, const rotor::HhcInputs& in, const Eigen::VectorXd& u) {
+  RotorConfig c = cfg;
+  for (std::size_t s = 0; s < c.surfaces.size(); ++s) {
+    auto& sf = c.surfaces[s];
+    const int si = static_cast<int>(s);
+    sf.offset = in.surfaces[s].offset;
+    sf.cos_n.fill(0);
+    sf.sin_n.fill(0);
+    for (std::size_t h = 0; h < in.harmonics.size(); ++h) {
+      const auto k = static_cast<std::size_t>(in.harmonics[h] - 2);
+      sf.cos_n[k] = u[in.index(si, static_cast<int>(h), 0)];
+      sf.sin_n[k] = u[in.index(si, static_cast<int>(h), 1)];
+    }
+  }
+  return c;
+}
+
+Eigen::VectorXd hub_vector(const std::array<Harmonic, 6>& h) {
+  Eigen::VectorXd z(12);
+  for (int i = 0; i < 6; ++i) z[2 * i] = h[static_cast<std::size_t>(i)].c, z[2 * i + 1] = h[static_cast<std::size_t>(i)].s;
+  return z;
+}
+}  // namespace
+
+RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+                          const RotorOptions& o, const RotorHhcOptions& ho, const RotorSolution& baseline) {
+  ho.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  RotorHhcSummary s;
+  s.inputs.harmonics = ho.harmonics;
+  s.inputs.surfaces = control_limits(cfg, tables, ho.limits);
+  for (const auto& sf : cfg.surfaces) {
+    s.surfaces.push_back(sf.name);
+    s.kinds.push_back(tables.at(sf.table)->data().control_surface);
+  }
+  s.J_undeflected = baseline.J;
+  s.force_unit_N = baseline.force_unit_N;
+  s.moment_unit_Nm = baseline.moment_unit_Nm;
+  s.blades = cfg.blades;
+  rotor::HhcOptions opt;
+  opt.inputs = s.inputs;
+  opt.law = ho.law;
+  opt.relaxation = ho.relaxation;
+  opt.saturation = ho.saturation;
+  opt.max_updates = ho.max_updates;
+  opt.j_tolerance = ho.j_tolerance;
+  opt.perturbation = ho.perturbation;
+  opt.reidentify_every = ho.reidentify_every;
+  Eigen::VectorXd q(12);  // Eq. 6.29 on the cosine and sine components
+  for (int i = 0; i < 12; ++i) q[i] = i < 6 ? 1.0 : 10.0;
+  opt.Q = q;
+  if (ho.input_weight > 0) opt.R = Eigen::VectorXd::Constant(opt.inputs.size(), ho.input_weight);
+  const RotorOptions inner = quiet(o);
+  TrimState current = baseline.trim;  // trim of the current point: the start of the next solves
+  std::vector<HubVibration> by_update;
+  int evaluation = 0;
+  rotor::PlantFn plant = [&](const Eigen::VectorXd& u, const rotor::PlantCall& call) {
+    const RotorSolution r = solve_rotor(with_inputs(cfg, s.inputs, u), tables, inner, &current);
+    ++evaluation;
+    const HubVibration v = vibration(r);
+    if (!v.trimmed) ++s.untrimmed;
+    if (call.kind != rotor::PlantCall::Kind::perturbation) {
+      current = r.trim;
+      by_update.push_back(v);
+    }
+    if (ho.log) {
+      const std::string what = call.kind == rotor::PlantCall::Kind::baseline ? std::string("baseline (offsets only)")
+                               : call.kind == rotor::PlantCall::Kind::perturbation
+                                   ? fmt::format("perturbation of input {}", call.index + 1)
+                                   : fmt::format("update {}", call.index);
+      ho.log(fmt::format("hhc: solve {} ({}): J {:.4e}{}", evaluation, what, v.J, v.trimmed ? "" : ", NOT trimmed"));
+    }
+    return hub_vector(v.hub);
+  };
+  opt.on_update = [&](const rotor::HhcUpdate& st) {
+    if (ho.log)
+      ho.log(fmt::format("hhc: update {}: J {:.4e} ({:.1f} % below the baseline){}{}", st.update, st.J,
+                         by_update.empty() || by_update.front().J <= 0 ? 0.0 : 100 * (1 - st.J / by_update.front().J),
+                         st.clips ? fmt::format(", {} clipping(s)", st.clips) : std::string(),
+                         st.reidentified ? ", T re-identified" : ""));
+  };
+  s.loop = rotor::run_hhc(plant, Eigen::VectorXd::Zero(s.inputs.size()), opt);
+  s.updates = std::move(by_update);
+  s.seconds = seconds_since(t0);
+  if (s.untrimmed > 0) s.loop.status = Status::warning;
+  return s;
+}
+
+}  // namespace aerorom
