@@ -94,15 +94,17 @@ const bool registered = aerorom::cli::register_command(
           o->r.per_revolution = [](int rev, double change) {
             std::fprintf(stderr, "\rrotor:   revolution %3d, change %.2e   ", rev, change);
           };
-        const auto s = aerorom::solve_rotor(cfg, tables, o->r);
+        aerorom::RotorSolver solver(cfg, tables, o->r);
+        const auto s = solver.solve();
+        const aerorom::RotorWarmStart base = solver.warm_start();
         aerorom::write_rotor_outputs(s, o->output, !o->no_plots);
         auto line = [](const std::string& t) { std::fprintf(stderr, "\rrotor: %s\n", t.c_str()); };
         if (talk) o->sw.log = o->h.log = line;
         std::optional<aerorom::PhaseSweepSummary> sweep;
         std::optional<aerorom::RotorHhcSummary> hhc;
-        if (o->sweep) sweep = aerorom::phase_sweep(cfg, tables, o->r, o->sw, s);
+        if (o->sweep) sweep = aerorom::phase_sweep(cfg, tables, o->r, o->sw, s, base);
         if (sweep) aerorom::write_sweep_csv(*sweep, o->output);
-        if (o->hhc) hhc = aerorom::rotor_hhc(cfg, tables, o->r, o->h, s);
+        if (o->hhc) hhc = aerorom::rotor_hhc(cfg, tables, o->r, o->h, s, base);
         if (hhc) aerorom::write_hhc_csv(*hhc, o->output);
         if (!o->no_plots) aerorom::write_control_report(o->output, cfg.name, sweep ? &*sweep : nullptr, hhc ? &*hhc : nullptr);
         if (c.json) {

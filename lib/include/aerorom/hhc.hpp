@@ -216,7 +216,8 @@ HhcSummary run_hhc(const PlantFn& z, const Eigen::VectorXd& u0, const HhcOptions
 
 // ---------------------------------------------------------------------------------------------
 // The control loop on the rotor: open-loop phase sweeps and closed-loop HHC of a RotorConfig's
-// control surfaces (every point a re-trimmed periodic solution, warm-started from the baseline).
+// control surfaces (every point a re-trimmed periodic solution, warm-started from a nearby one:
+// trim, trim Jacobian and periodic blade state).
 
 namespace aerorom {
 
@@ -246,19 +247,10 @@ struct PhaseSweepOptions {
   void validate() const;        // throws Error naming the field
 };
 
-/// The N_b/rev hub loads of one solution: amplitudes, and J with the reference weights.
-struct HubVibration {
-  std::array<Harmonic, 6> hub{};  // FHX, FHY, FHZ, MHX, MHY, MHZ (non-dimensional)
-  double J = 0;
-  bool trimmed = false;           // the trim converged and the response is periodic
-  double residual_max = 0;        // trim residual / C_W
-  int trim_iterations = 0;
-};
-
 struct PhaseSweepPoint {
   int n = 0;               // per rev
   double phase_deg = 0;    // phi_c
-  HubVibration v;
+  RotorVibration v;
   double reduction_pct = 0;  // 100 (1 - F_HZ4 / F_HZ4 of the baseline)
 };
 
@@ -266,8 +258,8 @@ struct PhaseSweepSummary {
   Status status = Status::ok;  // warning: a point did not trim
   std::string message;
   double amplitude = 0, phase_step_deg = 0;
-  HubVibration baseline;       // surfaces as configured (no sweep deflection)
-  HubVibration offset;         // every surface held at the constant A (the sweep's mean deflection)
+  RotorVibration baseline;       // surfaces as configured (no sweep deflection)
+  RotorVibration offset;         // every surface held at the constant A (the sweep's mean deflection)
   std::vector<PhaseSweepPoint> points;  // harmonic-major, phase ascending
   struct Best {
     int n = 0;
@@ -285,15 +277,17 @@ struct PhaseSweepSummary {
 void check_phase_sweep(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
                        const PhaseSweepOptions& sweep);
 
-/// Sweep about `baseline` (a solution of cfg with `o`; its trim is every point's start).
+/// Sweep about `baseline` (a solution of cfg with `o`); every point is re-trimmed from `start`
+/// (RotorSolver::warm_start() of the baseline; an invalid one is a cold start).
 PhaseSweepSummary phase_sweep(const RotorConfig& cfg,
                               const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
-                              const RotorOptions& o, const PhaseSweepOptions& sweep, const RotorSolution& baseline);
+                              const RotorOptions& o, const PhaseSweepOptions& sweep, const RotorSolution& baseline,
+                              const RotorWarmStart& start);
 
 /// Closed-loop HHC of the N_b/rev hub loads: z = the cosine and sine components of the six hub
 /// loads, Q = the reference's weights (1 shears, 10 moments, Eq. 6.29), R = input_weight I; u = the
 /// 2..5/rev harmonics of every surface (Eq. 6.27) within its limits; each plant evaluation a
-/// re-trimmed periodic solution warm-started from the baseline's trim.
+/// re-trimmed periodic solution (RotorSolver) warm-started from a nearby solution.
 struct RotorHhcOptions {
   std::vector<int> harmonics = {2, 3, 4, 5};   // per rev, each in [2, 5], distinct
   rotor::HhcLaw law = rotor::HhcLaw::classical;  // Eq. 6.12, or relaxed (Eqs. 6.13-6.15)
@@ -315,7 +309,7 @@ struct RotorHhcSummary {
   std::vector<std::string> surfaces;  // names
   std::vector<std::string> kinds;     // per surface: "microflap" (chord fraction) or "plain_flap" (rad)
   double J_undeflected = 0;         // the solution the loop started from (surfaces as configured)
-  std::vector<HubVibration> updates;  // per loop.J entry (0: u = 0, surfaces at their offsets)
+  std::vector<RotorVibration> updates;  // per loop.J entry (0: u = 0, surfaces at their offsets)
   int untrimmed = 0;                // plant evaluations whose trim did not converge
   double seconds = 0;
   double force_unit_N = 0, moment_unit_Nm = 0;
@@ -323,8 +317,12 @@ struct RotorHhcSummary {
   nlohmann::json json() const;      // the `hhc` object
 };
 
+/// The loop about `baseline` (a solution of cfg with `o`) from its warm start `start`: the u = 0
+/// point from `start`, every finite-difference perturbation from the point it perturbs, every
+/// update from the previous update.
 RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
-                          const RotorOptions& o, const RotorHhcOptions& hhc, const RotorSolution& baseline);
+                          const RotorOptions& o, const RotorHhcOptions& hhc, const RotorSolution& baseline,
+                          const RotorWarmStart& start);
 
 /// sweep.csv (atomic) into `dir`.
 void write_sweep_csv(const PhaseSweepSummary& s, const std::string& dir);

@@ -1,6 +1,6 @@
 // The control loop on the rotor: surface limits from the tables, the open-loop phase sweep
 // (Eq. 7.1) and closed-loop HHC (Chapter VI) with every plant evaluation a re-trimmed periodic
-// solution of the rotor (solve_rotor, warm-started from a nearby trim).
+// solution of the rotor (RotorSolver, warm-started from a nearby solution).
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -40,13 +40,17 @@ RotorOptions quiet(RotorOptions o) {
   return o;
 }
 
-HubVibration vibration(const RotorSolution& s) {
-  HubVibration v;
+RotorVibration vibration(const RotorSolution& s) {
+  RotorVibration v;
   v.hub = s.hub_4p;
   v.J = s.J;
-  v.trimmed = s.converged;
+  v.converged = s.converged;
   v.residual_max = s.residual_max;
+  v.periodicity = s.periodicity;
   v.trim_iterations = s.trim_iterations;
+  v.revolutions = s.revolutions;
+  v.jacobians = s.jacobians;
+  v.trim = s.trim;
   return v;
 }
 }  // namespace
@@ -96,7 +100,8 @@ void check_phase_sweep(const RotorConfig& cfg, const std::map<std::string, std::
 }
 
 PhaseSweepSummary phase_sweep(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
-                              const RotorOptions& o, const PhaseSweepOptions& sw, const RotorSolution& baseline) {
+                              const RotorOptions& o, const PhaseSweepOptions& sw, const RotorSolution& baseline,
+                              const RotorWarmStart& start) {
   check_phase_sweep(cfg, tables, sw);
   const auto t0 = std::chrono::steady_clock::now();
   PhaseSweepSummary s;
@@ -106,14 +111,15 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg, const std::map<std::string
   s.force_unit_N = baseline.force_unit_N;
   s.moment_unit_Nm = baseline.moment_unit_Nm;
   s.blades = cfg.blades;
-  const RotorOptions inner = quiet(o);
+  RotorSolver solver(cfg, tables, quiet(o));
+  const std::vector<ControlSurface> undeflected = solver.deflections();
   std::vector<double> phases;
   for (double p = 0; p < 360 - 1e-9; p += sw.phase_step_deg) phases.push_back(p);
   const std::size_t total = 1 + sw.harmonics.size() * phases.size();
   // delta = A [1 - cos(n psi + phi)] = A - A cos(phi) cos(n psi) + A sin(phi) sin(n psi)
   auto solve = [&](int n, double phi_deg) {
-    RotorConfig c = cfg;
-    for (auto& sf : c.surfaces) {
+    std::vector<ControlSurface> d = undeflected;
+    for (auto& sf : d) {
       sf.offset = sw.amplitude;
       sf.cos_n.fill(0);
       sf.sin_n.fill(0);
@@ -122,13 +128,14 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg, const std::map<std::string
         sf.sin_n[static_cast<std::size_t>(n - 2)] = sw.amplitude * std::sin(phi_deg * kDeg);
       }
     }
-    const HubVibration v = vibration(solve_rotor(c, tables, inner, &baseline.trim));
+    solver.set_deflections(d);
+    const RotorVibration v = solver.vibration(&start);
     ++s.solves;
-    if (!v.trimmed) ++s.untrimmed;
+    if (!v.converged) ++s.untrimmed;
     return v;
   };
   const double F0 = s.baseline.hub[2].amplitude();
-  auto reduction = [&](const HubVibration& v) { return F0 > 0 ? 100 * (1 - v.hub[2].amplitude() / F0) : 0.0; };
+  auto reduction = [&](const RotorVibration& v) { return F0 > 0 ? 100 * (1 - v.hub[2].amplitude() / F0) : 0.0; };
   s.offset = solve(0, 0);
   if (sw.log)
     sw.log(fmt::format("sweep 1/{}: constant deflection {:.4g}: F_HZ{} {:.4e} ({:+.1f} %)", total, sw.amplitude, cfg.blades,
@@ -143,7 +150,7 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg, const std::map<std::string
       s.points.push_back(pt);
       if (sw.log)
         sw.log(fmt::format("sweep {}/{}: {}/rev, phi_c {:5.1f} deg: F_HZ{} {:.4e} ({:+.1f} %){}", s.points.size() + 1, total, n,
-                           p, cfg.blades, pt.v.hub[2].amplitude(), -pt.reduction_pct, pt.v.trimmed ? "" : ", NOT trimmed"));
+                           p, cfg.blades, pt.v.hub[2].amplitude(), -pt.reduction_pct, pt.v.converged ? "" : ", NOT trimmed"));
     }
     s.best.push_back(best);
   }
@@ -170,11 +177,10 @@ void RotorHhcOptions::validate() const {
 }
 
 namespace {
-// The config with surface s deflected by the HHC inputs u (offset + harmonics of `in`).
-RotorConfig with_inputs(const RotorConfig& cfg, const rotor::HhcInputs& in, const Eigen::VectorXd& u) {
-  RotorConfig c = cfg;
-  for (std::size_t s = 0; s < c.surfaces.size(); ++s) {
-    auto& sf = c.surfaces[s];
+// The surfaces deflected by the HHC inputs u (offset + harmonics of `in`).
+std::vector<ControlSurface> with_inputs(std::vector<ControlSurface> c, const rotor::HhcInputs& in, const Eigen::VectorXd& u) {
+  for (std::size_t s = 0; s < c.size(); ++s) {
+    auto& sf = c[s];
     const int si = static_cast<int>(s);
     sf.offset = in.surfaces[s].offset;
     sf.cos_n.fill(0);
@@ -187,16 +193,11 @@ RotorConfig with_inputs(const RotorConfig& cfg, const rotor::HhcInputs& in, cons
   }
   return c;
 }
-
-Eigen::VectorXd hub_vector(const std::array<Harmonic, 6>& h) {
-  Eigen::VectorXd z(12);
-  for (int i = 0; i < 6; ++i) z[2 * i] = h[static_cast<std::size_t>(i)].c, z[2 * i + 1] = h[static_cast<std::size_t>(i)].s;
-  return z;
-}
 }  // namespace
 
 RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
-                          const RotorOptions& o, const RotorHhcOptions& ho, const RotorSolution& baseline) {
+                          const RotorOptions& o, const RotorHhcOptions& ho, const RotorSolution& baseline,
+                          const RotorWarmStart& start) {
   ho.validate();
   const auto t0 = std::chrono::steady_clock::now();
   RotorHhcSummary s;
@@ -223,17 +224,18 @@ RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, st
   for (int i = 0; i < 12; ++i) q[i] = i < 6 ? 1.0 : 10.0;
   opt.Q = q;
   if (ho.input_weight > 0) opt.R = Eigen::VectorXd::Constant(opt.inputs.size(), ho.input_weight);
-  const RotorOptions inner = quiet(o);
-  TrimState current = baseline.trim;  // trim of the current point: the start of the next solves
-  std::vector<HubVibration> by_update;
+  RotorSolver solver(cfg, tables, quiet(o));
+  const std::vector<ControlSurface> undeflected = solver.deflections();
+  RotorWarmStart current = start;  // the current point (u = 0, then each update): start of the next solves
+  std::vector<RotorVibration> by_update;
   int evaluation = 0;
   rotor::PlantFn plant = [&](const Eigen::VectorXd& u, const rotor::PlantCall& call) {
-    const RotorSolution r = solve_rotor(with_inputs(cfg, s.inputs, u), tables, inner, &current);
+    solver.set_deflections(with_inputs(undeflected, s.inputs, u));
+    const RotorVibration v = solver.vibration(&current);
     ++evaluation;
-    const HubVibration v = vibration(r);
-    if (!v.trimmed) ++s.untrimmed;
+    if (!v.converged) ++s.untrimmed;
     if (call.kind != rotor::PlantCall::Kind::perturbation) {
-      current = r.trim;
+      current = solver.warm_start();
       by_update.push_back(v);
     }
     if (ho.log) {
@@ -241,9 +243,9 @@ RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, st
                                : call.kind == rotor::PlantCall::Kind::perturbation
                                    ? fmt::format("perturbation of input {}", call.index + 1)
                                    : fmt::format("update {}", call.index);
-      ho.log(fmt::format("hhc: solve {} ({}): J {:.4e}{}", evaluation, what, v.J, v.trimmed ? "" : ", NOT trimmed"));
+      ho.log(fmt::format("hhc: solve {} ({}): J {:.4e}{}", evaluation, what, v.J, v.converged ? "" : ", NOT trimmed"));
     }
-    return hub_vector(v.hub);
+    return v.vector();
   };
   opt.on_update = [&](const rotor::HhcUpdate& st) {
     if (ho.log)

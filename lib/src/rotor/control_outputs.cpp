@@ -13,7 +13,7 @@ namespace aerorom {
 namespace {
 const char* const kLoad[6] = {"FHX", "FHY", "FHZ", "MHX", "MHY", "MHZ"};
 
-nlohmann::json hub_json(const HubVibration& v, int nb, double fu, double mu) {
+nlohmann::json hub_json(const RotorVibration& v, int nb, double fu, double mu) {
   nlohmann::json h = nlohmann::json::object();
   for (std::size_t i = 0; i < 6; ++i)
     h[fmt::format("{}{}", kLoad[i], nb)] = {{"cos", v.hub[i].c},
@@ -28,7 +28,7 @@ std::string hub_header(int nb) {
   for (const char* l : kLoad) o += fmt::format(",{0}{1}c,{0}{1}s", l, nb);
   return o;
 }
-std::string hub_row(const HubVibration& v) {
+std::string hub_row(const RotorVibration& v) {
   std::string o;
   for (const auto& h : v.hub) o += fmt::format(",{:.8e},{:.8e}", h.c, h.s);
   return o;
@@ -48,7 +48,7 @@ nlohmann::json PhaseSweepSummary::json() const {
                    {"FHZ4_N", p.v.hub[2].amplitude() * force_unit_N},
                    {"reduction_pct", p.reduction_pct},
                    {"J", p.v.J},
-                   {"trimmed", p.v.trimmed},
+                   {"trimmed", p.v.converged},
                    {"residual_max_over_CW", p.v.residual_max},
                    {"hub", hub_json(p.v, blades, force_unit_N, moment_unit_Nm)}});
   nlohmann::json best_j = nlohmann::json::array();
@@ -59,7 +59,7 @@ nlohmann::json PhaseSweepSummary::json() const {
           {"amplitude", amplitude},
           {"phase_step_deg", phase_step_deg},
           {"baseline", {{"FHZ4", baseline.hub[2].amplitude()}, {"J", baseline.J}, {"hub", hub_json(baseline, blades, force_unit_N, moment_unit_Nm)}}},
-          {"offset", {{"FHZ4", offset.hub[2].amplitude()}, {"J", offset.J}, {"trimmed", offset.trimmed}}},
+          {"offset", {{"FHZ4", offset.hub[2].amplitude()}, {"J", offset.J}, {"trimmed", offset.converged}}},
           {"points", pts},
           {"best", best_j},
           {"solves", solves},
@@ -119,9 +119,9 @@ nlohmann::json RotorHhcSummary::json() const {
 void write_sweep_csv(const PhaseSweepSummary& s, const std::string& dir) {
   std::string o = fmt::format("n,phase_deg,FHZ{0},FHZ{0}_N,reduction_pct,J,trimmed,residual_max_over_CW{1}\n", s.blades,
                               hub_header(s.blades));
-  auto row = [&](int n, double p, const HubVibration& v, double red) {
+  auto row = [&](int n, double p, const RotorVibration& v, double red) {
     o += fmt::format("{},{:g},{:.8e},{:.6g},{:.4f},{:.8e},{},{:.3e}{}\n", n, p, v.hub[2].amplitude(),
-                     v.hub[2].amplitude() * s.force_unit_N, red, v.J, v.trimmed ? 1 : 0, v.residual_max, hub_row(v));
+                     v.hub[2].amplitude() * s.force_unit_N, red, v.J, v.converged ? 1 : 0, v.residual_max, hub_row(v));
   };
   row(0, 0, s.baseline, 0);  // n = 0: the baseline (no sweep deflection)
   for (const auto& p : s.points) row(p.n, p.phase_deg, p.v, p.reduction_pct);
@@ -140,7 +140,7 @@ void write_hhc_csv(const RotorHhcSummary& s, const std::string& dir) {
   o += hub_header(s.blades) + "\n";
   for (std::size_t k = 0; k < s.loop.J.size(); ++k) {
     const double red = s.loop.J_baseline() > 0 ? 100 * (1 - s.loop.J[k] / s.loop.J_baseline()) : 0.0;
-    o += fmt::format("{},{:.8e},{:.4f},{}", k, s.loop.J[k], red, s.updates[k].trimmed ? 1 : 0);
+    o += fmt::format("{},{:.8e},{:.4f},{}", k, s.loop.J[k], red, s.updates[k].converged ? 1 : 0);
     for (Eigen::Index i = 0; i < s.loop.u[k].size(); ++i) o += fmt::format(",{:.8e}", s.loop.u[k][i]);
     o += hub_row(s.updates[k]) + "\n";
   }
