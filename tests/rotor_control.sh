@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # aerorom rotor --sweep / --hhc end to end on a reduced example (one Gauss point per segment, 9
 # basis modes; tables built from sample_cfd/ by the toolchain): a coarse phase sweep of the 4/rev
-# input at two phases, a short closed loop on the 4/rev inputs with a cap of updates, and a loop
-# whose microflap height is so small that every command saturates. Checks the behaviour (J falls,
+# input at two phases, a short closed loop on the 4/rev inputs with a cap of updates, a loop
+# whose microflap height is so small that every command saturates, and one update of the dual
+# microflap example. Checks the behaviour (J falls,
 # the deflection never leaves the device range, saturation is reported), the CSV and JSON keys and
 # the report files, and refusals of bad control options.
 set -euo pipefail
@@ -13,15 +14,21 @@ trap 'rm -rf "$out"' EXIT
 
 "$CLI" build "$SRC/sample_cfd/naca0012_rotor/airfoil.json" -o "$out/airfoil.h5" --quiet
 "$CLI" build "$SRC/sample_cfd/naca0012_rotor/microflap.json" -o "$out/microflap.h5" --quiet
-/usr/bin/python3 - "$SRC/examples/rotor/bo105.json" "$out" <<'PY'
-import json, sys
-j = json.load(open(sys.argv[1]))
-j["rotor"].update(gauss_points=1, max_segment=0.4)
-j["blade"]["basis"] = 9
-j["tables"] = {"airfoil": {"table": sys.argv[2] + "/airfoil.h5"}, "microflap": {"table": sys.argv[2] + "/microflap.h5"}}
-json.dump(j, open(sys.argv[2] + "/small.json", "w"), indent=1)
+/usr/bin/python3 - "$SRC" "$out" <<'PY'
+import json, sys, pathlib, jsonschema
+src, out = pathlib.Path(sys.argv[1]), sys.argv[2]
+v = jsonschema.Draft202012Validator(json.loads((src / "schemas/rotor.schema.json").read_text()))
+for name in ("bo105", "bo105_dual"):
+    j = json.loads((src / f"examples/rotor/{name}.json").read_text())
+    v.validate(j)
+    j["rotor"].update(gauss_points=1, max_segment=0.4)
+    j["blade"]["basis"] = 9
+    j["tables"] = {"airfoil": {"table": out + "/airfoil.h5"}, "microflap": {"table": out + "/microflap.h5"}}
+    json.dump(j, open(f"{out}/{name}.json", "w"), indent=1)
+d = json.loads((src / "examples/rotor/bo105_dual.json").read_text())["surfaces"]
+assert [(s["center"], s["width"]) for s in d] == [(0.72, 0.06), (0.92, 0.06)]
 PY
-cfg=$out/small.json
+cfg=$out/bo105.json
 
 "$CLI" rotor "$cfg" -o "$out/run" --json --sweep --hhc --harmonics 4 --phase-step 180 --max-updates 2 \
   > "$out/run.json" 2> "$out/run.err"
@@ -30,6 +37,8 @@ grep -q "hhc: update 2" "$out/run.err"
 "$CLI" rotor "$cfg" -o "$out/sat" --json --quiet --no-plots --hhc --harmonics 4 --max-updates 1 \
   --microflap-height 0.0004 --saturation truncate > "$out/sat.json" 2> "$out/sat.err"
 test ! -s "$out/sat.err"  # --quiet: nothing on stderr
+"$CLI" rotor "$out/bo105_dual.json" -o "$out/dual" --json --quiet --no-plots --hhc --harmonics 4 --max-updates 1 \
+  > "$out/dual.json"
 
 /usr/bin/python3 - "$out" <<'PY'
 import csv, json, math, sys, pathlib
@@ -96,6 +105,14 @@ for e in s["saturation_events"]:
     assert e["commanded"] <= e["requested"] and e["commanded"] <= 0.0002 + 1e-15
 assert s["J_controlled"] < s["J_baseline"]
 assert not (out / "sat" / "report").exists()  # --no-plots
+# Two surfaces: the inputs of each (Eq. 6.27 order), each within its own range; J falls.
+d = json.loads((out / "dual.json").read_text())["hhc"]
+assert [(i["surface"], i["n"]) for i in d["inputs"]] == [("microflap_inboard", 4), ("microflap_outboard", 4)]
+assert d["evaluations"] == 1 + 4 + 1 and d["J_controlled"] < d["J_baseline"]
+for l in d["limits"]:
+    assert l["peak"] <= l["authority"] + 1e-15
+cols = next(csv.reader(open(out / "dual" / "hhc_deflection.csv")))
+assert cols == ["psi_deg", "delta_s1", "delta_s2"], cols
 print("sweep", [(p["phase_deg"], round(p["reduction_pct"], 1)) for p in pts],
       "hhc J %.3e -> %.3e (%.1f %%)" % (h["J_baseline"], h["J_controlled"], h["reduction_pct"]),
       "saturated J %.1f %%" % s["reduction_pct"])
