@@ -52,11 +52,13 @@ class Argument {
   Argument* default_val(const T& v) {
     std::ostringstream s;
     s << v;
-    return default_str(s.str());
+    return default_text(s.str());
   }
+  /// The default shown in the help only (CLI11's default_str: not validated, not stored).
   Argument* default_str(const std::string& v);
 
  private:
+  Argument* default_text(const std::string& v);
   CLI::Option* o_;
 };
 
@@ -72,6 +74,7 @@ class Command {
   Argument* add_option(const std::string& name, std::optional<int>& v, const std::string& help);
   Argument* add_option(const std::string& name, std::optional<double>& v, const std::string& help);
   Argument* add_option(const std::string& name, std::vector<std::string>& v, const std::string& help);
+  Argument* add_option(const std::string& name, std::vector<int>& v, const std::string& help);
   Argument* add_option(const std::string& name, std::vector<double>& v, const std::string& help);
   Argument* add_flag(const std::string& name, bool& v, const std::string& help);
   /// How many times the option was given on the command line.

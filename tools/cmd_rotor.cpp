@@ -23,7 +23,7 @@ struct Options {
   aerorom::RotorHhcOptions h;
 };
 
-void add_control_options(CLI::App& sub, Options& o) {
+void add_control_options(aerorom::cli::Command& sub, Options& o) {
   sub.add_flag("--sweep", o.sweep, "open-loop phase sweep delta = A [1 - cos(n psi + phi_c)] of every control surface");
   sub.add_option("--amplitude", o.sw.amplitude, "sweep amplitude A (microflap: chord fraction; plain flap: rad)")
       ->default_val(o.sw.amplitude);
@@ -40,7 +40,7 @@ void add_control_options(CLI::App& sub, Options& o) {
   sub.add_option("--perturbation", o.h.perturbation, "HHC: finite-difference step / amplitude limit")
       ->default_val(o.h.perturbation);
   sub.add_option("--saturation", o.saturation, "HHC limits: optimize (constrained update) | truncate")
-      ->check(CLI::IsMember({"optimize", "truncate"}))->default_val(o.saturation);
+      ->check(aerorom::cli::one_of({"optimize", "truncate"}))->default_val(o.saturation);
   sub.add_option("--microflap-height", o.h.limits.microflap_height, "microflap deflection range [0, height], chord fraction")
       ->default_val(o.h.limits.microflap_height);
   sub.add_option("--plain-flap-limit", o.h.limits.plain_flap_limit_deg, "plain flap deflection limit, +- deg")

@@ -54,8 +54,13 @@ Argument* Argument::delimiter(char c) {
   return this;
 }
 
-Argument* Argument::default_str(const std::string& v) {
+Argument* Argument::default_text(const std::string& v) {
   o_->default_val(v);
+  return this;
+}
+
+Argument* Argument::default_str(const std::string& v) {
+  o_->default_str(v);
   return this;
 }
 
@@ -76,6 +81,9 @@ Argument* Command::add_option(const std::string& name, std::optional<double>& v,
   return keep(app_->add_option(name, v, help));
 }
 Argument* Command::add_option(const std::string& name, std::vector<std::string>& v, const std::string& help) {
+  return keep(app_->add_option(name, v, help));
+}
+Argument* Command::add_option(const std::string& name, std::vector<int>& v, const std::string& help) {
   return keep(app_->add_option(name, v, help));
 }
 Argument* Command::add_option(const std::string& name, std::vector<double>& v, const std::string& help) {
