@@ -39,6 +39,9 @@ void add_control_options(CLI::App& sub, Options& o) {
       ->default_val(o.h.reidentify_every);
   sub.add_option("--perturbation", o.h.perturbation, "HHC: finite-difference step / amplitude limit")
       ->default_val(o.h.perturbation);
+  sub.add_option("--input-weight", o.h.input_weight,
+                 "HHC: R per input as a fraction of the undeflected J at the amplitude limit (negative: automatic)")
+      ->default_val(o.h.input_weight);
   sub.add_option("--saturation", o.saturation, "HHC limits: optimize (constrained update) | truncate")
       ->check(CLI::IsMember({"optimize", "truncate"}))->default_val(o.saturation);
   sub.add_option("--microflap-height", o.h.limits.microflap_height, "microflap deflection range [0, height], chord fraction")

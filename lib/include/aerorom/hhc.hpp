@@ -285,7 +285,7 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg,
                               const RotorWarmStart& start);
 
 /// Closed-loop HHC of the N_b/rev hub loads: z = the cosine and sine components of the six hub
-/// loads, Q = the reference's weights (1 shears, 10 moments, Eq. 6.29), R = input_weight I; u = the
+/// loads, Q = the reference's weights (1 shears, 10 moments, Eq. 6.29), R (input_weight); u = the
 /// 2..5/rev harmonics of every surface (Eq. 6.27) within its limits; each plant evaluation a
 /// re-trimmed periodic solution (RotorSolver) warm-started from a nearby solution.
 struct RotorHhcOptions {
@@ -297,7 +297,10 @@ struct RotorHhcOptions {
   double j_tolerance = 1e-2;                   // stop when |J_k - J_k-1| <= this J_0, in (0, 0.5]
   double perturbation = 0.1;                   // FD step / amplitude limit, in (0, 1]
   int reidentify_every = 0;                    // fresh T every this many updates (0: once), in [0, 100]
-  double input_weight = 0;                     // R = input_weight I (on u in the surfaces' unit), >= 0
+  // R = input_weight (J_u / a_s^2) I: a command of surface s at its amplitude limit a_s costs
+  // input_weight of the undeflected J_u. In [0, 1e6]; negative = automatic: 1e-4 when u has more
+  // entries than the 12 outputs (D = T'QT alone is singular then), else 0.
+  double input_weight = -1;
   ControlLimits limits;
   std::function<void(const std::string&)> log;  // one line per plant evaluation and update; may be empty
   void validate() const;                       // throws Error naming the field
@@ -310,6 +313,7 @@ struct RotorHhcSummary {
   std::vector<std::string> kinds;     // per surface: "microflap" (chord fraction) or "plain_flap" (rad)
   double J_undeflected = 0;         // the solution the loop started from (surfaces as configured)
   std::vector<RotorVibration> updates;  // per loop.J entry (0: u = 0, surfaces at their offsets)
+  double input_weight = 0;          // the input weight used (see RotorHhcOptions::input_weight)
   int untrimmed = 0;                // plant evaluations whose trim did not converge
   double seconds = 0;
   double force_unit_N = 0, moment_unit_Nm = 0;

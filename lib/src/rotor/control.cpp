@@ -172,7 +172,8 @@ void RotorHhcOptions::validate() const {
   check(perturbation, 0, 1, true, "rotor HHC", "perturbation");
   if (reidentify_every < 0 || reidentify_every > 100)
     throw Error(fmt::format("rotor HHC: reidentify_every must be in [0, 100] (got {})", reidentify_every));
-  check(input_weight, 0, 1e12, false, "rotor HHC", "input_weight");
+  if (!std::isfinite(input_weight) || input_weight > 1e6)
+    throw Error(fmt::format("rotor HHC: input_weight must be finite and at most 1e6 (negative: automatic; got {})", input_weight));
   limits.validate();
 }
 
@@ -223,7 +224,16 @@ RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, st
   Eigen::VectorXd q(12);  // Eq. 6.29 on the cosine and sine components
   for (int i = 0; i < 12; ++i) q[i] = i < 6 ? 1.0 : 10.0;
   opt.Q = q;
-  if (ho.input_weight > 0) opt.R = Eigen::VectorXd::Constant(opt.inputs.size(), ho.input_weight);
+  s.input_weight = ho.input_weight >= 0 ? ho.input_weight : opt.inputs.size() > 12 ? 1e-4 : 0.0;
+  if (s.input_weight > 0) {
+    Eigen::VectorXd r(opt.inputs.size());
+    for (int sf = 0; sf < static_cast<int>(s.inputs.surfaces.size()); ++sf)
+      for (int h = 0; h < static_cast<int>(s.inputs.harmonics.size()); ++h) {
+        const double a = s.inputs.surfaces[static_cast<std::size_t>(sf)].amplitude_limit();
+        r[s.inputs.index(sf, h, 0)] = r[s.inputs.index(sf, h, 1)] = s.input_weight * baseline.J / (a * a);
+      }
+    opt.R = r;
+  }
   RotorSolver solver(cfg, tables, quiet(o));
   const std::vector<ControlSurface> undeflected = solver.deflections();
   RotorWarmStart current = start;  // the current point (u = 0, then each update): start of the next solves

@@ -101,6 +101,7 @@ nlohmann::json RotorHhcSummary::json() const {
           {"J_controlled", loop.J_final()},
           {"reduction_pct", loop.reduction_pct()},
           {"J_undeflected", J_undeflected},
+          {"input_weight", input_weight},
           {"J", loop.J},
           {"updates", loop.updates},
           {"converged", loop.converged},

@@ -56,7 +56,7 @@ TEST(ControlOptions, HhcFieldsNamed) {
   EXPECT_NE(hhc([](auto& o) { o.j_tolerance = 1; }).find("j_tolerance"), std::string::npos);
   EXPECT_NE(hhc([](auto& o) { o.perturbation = 0; }).find("perturbation"), std::string::npos);
   EXPECT_NE(hhc([](auto& o) { o.reidentify_every = -1; }).find("reidentify_every"), std::string::npos);
-  EXPECT_NE(hhc([](auto& o) { o.input_weight = -1; }).find("input_weight"), std::string::npos);
+  EXPECT_NE(hhc([](auto& o) { o.input_weight = 2e6; }).find("input_weight"), std::string::npos);
   EXPECT_NE(hhc([](auto& o) { o.input_weight = std::numeric_limits<double>::infinity(); }).find("input_weight"),
             std::string::npos);
   EXPECT_NE(hhc([](auto& o) { o.harmonics = {6}; }).find("harmonics"), std::string::npos);
