@@ -2,6 +2,7 @@
 # this sorted list.
 set(AEROROM_BENCH_SOURCES
   bench_fit.cpp
+  bench_fit_poles.cpp
   bench_ingest.cpp
   bench_rotor.cpp
   bench_schedule.cpp

@@ -5,8 +5,9 @@
 // (constrained) least-squares solution, and Ceres minimises r(gamma) = W (y - A(gamma) c(gamma)).
 // The Jacobian is exact: Ceres autodiff (Jets) through the small dense Householder solves.
 // Poles are log-parameterised and bounded smoothly: log gamma = log gamma_min + log(gamma_max /
-// gamma_min) sigmoid(p), p unbounded (Ceres box bounds on log gamma were tried: steps projected
-// onto an active bound wreck the trust-region ratio and stall the refinement).
+// gamma_min) sigmoid(p) (Ceres box bounds on log gamma were tried: steps projected onto an active
+// bound wreck the trust-region ratio and stall the refinement); p itself is boxed far out on the
+// sigmoid's tails (+-12) only, so that a pole cannot run off where the gradient vanishes.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <memory>
+#include <optional>
 
 #include "aerorom/error.hpp"
 #include "rfa/fit_internal.hpp"
@@ -35,10 +36,12 @@ struct PointCost {
   }
 };
 
-/// Analytic variable-projection Jacobian (Golub-Pereyra) for the common case: no extra
-/// constraints, one weight per entry (one factorisation A = Q1 R for every entry). With
-/// r_e = w_e (I - P) y_e and dA/dp_j = a_j' e_{1+j}^T (only column 1+j depends on pole j):
-///   dr_e/dp_j = -w_e [ (I - P) a_j' C_{1+j,e} + Q1 R^-T e_{1+j} (a_j' . r_e / w_e) ].
+/// Analytic variable-projection Jacobian (Golub-Pereyra) where no extra constraints apply. With
+/// one weight per entry (uniform) one factorisation A = Q1 R serves every entry; with per-value
+/// weights each fitted entry e has its own, of A_e = diag(w_e) A. With r_e = (I - P_e) w_e y_e and
+/// dA_e/dp_j = w_e a_j' e_{1+j}^T (only column 1+j depends on pole j):
+///   dr_e/dp_j = -[ (I - P_e) w_e a_j' C_{1+j,e} + Q1 R^-T e_{1+j} ((w_e a_j') . r_e) ].
+/// Entries with zero weights (outside the group, noise only) contribute zero residuals.
 class PointCostVP final : public ceres::CostFunction {
  public:
   PointCostVP(const Setup* S, const Point* P, int n) : S_(S), P_(P), n_(n) {
@@ -46,8 +49,7 @@ class PointCostVP final : public ceres::CostFunction {
     mutable_parameter_block_sizes()->push_back(n);
   }
   bool Evaluate(double const* const* par, double* res, double** jac) const override {
-    const int K = static_cast<int>(S_->k.size()), m = 2 * K, off = P_->offset(), p = off + n_ + 1,
-              E = static_cast<int>(S_->E);
+    const int K = static_cast<int>(S_->k.size()), m = 2 * K, E = static_cast<int>(S_->E);
     std::vector<double> g(static_cast<std::size_t>(n_));
     for (int j = 0; j < n_; ++j) g[static_cast<std::size_t>(j)] = std::exp(S_->log_gamma(par[0][j]));
     const Eigen::MatrixXd A = point_design<double>(S_->k, *P_, g.data(), n_);
@@ -61,31 +63,55 @@ class PointCostVP final : public ceres::CostFunction {
         dA(K + i, j) = gj * k * (k * k - gj * gj) / (den * den) * dl;  // g d/dg (k g / den)
       }
     }
-    Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
-    const Eigen::MatrixXd Q1 = qr.householderQ() * Eigen::MatrixXd::Identity(m, p);
-    const auto R = qr.matrixQR().topLeftCorner(p, p).triangularView<Eigen::Upper>();
-    const Eigen::MatrixXd C = R.solve(Q1.transpose() * P_->Y);
-    const Eigen::MatrixXd r = P_->Y - A * C;  // unweighted
-    const Eigen::RowVectorXd w = P_->Wr.row(0);
     Eigen::Map<Eigen::MatrixXd> out(res, m, E);
-    out = r * w.asDiagonal();
-    if (!out.allFinite()) return false;
-    if (jac && jac[0]) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jac[0], m * E, n_);
-      for (int j = 0; j < n_; ++j) {
-        const Eigen::VectorXd v = dA.col(j);
-        const Eigen::VectorXd Pv = v - Q1 * (Q1.transpose() * v);
-        const Eigen::VectorXd u = Q1 * R.transpose().solve(Eigen::VectorXd::Unit(p, off + 1 + j));
-        const Eigen::RowVectorXd sdot = v.transpose() * r;
-        const Eigen::MatrixXd d = -(Pv * C.row(off + 1 + j) + u * sdot) * w.asDiagonal();
-        J.col(j) = Eigen::Map<const Eigen::VectorXd>(d.data(), m * E);
+    using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    std::optional<Eigen::Map<RowMat>> J;
+    if (jac && jac[0]) J.emplace(jac[0], m * E, n_);
+    if (P_->uniform) {
+      // every entry's weight is one number: solve unweighted, scale residuals and derivatives
+      const Eigen::RowVectorXd w = P_->Wr.row(0);
+      solve_block(A, dA, P_->Y, w, 0, out, J ? &*J : nullptr);
+    } else {
+      for (int e = 0; e < E; ++e) {
+        const Eigen::VectorXd w = P_->Wr.col(e);
+        if ((w.array() == 0).all()) {
+          out.col(e).setZero();
+          if (J) J->middleRows(static_cast<Eigen::Index>(e) * m, m).setZero();
+          continue;
+        }
+        solve_block(w.asDiagonal() * A, w.asDiagonal() * dA, w.cwiseProduct(P_->Y.col(e)), Eigen::RowVectorXd::Ones(1), e,
+                    out, J ? &*J : nullptr);
       }
-      if (!J.allFinite()) return false;
     }
-    return true;
+    if (!out.allFinite()) return false;
+    return !J || J->allFinite();
   }
 
  private:
+  // Residual columns e0.. of the targets Y (m x c) for the design A (derivatives dA): the
+  // projection residual scaled per column by w, and its Jacobian rows when J is given.
+  template <class Out, class Jac>
+  void solve_block(const Eigen::MatrixXd& A, const Eigen::MatrixXd& dA, const Eigen::MatrixXd& Y,
+                   const Eigen::RowVectorXd& w, int e0, Out& out, Jac* J) const {
+    const auto m = A.rows(), p = A.cols(), c = Y.cols();
+    const int off = P_->offset();
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
+    const Eigen::MatrixXd Q1 = qr.householderQ() * Eigen::MatrixXd::Identity(m, p);
+    const auto R = qr.matrixQR().topLeftCorner(p, p).triangularView<Eigen::Upper>();
+    const Eigen::MatrixXd C = R.solve(Q1.transpose() * Y);
+    const Eigen::MatrixXd r = Y - A * C;
+    out.middleCols(e0, c) = r * w.asDiagonal();
+    if (!J) return;
+    for (int j = 0; j < n_; ++j) {
+      const Eigen::VectorXd v = dA.col(j);
+      const Eigen::VectorXd Pv = v - Q1 * (Q1.transpose() * v);
+      const Eigen::VectorXd u = Q1 * R.transpose().solve(Eigen::VectorXd::Unit(p, off + 1 + j));
+      const Eigen::RowVectorXd sdot = v.transpose() * r;
+      const Eigen::MatrixXd d = -(Pv * C.row(off + 1 + j) + u * sdot) * w.asDiagonal();
+      J->block(static_cast<Eigen::Index>(e0) * m, j, m * c, 1) = Eigen::Map<const Eigen::VectorXd>(d.data(), m * c);
+    }
+  }
+
   const Setup* S_;
   const Point* P_;
   int n_;
@@ -106,11 +132,11 @@ struct DistinctCost {
   }
 };
 
-/// Analytic VP Jacobian where it applies (no constraints, per-entry weights), autodiff otherwise.
+/// Analytic VP Jacobian where it applies (no extra constraints), autodiff otherwise.
 }  // namespace
 
 ceres::CostFunction* make_point_cost(const Setup& S, const Point& P, int n, bool force_autodiff) {
-  if (S.cons.empty() && P.uniform && !force_autodiff) return new PointCostVP(&S, &P, n);
+  if (S.cons.empty() && !force_autodiff) return new PointCostVP(&S, &P, n);
   auto* cf = new ceres::DynamicAutoDiffCostFunction<PointCost, kStride>(new PointCost{&S, &P, n});
   cf->AddParameterBlock(n);
   cf->SetNumResiduals(static_cast<int>(2 * S.k.size() * S.E));

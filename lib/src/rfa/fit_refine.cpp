@@ -167,6 +167,42 @@ void report_pressed(const std::vector<double>& g, const FitOptions& o, std::vect
     }
 }
 
+// Why a refined pole sits at a bound: the cost with that pole moved kBeyondFactor past the bound
+// (the others kept; the linear coefficients refitted) against the cost where it is. A drop of more
+// than kAskedDrop means the data ask for a lag outside the bounds; otherwise the pole is not
+// determined by the data there.
+void report_at_bounds(const Setup& S, const std::vector<const Point*>& pts, const std::vector<double>& g,
+                      std::vector<std::string>& notes) {
+  constexpr double kBeyondFactor = 2.0, kAskedDrop = 1e-3;
+  double c0 = 0;
+  for (auto* P : pts) c0 += data_cost(S, *P, g);
+  for (std::size_t j = 0; j < g.size(); ++j) {
+    const bool lo = g[j] <= S.gmin * kAtBoundRatio, hi = g[j] >= S.gmax / kAtBoundRatio;
+    if (!lo && !hi) continue;
+    const double beyond = lo ? S.gmin / kBeyondFactor : S.gmax * kBeyondFactor;
+    std::vector<double> moved = g;
+    moved[j] = beyond;
+    std::sort(moved.begin(), moved.end());
+    double c1 = 0;
+    for (auto* P : pts) c1 += data_cost(S, *P, moved);
+    const double drop = c0 > 0 && std::isfinite(c1) ? (c0 - c1) / c0 : 0.0;
+    const char* bound = lo ? "gamma_min" : "gamma_max";
+    if (drop > kAskedDrop)
+      notes.push_back(fmt::format(
+          "pole {:.4g} is pressed against {} = {:g}: the data ask for a {} lag (with it at {:.4g} the cost falls {:.2g} %); "
+          "{}",
+          g[j], bound, lo ? S.gmin : S.gmax, lo ? "slower" : "faster", beyond, 100 * drop,
+          lo ? fmt::format("a lower gamma_min frees it, at the price of a lag settling over ~1/gamma = {:.0f} semichords "
+                           "(slow poles with opposite residues act as a step between Q(0) and the lowest data k)",
+                           1 / beyond)
+             : "a higher gamma_max frees it; above the data band such a pole acts as a second C1-like term"));
+    else
+      notes.push_back(fmt::format("pole {:.4g} sits at {} = {:g} without the data pulling it there (moved to {:.4g} the "
+                                  "cost changes by {:.2g} %): the data do not determine it; fewer poles fit about as well",
+                                  g[j], bound, lo ? S.gmin : S.gmax, beyond, 100 * std::abs(drop)));
+  }
+}
+
 Trial run_order(const Setup& S, int n, const std::vector<double>& start, const FitOptions& o) {
   Trial t;
   t.n = n;
@@ -186,6 +222,9 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
     t.termination = gr.termination;
     if (gr.kept_start) t.warnings.push_back("the refinement ended above the initial cost; the initial poles were kept");
     report_pressed(gr.poles, o, t.notes);
+    std::vector<const Point*> pts;
+    for (const auto& P : S.points) pts.push_back(&P);
+    report_at_bounds(S, pts, gr.poles, t.notes);
     return t;
   }
   // Per-point sets start from the grid-refined set (a warm start: the grid optimum is close to

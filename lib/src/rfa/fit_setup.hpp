@@ -177,7 +177,7 @@ std::string too_many(int n, const Setup& S);
 std::string klist(const std::vector<double>& k);
 
 // ---- fit_cost.cpp ----
-/// Analytic VP Jacobian where it applies (no constraints, per-entry weights), autodiff otherwise.
+/// Analytic VP Jacobian where it applies (no extra constraints), autodiff otherwise.
 ceres::CostFunction* make_point_cost(const Setup& S, const Point& P, int n, bool force_autodiff = false);
 /// Hinge penalty keeping consecutive poles at least exp(log_ratio) apart, weight w.
 ceres::CostFunction* make_distinct_cost(const Setup& S, int n, double log_ratio, double w);

@@ -612,6 +612,31 @@ TEST(RfaSchedule, FrequencyResponseIsPchipOfCoefficients) {
 
 namespace aerorom {
 namespace {
+// A pole at a bound is explained: a lag of the data below gamma_min (0.001 < kmin / 8 = 0.0025)
+// presses a pole against it, and the summary says the data ask for a slower lag; a lag inside
+// the bounds leaves no pole there and no such note.
+TEST(RfaFit, PoleAtABoundIsExplained) {
+  auto fit_truth = [](std::vector<double> poles) {
+    Spectra s = empty_spectra({0.3}, {0.0}, data_k(), {Load::cl}, {Motion::W0});
+    fill_roger(s, 0, 0, RogerTruth{poles, {{6.0, 1.0, -0.5, -2.0}}});
+    FitOptions o;
+    o.n_poles = 2;
+    FitSummary sum;
+    fit(s, o, &sum);
+    return sum;
+  };
+  const FitSummary slow = fit_truth({0.001, 0.05});
+  EXPECT_EQ(slow.poles_at_bounds().first, 1u);
+  bool said = false;
+  for (const auto& n : slow.notes) said = said || n.find("pressed against gamma_min = 0.0025: the data ask for a slower lag") != std::string::npos;
+  std::string all;
+  for (const auto& n : slow.notes) all += n + " | ";
+  EXPECT_TRUE(said) << all;
+  const FitSummary inside = fit_truth({0.01, 0.05});
+  EXPECT_EQ(inside.poles_at_bounds().first + inside.poles_at_bounds().second, 0u);
+  for (const auto& n : inside.notes) EXPECT_EQ(n.find("gamma_min"), std::string::npos) << n;
+}
+
 // Analytic VP Jacobian equals the autodiff one to round-off.
 constexpr double kJacobianTol = 1e-9;
 
@@ -619,6 +644,14 @@ TEST(RfaFit, AnalyticVarProJacobianMatchesAutodiff) {
   Spectra s = theodorsen_spectra(data_k());
   EXPECT_LT(detail::jacobian_mismatch(s, FitOptions{}, {0.01, 0.04, 0.09, 0.3}), kJacobianTol);
   EXPECT_LT(detail::jacobian_mismatch(s, FitOptions{}, {0.005, 0.02, 0.05, 0.1, 0.2, 0.5}), kJacobianTol);
+  // per-value weights (uncertainties above noise_fraction x the scale at low k, the W1 columns;
+  // a noise-only entry with zero refinement weights): one factorisation per entry
+  s.uncertainty = NdArray<double>(s.Q.shape, 1e-4);
+  for (std::size_t q = 1; q < s.k.size(); ++q) s.uncertainty(0, 0, q, 0, 1) = s.uncertainty(0, 0, q, 1, 1) = 0.02 / s.k[q];
+  for (std::size_t q = 0; q < s.k.size(); ++q) s.Q(0, 0, q, 1, 0) = cplx(1e-5, 0);  // cm/W0 noise only
+  const fitting::Setup S = fitting::prepare(s, FitOptions{});
+  ASSERT_FALSE(S.points.front().uniform);
+  EXPECT_LT(detail::jacobian_mismatch(s, FitOptions{}, {0.01, 0.04, 0.09, 0.3}), kJacobianTol);
 }
 
 // The fit's real design matrix is Roger's basis (roger_basis, the foundation module) without C0:
