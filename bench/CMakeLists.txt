@@ -3,6 +3,7 @@
 set(AEROROM_BENCH_SOURCES
   bench_fit.cpp
   bench_fit_poles.cpp
+  bench_hhc.cpp
   bench_ingest.cpp
   bench_rotor.cpp
   bench_schedule.cpp
