@@ -31,7 +31,7 @@ const bool registered = aerorom::cli::register_command(
         if (*linear) o->rom.static_form = aerorom::StaticForm::linear;
         if (*strict) o->rom.out_of_grid = aerorom::OutOfGrid::error;
         const auto s = aerorom::eval_motion(*o);
-        if (c.json) aerorom::cli::print_json(s.json());
+        if (c.json) aerorom::cli::print_json(nlohmann::json::parse(s.json()));
         else if (!c.quiet) std::printf("eval: %s -> %s (%s)\n", o->motion_path.c_str(), o->output_path.c_str(), s.message.c_str());
         return 0;
       };

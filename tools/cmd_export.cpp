@@ -55,7 +55,7 @@ const bool registered = aerorom::cli::register_command(
                                                             : aerorom::export_openfast(m, o->output, o->openfast);
         if (!c.quiet)
           for (const auto& w : s.warnings) std::fprintf(stderr, "aerorom export: warning: %s\n", w.c_str());
-        if (c.json) aerorom::cli::print_json(s.json());
+        if (c.json) aerorom::cli::print_json(nlohmann::json::parse(s.json()));
         else if (!c.quiet) std::printf("%s\n", s.message.c_str());
         return 0;
       };

@@ -111,9 +111,9 @@ const bool registered = aerorom::cli::register_command(
         if (hhc) aerorom::write_hhc_csv(*hhc, o->output);
         if (!o->no_plots) aerorom::write_control_report(o->output, cfg.name, sweep ? &*sweep : nullptr, hhc ? &*hhc : nullptr);
         if (c.json) {
-          auto j = s.json();
-          if (sweep) j["sweep"] = sweep->json();
-          if (hhc) j["hhc"] = hhc->json();
+          auto j = nlohmann::json::parse(s.json());
+          if (sweep) j["sweep"] = nlohmann::json::parse(sweep->json());
+          if (hhc) j["hhc"] = nlohmann::json::parse(hhc->json());
           j["status"] = s.converged ? "ok" : "error";
           j["output_dir"] = o->output;
           aerorom::cli::print_json(j);

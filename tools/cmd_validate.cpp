@@ -39,7 +39,7 @@ const bool registered = aerorom::cli::register_command(
         const auto r = aerorom::validate_files(o->model, o->manifest, o->v, bar.fn());
         bar.finish();
         if (c.json) {
-          auto j = r.json();
+          auto j = nlohmann::json::parse(r.json());
           aerorom::cli::print_json({{"status", j["status"]}, {"message", j["message"]}, {"warnings", j["warnings"]}, {"output_dir", r.output_dir},
                                     {"summary", j["summary"]}});
         } else if (!c.quiet) {

@@ -85,7 +85,7 @@ inline void finish_fit_flags(FitFlags& f) {
 inline void print_fit_summary(const Common& c, const FitSummary& sum, const Spectra& s, const std::string& output,
                               nlohmann::json extra = nlohmann::json::object()) {
   if (c.json) {
-    nlohmann::json j = sum.json(s);
+    nlohmann::json j = nlohmann::json::parse(sum.json(s));
     j["output"] = output;
     for (auto& [k, v] : extra.items()) j[k] = v;
     print_json(j);

@@ -8,8 +8,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "aerorom/model.hpp"
 #include "aerorom/model_table.hpp"
 #include "aerorom/types.hpp"
@@ -23,9 +21,10 @@ struct ExportSummary {
   std::string file;
   std::string format;         // "c81" | "openfast"
   std::size_t n_mach = 0, n_alpha = 0;
-  nlohmann::json details;     // format-specific (OpenFAST: the UA block values and their sources)
+  std::string details;        // format-specific JSON object, compact text (OpenFAST: the UA block values and
+                              // their sources); empty: none
   std::vector<std::string> warnings;
-  nlohmann::json json() const;
+  std::string json() const;  // compact JSON text
 };
 
 struct C81Options {

@@ -270,7 +270,7 @@ struct PhaseSweepSummary {
   double seconds = 0;
   double force_unit_N = 0, moment_unit_Nm = 0;
   int blades = 4;
-  nlohmann::json json() const;  // the `sweep` table
+  std::string json() const;  // compact JSON text: the `sweep` table
 };
 
 /// The sweep's checks that need the tables: every surface has a range, and [0, 2 A] lies in it.
@@ -318,7 +318,7 @@ struct RotorHhcSummary {
   double seconds = 0;
   double force_unit_N = 0, moment_unit_Nm = 0;
   int blades = 4;
-  nlohmann::json json() const;      // the `hhc` object
+  std::string json() const;  // compact JSON text: the `hhc` object
 };
 
 /// The loop about `baseline` (a solution of cfg with `o`) from its warm start `start`: the u = 0

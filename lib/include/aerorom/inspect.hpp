@@ -1,6 +1,5 @@
 // inspect: human-readable and JSON summaries of spectra and model files.
 #pragma once
-#include <nlohmann/json.hpp>
 #include <string>
 
 namespace aerorom {
@@ -8,7 +7,7 @@ namespace aerorom {
 struct InspectReport {
   std::string format;    // e.g. "aerorom-spectra/1"
   std::string text;      // readable summary
-  nlohmann::json json;   // same content, machine-readable
+  std::string json;      // same content, machine-readable: compact JSON text
 };
 
 /// Root `format` attribute of an aerorom HDF5 file (InputError if not an aerorom file).

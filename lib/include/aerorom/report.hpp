@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "aerorom/case.hpp"
 #include "aerorom/model.hpp"
 #include "aerorom/progress.hpp"
@@ -31,7 +29,7 @@ struct LoadMetrics {
   double max_error = 0;                       // max |ROM - CFD|
   double cfd_mean = 0, rom_mean = 0, cfd_p2p = 0;
   std::optional<double> cfd_amplitude, rom_amplitude;  // |X| of the fundamental
-  nlohmann::json json() const;
+  std::string json() const;  // compact JSON text
 };
 /// omega = 0: no fundamental (steady or aperiodic runs). `min_p2p`: below this CFD peak-to-peak
 /// the percentages are not formed (steady runs: they would divide noise by noise).
@@ -107,7 +105,7 @@ struct ValidateReport {
   std::size_t rom_loses = 0;          // run loads where the ROM is worse than the quasi-steady baseline
   std::vector<std::string> warnings;  // each reason for a warning status, one sentence each
   std::optional<SigmaErrorMap> fit_sigma;  // the model's fit error in data sigmas (stored spectra)
-  nlohmann::json json() const;        // the content of metrics.json
+  std::string json() const;  // compact JSON text: the content of metrics.json
 };
 
 /// Simulate the ROM through every run of `c` and compare it with the CFD loads; write the report.

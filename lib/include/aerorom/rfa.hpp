@@ -2,7 +2,6 @@
 // weighted linear least squares per (load, motion) entry, Ceres pole refinement by variable
 // projection. Spectra in, ModelData out, FitSummary as the report (Options in, Summary out).
 #pragma once
-#include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 #include <vector>
@@ -110,7 +109,7 @@ struct FitOptions {
   bool keep_spectra = true;
   ProgressFn progress;  // may be empty
   void validate() const;  // throws Error naming the bad setting
-  nlohmann::json json() const;
+  std::string json() const;  // compact JSON text
 };
 
 /// Where the fit is worst.
@@ -176,7 +175,7 @@ struct FitSummary {
   double seconds = 0;
   /// Final poles within a factor 1.06 of gamma_min and of gamma_max, over all pole sets.
   std::pair<std::size_t, std::size_t> poles_at_bounds() const;
-  nlohmann::json json(const Spectra& s) const;
+  std::string json(const Spectra& s) const;  // compact JSON text
   std::string text(const Spectra& s) const;
 };
 

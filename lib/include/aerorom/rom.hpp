@@ -34,7 +34,6 @@
 #include <array>
 #include <cstddef>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 #include <vector>
@@ -183,7 +182,7 @@ struct EvalSummary {
   std::size_t out_of_grid_samples = 0;  // samples where the schedule clamped
   std::vector<Load> loads;
   std::vector<double> min, max;         // per load, over the record
-  nlohmann::json json() const;
+  std::string json() const;  // compact JSON text
 };
 
 /// Read the motion, step a SectionRom through it (rates by second-order differences of the

@@ -11,7 +11,6 @@
 #include <functional>
 #include <map>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -225,7 +224,7 @@ struct RotorSolution {
   std::array<Harmonic, 6> hub_4p{};        // N_b/rev components (non-dimensional)
   double J = 0;
   double force_unit_N = 0, moment_unit_Nm = 0;  // M_b Omega^2 R, M_b Omega^2 R^2
-  nlohmann::json json() const;             // the summary (modes, trim, periodicity, hub_4p, J, out_of_grid)
+  std::string json() const;  // compact JSON text: the summary (modes, trim, periodicity, hub_4p, J, out_of_grid)
 };
 
 /// Trim the rotor and solve its periodic response at one operating point.

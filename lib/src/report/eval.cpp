@@ -26,14 +26,14 @@ void EvalOptions::validate() const {
   rom.validate();
 }
 
-nlohmann::json EvalSummary::json() const {
+std::string EvalSummary::json() const {
   nlohmann::json j{{"status", std::string(name(status))},
                    {"message", message},
                    {"samples", samples},
                    {"out_of_grid_samples", out_of_grid_samples}};
   for (std::size_t l = 0; l < loads.size(); ++l)
     j["loads"][std::string(name(loads[l]))] = {{"min", min[l]}, {"max", max[l]}};
-  return j;
+  return j.dump();
 }
 
 EvalSummary eval_motion(const EvalOptions& o) {

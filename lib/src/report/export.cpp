@@ -154,12 +154,12 @@ std::string utf8_prefix(const std::string& s, std::size_t n) {
 
 }  // namespace
 
-nlohmann::json ExportSummary::json() const {
+std::string ExportSummary::json() const {
   nlohmann::json j{{"status", std::string(name(status))}, {"message", message}, {"file", file},
                    {"format", format}, {"n_mach", n_mach}, {"n_alpha", n_alpha}};
-  if (!details.is_null()) j["details"] = details;
+  if (!details.empty()) j["details"] = nlohmann::json::parse(details);
   j["warnings"] = warnings;
-  return j;
+  return j.dump();
 }
 
 // ---------------------------------------------------------------------------------------- C81
@@ -219,14 +219,14 @@ ExportSummary export_c81(const ModelData& m, const std::string& path, const C81O
   r.n_mach = L.mach.size();
   r.n_alpha = L.alpha_deg.size();
   const std::size_t n_data = s.alpha_deg.size();
-  r.details = {{"mach", L.mach},
+  r.details = nlohmann::json{{"mach", L.mach},
                {"mach0_column", s.mach.front() > 0},
                {"alpha_data_deg", {s.alpha_deg.front(), s.alpha_deg.back()}},
                {"alpha_rows_data", n_data},
                {"alpha_rows_extended", r.n_alpha - n_data},
                {"alpha_step_deg", L.step_deg},
                {"margin_deg", o.extension.margin_deg},
-               {"cd_max", o.extension.cd_max}};
+               {"cd_max", o.extension.cd_max}}.dump();
   r.message = fmt::format("wrote {}: cl, cd, cm over {} Machs{} x {} alphas -180..180 deg (C81; {} from the data "
                           "{:g}..{:g} deg, {} from the polar extension, {:g} deg steps)",
                           path, r.n_mach, s.mach.front() > 0 ? " (Mach 0 column = lowest Mach)" : "", r.n_alpha, n_data,
@@ -646,11 +646,11 @@ ExportSummary export_openfast(const ModelData& m, const std::string& path, const
            {"aerodyn_noncirculatory_c1", aerodyn_noncirculatory_c1(o.mach, u)},
            {"lag_at_k_hi", {{"model", {u.fit.lag_model.real(), u.fit.lag_model.imag()}},
                             {"fit", {u.fit.lag_fit.real(), u.fit.lag_fit.imag()}}}}};
-  r.details = {{"mach", o.mach}, {"beta", std::sqrt(1 - o.mach * o.mach)}, {"reynolds_millions", F.re},
+  r.details = nlohmann::json{{"mach", o.mach}, {"beta", std::sqrt(1 - o.mach * o.mach)}, {"reynolds_millions", F.re},
                {"reynolds_source", F.re_source}, {"alpha0", u.alpha0}, {"alpha1", u.alpha1}, {"alpha2", u.alpha2},
                {"Cn1", u.Cn1}, {"Cn2", u.Cn2}, {"C_nalpha", u.C_nalpha}, {"A1", u.A1}, {"b1", u.b1}, {"A2", u.A2},
                {"b2", u.b2}, {"fit", fit}, {"rows", {{"data", F.polar.n_data}, {"linear", F.polar.n_linear},
-               {"post_stall", F.polar.n_post_stall}}}, {"sources", src}};
+               {"post_stall", F.polar.n_post_stall}}}, {"sources", src}}.dump();
   r.warnings = F.warnings;
   if (!r.warnings.empty()) r.status = Status::warning;
   r.message = fmt::format("wrote {}: AeroDyn airfoil table at Mach {:g}, {} alphas over -180..180 deg, Re {:.4g} M ({}), "

@@ -296,7 +296,7 @@ TEST(ReportExport, OpenFastUaFallsBackToDefaultsWithAWarning) {
   const ExportSummary s = export_openfast(m, path, o);
   std::remove(path.c_str());
   EXPECT_EQ(s.status, Status::warning);
-  EXPECT_EQ(s.json()["warnings"].size(), u.warnings.size() + 1);  // + no Reynolds number in the table
+  EXPECT_EQ(nlohmann::json::parse(s.json())["warnings"].size(), u.warnings.size() + 1);  // + no Reynolds number in the table
 }
 
 TEST(ReportExport, OpenFastFullRangeIsContinuousAndBounded) {

@@ -9,9 +9,9 @@
 
 namespace aerorom {
 
-nlohmann::json LoadMetrics::json() const {
+std::string LoadMetrics::json() const {
   auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
-  return {{"mean_error", mean_error},
+  return nlohmann::json{{"mean_error", mean_error},
           {"amplitude_error_pct", opt(amplitude_error_pct)},
           {"phase_error_deg", opt(phase_error_deg)},
           {"nrmse_pct", opt(nrmse_pct)},
@@ -20,7 +20,7 @@ nlohmann::json LoadMetrics::json() const {
           {"rom_mean", rom_mean},
           {"cfd_peak_to_peak", cfd_p2p},
           {"cfd_amplitude", opt(cfd_amplitude)},
-          {"rom_amplitude", opt(rom_amplitude)}};
+          {"rom_amplitude", opt(rom_amplitude)}}.dump();
 }
 
 LoadMetrics compare_signals(std::span<const double> t, std::span<const double> cfd, std::span<const double> rom,

@@ -105,14 +105,14 @@ std::optional<double> RunReport::worst_nrmse_pct() const {
   return w;
 }
 
-nlohmann::json ValidateReport::json() const {
+std::string ValidateReport::json() const {
   nlohmann::json runs_j = nlohmann::json::array();
   for (const auto& r : runs) {
     nlohmann::json loads_j = nlohmann::json::object();
     for (std::size_t i = 0; i < r.loads.size(); ++i) {
-      auto lj = r.metrics[i].json();
+      auto lj = nlohmann::json::parse(r.metrics[i].json());
       const bool qs = i < r.quasi_steady.size() && r.quasi_steady[i];
-      lj["quasi_steady"] = qs ? r.quasi_steady[i]->json() : nlohmann::json(nullptr);
+      lj["quasi_steady"] = qs ? nlohmann::json::parse(r.quasi_steady[i]->json()) : nlohmann::json(nullptr);
       lj["rom_beats_quasi_steady"] =
           qs && r.metrics[i].nrmse_pct && r.quasi_steady[i]->nrmse_pct ? nlohmann::json(!r.rom_loses(i)) : nlohmann::json(nullptr);
       loads_j[r.loads[i]] = lj;
@@ -147,7 +147,7 @@ nlohmann::json ValidateReport::json() const {
       if (!s.contains("rom_loses_to_quasi_steady")) s["rom_loses_to_quasi_steady"] = 0;
       if (r.rom_loses(i)) s["rom_loses_to_quasi_steady"] = s["rom_loses_to_quasi_steady"].get<int>() + 1;
     }
-  return {{"format", "aerorom-validate/1"},
+  return nlohmann::json{{"format", "aerorom-validate/1"},
           {"status", std::string(name(status))},
           {"message", message},
           {"warnings", warnings},
@@ -162,7 +162,7 @@ nlohmann::json ValidateReport::json() const {
             {"rom_loses_to_quasi_steady", rom_loses},
             {"per_load", per_load},
             {"fit_within_2sigma", fit_sigma ? nlohmann::json(fit_sigma->within_2sigma()) : nlohmann::json(nullptr)},
-            {"fit_sigma_entries", fit_sigma ? fit_sigma->entries : 0}}}};
+            {"fit_sigma_entries", fit_sigma ? fit_sigma->entries : 0}}}}.dump();
 }
 
 namespace {
@@ -1040,7 +1040,7 @@ ValidateReport validate(const ModelData& model, const Case& c, const ValidateOpt
   set_status(rep, model, c, o, fs::path(o.output_dir));
   if (progress) progress(total, total, "validate");
 
-  write_file(out / "metrics.json", rep.json().dump(2) + "\n");
+  write_file(out / "metrics.json", nlohmann::json::parse(rep.json()).dump(2) + "\n");
   write_file(out / "runs.html", html_runs(c, rep, o, ps.ext(), sparks));
   write_file(out / "index.html", html_index(model, c, rep, o, global_plots, order, ps.ext()));
   staged.commit();

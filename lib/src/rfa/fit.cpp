@@ -63,8 +63,8 @@ void FitOptions::validate() const {
   if (threads < 1) bad("threads", "must be >= 1");
 }
 
-nlohmann::json FitOptions::json() const {
-  return {{"n_poles", n_poles}, {"pole_list", pole_list},
+std::string FitOptions::json() const {
+  return nlohmann::json{{"n_poles", n_poles}, {"pole_list", pole_list},
           {"pole_sharing", sharing == PoleSharing::grid ? "grid" : "point"},
           {"target_error", target_error}, {"target_within_2sigma", target_within_2sigma}, {"max_auto_poles", max_auto_poles},
           {"gamma_min", gamma_min}, {"gamma_max", gamma_max}, {"min_pole_ratio", min_pole_ratio},
@@ -73,7 +73,7 @@ nlohmann::json FitOptions::json() const {
           {"reduce_poles", reduce_poles}, {"max_iterations", max_iterations},
           {"free_rate_c0", free_rate_c0}, {"noise_only_fixed_poles", noise_only_fixed_poles}, {"restarts", restarts},
           {"function_tolerance", function_tolerance}, {"parameter_tolerance", parameter_tolerance},
-          {"gradient_tolerance", gradient_tolerance}, {"threads", threads}, {"keep_spectra", keep_spectra}};
+          {"gradient_tolerance", gradient_tolerance}, {"threads", threads}, {"keep_spectra", keep_spectra}}.dump();
 }
 
 int max_poles_for(std::size_t n_data_frequencies) { return static_cast<int>(n_data_frequencies) - 1; }
@@ -327,7 +327,7 @@ void record_provenance(const Setup& S, const Spectra& s, const FitOptions& o, co
   used.n_poles = best.n;
   used.gamma_min = S.gmin;
   used.gamma_max = S.gmax;
-  nlohmann::json oj = used.json();
+  nlohmann::json oj = nlohmann::json::parse(used.json());
   oj["n_poles_requested"] = o.n_poles;  // 0: the default, capped to the data
   oj["gamma_min_requested"] = o.gamma_min;  // 0: automatic
   oj["gamma_max_requested"] = o.gamma_max;

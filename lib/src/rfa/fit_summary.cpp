@@ -23,7 +23,7 @@ std::pair<std::size_t, std::size_t> FitSummary::poles_at_bounds() const {
   return {lo, hi};
 }
 
-nlohmann::json FitSummary::json(const Spectra& s) const {
+std::string FitSummary::json(const Spectra& s) const {
   nlohmann::json j;
   j["status"] = std::string(name(status));
   j["message"] = message;
@@ -87,7 +87,7 @@ nlohmann::json FitSummary::json(const Spectra& s) const {
   j["notes"] = notes;
   j["warnings"] = warnings;
   j["seconds"] = seconds;
-  return j;
+  return j.dump();
 }
 
 std::string FitSummary::text(const Spectra& s) const {

@@ -212,7 +212,7 @@ TEST(RfaFit, ErrorInDataSigmasTellsNoiseFromModel) {
   double mz = 0;
   for (double v : poor.max_sigma_error.data) mz = std::max(mz, v);
   EXPECT_DOUBLE_EQ(mz, poor.worst_sigma.error);
-  EXPECT_TRUE(poor.json(s).contains("within_2sigma"));
+  EXPECT_TRUE(nlohmann::json::parse(poor.json(s)).contains("within_2sigma"));
 }
 
 TEST(RfaFit, NoisyValuesDoNotSteerThePoles) {
@@ -290,7 +290,7 @@ TEST(RfaFit, PolesAtTheBoundsAreReported) {
   EXPECT_NE(sum.text(s).find("1 at gamma_min, 1 at gamma_max; the slowest lag settles over ~1/gamma_min = 100 semichords"),
             std::string::npos)
       << sum.text(s);
-  EXPECT_EQ(sum.json(s)["poles_at_bounds"]["gamma_max"], 1);
+  EXPECT_EQ(nlohmann::json::parse(sum.json(s))["poles_at_bounds"]["gamma_max"], 1);
   o.pole_list = {0.02, 0.1, 0.5};
   (void)fit(s, o, &sum);
   EXPECT_EQ(sum.poles_at_bounds(), (std::pair<std::size_t, std::size_t>{0, 0}));

@@ -39,7 +39,7 @@ std::string input_name(const RotorHhcSummary& s, int surface, int h, int c) {
 }
 }  // namespace
 
-nlohmann::json PhaseSweepSummary::json() const {
+std::string PhaseSweepSummary::json() const {
   nlohmann::json pts = nlohmann::json::array();
   for (const auto& p : points)
     pts.push_back({{"n", p.n},
@@ -54,7 +54,7 @@ nlohmann::json PhaseSweepSummary::json() const {
   nlohmann::json best_j = nlohmann::json::array();
   for (const auto& b : best)
     best_j.push_back({{"n", b.n}, {"phase_deg", b.phase_deg}, {"FHZ4", b.FHZ4}, {"reduction_pct", b.reduction_pct}});
-  return {{"status", std::string(name(status))},
+  return nlohmann::json{{"status", std::string(name(status))},
           {"message", message},
           {"amplitude", amplitude},
           {"phase_step_deg", phase_step_deg},
@@ -64,10 +64,10 @@ nlohmann::json PhaseSweepSummary::json() const {
           {"best", best_j},
           {"solves", solves},
           {"untrimmed", untrimmed},
-          {"seconds", seconds}};
+          {"seconds", seconds}}.dump();
 }
 
-nlohmann::json RotorHhcSummary::json() const {
+std::string RotorHhcSummary::json() const {
   const auto& u = loop.u.back();
   nlohmann::json inputs_j = nlohmann::json::array();
   for (int sidx = 0; sidx < static_cast<int>(surfaces.size()); ++sidx)
@@ -94,7 +94,7 @@ nlohmann::json RotorHhcSummary::json() const {
                    {"offset", inputs.surfaces[i].offset},
                    {"authority", inputs.surfaces[i].authority},
                    {"peak", rotor::hhc_peak(inputs, u, static_cast<int>(i))}});
-  return {{"status", std::string(name(loop.status))},
+  return nlohmann::json{{"status", std::string(name(loop.status))},
           {"message", loop.message},
           {"law", loop.law == rotor::HhcLaw::classical ? "classical" : "relaxed"},
           {"J_baseline", loop.J_baseline()},
@@ -114,7 +114,7 @@ nlohmann::json RotorHhcSummary::json() const {
           {"saturated", loop.saturated()},
           {"saturation_events", sat},
           {"hub_baseline", hub_json(updates.front(), blades, force_unit_N, moment_unit_Nm)},
-          {"hub_controlled", hub_json(updates.back(), blades, force_unit_N, moment_unit_Nm)}};
+          {"hub_controlled", hub_json(updates.back(), blades, force_unit_N, moment_unit_Nm)}}.dump();
 }
 
 void write_sweep_csv(const PhaseSweepSummary& s, const std::string& dir) {

@@ -132,7 +132,7 @@ void write_rotor_outputs(const RotorSolution& s, const std::string& dir, bool pl
   write_text_safely((d / "sections.csv").string(), sections_csv(s));
   write_text_safely((d / "hub.csv").string(), hub_csv(s));
   write_text_safely((d / fmt::format("hub_{}p.csv", s.config.blades)).string(), hub4_csv(s));
-  write_text_safely((d / "summary.json").string(), s.json().dump(1) + "\n");
+  write_text_safely((d / "summary.json").string(), nlohmann::json::parse(s.json()).dump(1) + "\n");
   if (!plots) return;
   fs::create_directories(d / "plots", ec);
   const std::string gp = find_gnuplot();

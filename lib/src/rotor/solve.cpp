@@ -212,7 +212,7 @@ RotorSolution solve_rotor(const RotorConfig& cfg, const std::map<std::string, st
   return solver.solve(&w);
 }
 
-nlohmann::json RotorSolution::json() const {
+std::string RotorSolution::json() const {
   constexpr double deg = 180 / std::numbers::pi;
   nlohmann::json j;
   j["modes"] = {{"flap", modes.flap}, {"lag", modes.lag}, {"torsion", modes.torsion}, {"units", "/rev"}};
@@ -258,7 +258,7 @@ nlohmann::json RotorSolution::json() const {
   }
   j["out_of_grid"] = {{"per_station", og}, {"total", total}, {"samples_per_station", psi.size()}};
   j["air_density_kg_m3"] = rho * config.blade_mass_kg / std::pow(config.radius_m, 3);
-  return j;
+  return j.dump();
 }
 
 }  // namespace aerorom

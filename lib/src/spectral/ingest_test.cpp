@@ -154,8 +154,8 @@ TEST(SpectralIngest, TheodorsenThroughCsvFilesWithinAcceptance) {
   EXPECT_FALSE(r.created.empty());
   auto rep = inspect_spectra(h5);
   EXPECT_NE(rep.text.find("worst-conditioned points"), std::string::npos);
-  EXPECT_EQ(rep.json["grid"]["k"].size(), 11u);
-  EXPECT_EQ(rep.json["least_periodic"].size(), 5u);
+  EXPECT_EQ(nlohmann::json::parse(rep.json)["grid"]["k"].size(), 11u);
+  EXPECT_EQ(nlohmann::json::parse(rep.json)["least_periodic"].size(), 5u);
   fs::remove_all(c.dir);
 }
 

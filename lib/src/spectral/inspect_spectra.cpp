@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numeric>
 
 #include "aerorom/inspect.hpp"
@@ -46,7 +47,7 @@ InspectReport inspect_spectra(const std::string& path) {
   t += fmt::format("Q         {} loads ({}) x {} motions ({})\n", nL, fmt::join(ln, " "), nm, fmt::join(mn, " "));
   t += fmt::format("statics   {} Mach x {} alpha x {} delta\n", s.statics.mach.size(), s.statics.alpha_deg.size(),
                    s.statics.delta.size());
-  r.json = {{"file", path},
+  nlohmann::json doc = {{"file", path},
             {"format", r.format},
             {"created", s.created},
             {"case", s.case_name},
@@ -67,24 +68,24 @@ InspectReport inspect_spectra(const std::string& path) {
     for (std::size_t j = 0; j < nA; ++j)
       for (std::size_t k = 1; k < nK; ++k) cond.push_back(s.condition(i, j, k)), pts.push_back({i, j, k});
   t += "\nworst-conditioned points (condition number of the motion set):\n";
-  r.json["worst_conditioned"] = nlohmann::json::array();
+  doc["worst_conditioned"] = nlohmann::json::array();
   for (auto i : top(cond, kTop)) {
     auto [a, b, c] = pts[i];
     t += fmt::format("  M {:<6g} alpha {:<6g} k {:<6g}  cond {:.3g}\n", s.mach[a], s.alpha_deg[b], s.k[c], cond[i]);
-    r.json["worst_conditioned"].push_back({{"mach", s.mach[a]}, {"alpha_deg", s.alpha_deg[b]}, {"k", s.k[c]}, {"condition", cond[i]}});
+    doc["worst_conditioned"].push_back({{"mach", s.mach[a]}, {"alpha_deg", s.alpha_deg[b]}, {"k", s.k[c]}, {"condition", cond[i]}});
   }
 
   // Least periodic runs.
   std::vector<double> res;
   for (auto& d : s.runs) res.push_back(d.cycles_total > 0 ? d.cycle_residual + (d.periodic ? 0.0 : 1e6) : -1.0);
   t += "\nleast periodic runs (cycle-to-cycle change of the load fundamentals, kept cycles):\n";
-  r.json["least_periodic"] = nlohmann::json::array();
+  doc["least_periodic"] = nlohmann::json::array();
   for (auto i : top(res, kTop)) {
     const auto& d = s.runs[i];
     if (d.cycles_total == 0) continue;
     t += fmt::format("  {:<40} {:>7.3f} %  {}/{} cycles{}{}\n", d.file, 100 * d.cycle_residual, d.cycles_used,
                      d.cycles_total, d.transient_fitted ? ", transient removed" : "", d.periodic ? "" : "  NOT PERIODIC");
-    r.json["least_periodic"].push_back({{"file", d.file}, {"cycle_residual", d.cycle_residual}, {"cycles_used", d.cycles_used},
+    doc["least_periodic"].push_back({{"file", d.file}, {"cycle_residual", d.cycle_residual}, {"cycles_used", d.cycles_used},
                                         {"cycles_total", d.cycles_total}, {"periodic", d.periodic},
                                         {"transient_fitted", d.transient_fitted}, {"note", d.note}});
   }
@@ -104,34 +105,35 @@ InspectReport inspect_spectra(const std::string& path) {
           }
         }
   t += "\nhighest-uncertainty Q entries (1-sigma, relative to max |Q| of the load row there):\n";
-  r.json["highest_uncertainty"] = nlohmann::json::array();
+  doc["highest_uncertainty"] = nlohmann::json::array();
   for (auto i : top(rel, kTop)) {
     auto [a, b, c, l, m] = ent[i];
     const cplx q = s.Q(a, b, c, l, m);
     t += fmt::format("  M {:<6g} alpha {:<6g} k {:<6g} {:>3}/{:<2}  Q = {:+.4g}{:+.4g}i  sigma {:.3g} ({:.3g} %)\n", s.mach[a],
                      s.alpha_deg[b], s.k[c], ln[l], mn[m], q.real(), q.imag(), s.uncertainty(a, b, c, l, m), 100 * rel[i]);
-    r.json["highest_uncertainty"].push_back({{"mach", s.mach[a]}, {"alpha_deg", s.alpha_deg[b]}, {"k", s.k[c]},
+    doc["highest_uncertainty"].push_back({{"mach", s.mach[a]}, {"alpha_deg", s.alpha_deg[b]}, {"k", s.k[c]},
                                              {"load", ln[l]}, {"motion", mn[m]}, {"re", q.real()}, {"im", q.imag()},
                                              {"sigma", s.uncertainty(a, b, c, l, m)}, {"relative", rel[i]}});
   }
-  r.json["rate_noise"] = nlohmann::json::array();
+  doc["rate_noise"] = nlohmann::json::array();
   for (const auto& rn : spectral::rate_noise(s)) {
     t += "  " + spectral::rate_noise_line(rn) + "\n";
-    r.json["rate_noise"].push_back({{"entry", rn.entry}, {"reference", rn.reference}, {"k", rn.k}, {"sigma_ratio", rn.ratio}});
+    doc["rate_noise"].push_back({{"entry", rn.entry}, {"reference", rn.reference}, {"k", rn.k}, {"sigma_ratio", rn.ratio}});
   }
 
   // Nonlinearity.
   std::vector<double> nl;
   for (auto& d : s.runs) nl.push_back(d.cycles_total > 0 ? d.nonlinearity : -1.0);
   t += "\nmost nonlinear runs (|harmonics 2..5| / |fundamental|, max over loads):\n";
-  r.json["most_nonlinear"] = nlohmann::json::array();
+  doc["most_nonlinear"] = nlohmann::json::array();
   for (auto i : top(nl, kTop)) {
     const auto& d = s.runs[i];
     if (d.cycles_total == 0) continue;
     t += fmt::format("  {:<40} {:.3g}\n", d.file, d.nonlinearity);
-    r.json["most_nonlinear"].push_back({{"file", d.file}, {"nonlinearity", d.nonlinearity}});
+    doc["most_nonlinear"].push_back({{"file", d.file}, {"nonlinearity", d.nonlinearity}});
   }
   r.text = std::move(t);
+  r.json = doc.dump();
   return r;
 }
 

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <numeric>
 
 #include "aerorom/inspect.hpp"
@@ -175,7 +176,7 @@ InspectReport inspect_model(const std::string& path) {
   };
   InspectReport r;
   r.format = "aerorom-model/1";
-  auto& j = r.json;
+  nlohmann::json j;
   j["file"] = path;
   j["format"] = r.format;
   j["software"] = prov("software");
@@ -206,6 +207,7 @@ InspectReport inspect_model(const std::string& path) {
   add_error_maps(m, t, j);
   add_stored_data(m, t, j);
   r.text = std::move(t);
+  r.json = j.dump();
   return r;
 }
 

@@ -182,15 +182,15 @@ TEST(TableInspect, ShowsGridPolesErrorMapAndWorstPoint) {
   EXPECT_TRUE(contains(r.text, "gamma = 0.015, 0.09, 0.35")) << r.text;
   // the planted worst entry: M = 0.6, alpha = 5, cm/W0 at 3.1 %
   EXPECT_TRUE(contains(r.text, "M = 0.6    alpha = 5      max     3.1% (worst entry cm/W0)")) << r.text;
-  ASSERT_EQ(r.json["worst_points"].size(), 5u);
-  EXPECT_EQ(r.json["worst_points"][0]["worst_entry"], "cm/W0");
-  EXPECT_EQ(r.json["worst_points"][0]["mach"], 0.6);
-  EXPECT_EQ(r.json["worst_entries"][0]["entry"], "cm/W0");
-  EXPECT_EQ(r.json["error_map"]["values"].size(), 4u);
-  EXPECT_EQ(r.json["error_map"]["values"][2][3], 0.031);
-  EXPECT_EQ(r.json["poles"]["sharing"], "grid");
-  EXPECT_EQ(r.json["fit_options"]["poles"], 3);
-  EXPECT_EQ(r.json["spectra"]["k"].size(), 4u);
+  ASSERT_EQ(nlohmann::json::parse(r.json)["worst_points"].size(), 5u);
+  EXPECT_EQ(nlohmann::json::parse(r.json)["worst_points"][0]["worst_entry"], "cm/W0");
+  EXPECT_EQ(nlohmann::json::parse(r.json)["worst_points"][0]["mach"], 0.6);
+  EXPECT_EQ(nlohmann::json::parse(r.json)["worst_entries"][0]["entry"], "cm/W0");
+  EXPECT_EQ(nlohmann::json::parse(r.json)["error_map"]["values"].size(), 4u);
+  EXPECT_EQ(nlohmann::json::parse(r.json)["error_map"]["values"][2][3], 0.031);
+  EXPECT_EQ(nlohmann::json::parse(r.json)["poles"]["sharing"], "grid");
+  EXPECT_EQ(nlohmann::json::parse(r.json)["fit_options"]["poles"], 3);
+  EXPECT_EQ(nlohmann::json::parse(r.json)["spectra"]["k"].size(), 4u);
 }
 
 #include "aerorom/roger.hpp"
@@ -219,7 +219,7 @@ TEST(TableInspect, FitErrorInDataSigmasFromTheStoredSpectra) {
   write_model(path, m);
   const auto r = inspect_model(path);
   fs::remove(path);
-  const auto& z = r.json["sigma_error_map"];
+  const nlohmann::json z = nlohmann::json::parse(r.json)["sigma_error_map"];
   ASSERT_TRUE(z.is_object()) << r.text;
   const std::size_t n = 4 * 5 * 9 * 3;  // points x entries x k > 0
   EXPECT_EQ(z["entries"], n);
@@ -231,5 +231,5 @@ TEST(TableInspect, FitErrorInDataSigmasFromTheStoredSpectra) {
   write_model(path, table_testing::make_test_model(false));
   const auto r2 = inspect_model(path);
   fs::remove(path);
-  EXPECT_FALSE(r2.json.contains("sigma_error_map"));
+  EXPECT_FALSE(nlohmann::json::parse(r2.json).contains("sigma_error_map"));
 }
