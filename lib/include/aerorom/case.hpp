@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "aerorom/types.hpp"
+
 namespace aerorom {
 
 enum class RunFormat { csv, openfoam, openfoam_foundation, su2, polar };
@@ -43,9 +45,9 @@ struct Case {
   std::string name, airfoil;
   double chord_m = 0, speed_of_sound_mps = 0;
   std::optional<double> reynolds;        // chord Reynolds number U c / nu of the data (optional)
-  std::string control_surface = "none";  // none | plain_flap | microflap
+  ControlSurface control_surface = ControlSurface::none;
   double control_x_c = 0;
-  std::vector<std::string> loads;        // subset of cl, cm, cd, chm in manifest order
+  std::vector<Load> loads;               // subset of cl, cm, cd, chm in manifest order
   std::vector<CaseRun> runs;
 };
 

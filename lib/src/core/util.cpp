@@ -1,7 +1,11 @@
 #include "core/util.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <ctime>
+
+#include "aerorom/error.hpp"
 
 namespace aerorom::detail {
 
@@ -14,8 +18,18 @@ std::string now_utc_iso8601() {
   return buf;
 }
 
-std::string delta_units(const std::string& control_surface) {
-  return control_surface == "plain_flap" ? "deg" : control_surface == "microflap" ? "c" : "1";
+std::string delta_units(ControlSurface control_surface) {
+  return control_surface == ControlSurface::plain_flap ? "deg" : control_surface == ControlSurface::microflap ? "c" : "1";
+}
+
+ControlSurface read_control_surface(hid_t root, const std::string& path) {
+  const auto text = h5::read_attr_string(root, "control_surface");
+  if (!text) return ControlSurface::none;
+  const auto cs = parse_control_surface(*text);
+  if (!cs)
+    throw InputError(path, "root attribute 'control_surface'",
+                     fmt::format("\"{}\" is not one of none, plain_flap, microflap", *text));
+  return *cs;
 }
 
 }  // namespace aerorom::detail

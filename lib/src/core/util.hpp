@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "aerorom/types.hpp"
 #include "core/h5.hpp"
 
 namespace aerorom::detail {
@@ -13,7 +14,11 @@ std::string now_utc_iso8601();
 
 /// Units of a control deflection for `control_surface` (schemas/spectra.md, schemas/model.md):
 /// plain_flap -> "deg" (trailing edge down), microflap -> "c" (height / chord), anything else -> "1".
-std::string delta_units(const std::string& control_surface);
+std::string delta_units(ControlSurface control_surface);
+
+/// The root attribute `control_surface` of a spectra or model file (absent: none); InputError
+/// naming `path` and the attribute when it is not one of none, plain_flap, microflap.
+ControlSurface read_control_surface(hid_t root, const std::string& path);
 
 /// The names of a list of Load or Motion values, in order.
 template <class E>
@@ -47,7 +52,7 @@ template <class T>
 void write_case_identity_attrs(hid_t loc, const T& x) {
   h5::write_attr(loc, "case_name", x.case_name);
   h5::write_attr(loc, "airfoil", x.airfoil);
-  h5::write_attr(loc, "control_surface", x.control_surface);
+  h5::write_attr(loc, "control_surface", std::string(name(x.control_surface)));
   h5::write_attr(loc, "control_x_c", x.control_x_c);
   h5::write_attr(loc, "chord_m", x.chord_m);
   h5::write_attr(loc, "speed_of_sound_mps", x.speed_of_sound_mps);

@@ -125,15 +125,16 @@ void parse_control_surface(const Ctx& cx, const json& j, Case& c) {
   if (!cs.is_object())
     cx.fail("control_surface", "expected an object {\"type\": none | plain_flap | microflap, \"x_c\": ...}");
   cx.check_keys(cs, "control_surface", {"type", "x_c"}, {"type"});
-  c.control_surface = cx.string(cs, "control_surface.type", "type");
-  if (c.control_surface != "none" && c.control_surface != "plain_flap" && c.control_surface != "microflap")
-    cx.fail("control_surface.type",
-            fmt::format("unknown control surface '{}'; expected none, plain_flap or microflap", c.control_surface));
-  if (c.control_surface != "none") {
+  const std::string type = cx.string(cs, "control_surface.type", "type");
+  const auto parsed = aerorom::parse_control_surface(type);
+  if (!parsed)
+    cx.fail("control_surface.type", fmt::format("unknown control surface '{}'; expected none, plain_flap or microflap", type));
+  c.control_surface = *parsed;
+  if (c.control_surface != ControlSurface::none) {
     if (!cs.contains("x_c"))
       cx.fail("control_surface.x_c",
               fmt::format("missing required field 'x_c' (chordwise {} position, fraction of c)",
-                          c.control_surface == "plain_flap" ? "hinge" : "microflap"));
+                          c.control_surface == ControlSurface::plain_flap ? "hinge" : "microflap"));
     c.control_x_c = cx.number(cs, "control_surface.x_c", "x_c");
     if (!(c.control_x_c > 0 && c.control_x_c < 1))
       cx.fail("control_surface.x_c", fmt::format("x_c = {}; expected a chord fraction in (0, 1)", c.control_x_c));
@@ -144,7 +145,7 @@ void parse_control_surface(const Ctx& cx, const json& j, Case& c) {
 
 // "loads": cl, cm, cd, chm (default cl, cm, cd); chm needs a control surface.
 void parse_loads(const Ctx& cx, const json& j, Case& c) {
-  const bool has_cs = c.control_surface != "none";
+  const bool has_cs = c.control_surface != ControlSurface::none;
   if (j.contains("loads")) {
     const json& l = j["loads"];
     if (!l.is_array() || l.empty()) cx.fail("loads", "expected a non-empty array of cl, cm, cd, chm");
@@ -152,14 +153,15 @@ void parse_loads(const Ctx& cx, const json& j, Case& c) {
       std::string w = fmt::format("loads[{}]", i);
       if (!l[i].is_string()) cx.fail(w, fmt::format("expected one of cl, cm, cd, chm, found {}", shown(l[i])));
       auto s = l[i].get<std::string>();
-      if (!parse_load(s)) cx.fail(w, fmt::format("unknown load '{}'; expected one of cl, cm, cd, chm", s));
-      for (const auto& prev : c.loads)
-        if (prev == s) cx.fail(w, fmt::format("load '{}' listed twice", s));
-      if (s == "chm" && !has_cs) cx.fail(w, "hinge moment 'chm' needs a control_surface (plain_flap or microflap)");
-      c.loads.push_back(s);
+      const auto load = parse_load(s);
+      if (!load) cx.fail(w, fmt::format("unknown load '{}'; expected one of cl, cm, cd, chm", s));
+      for (const auto prev : c.loads)
+        if (prev == *load) cx.fail(w, fmt::format("load '{}' listed twice", s));
+      if (*load == Load::chm && !has_cs) cx.fail(w, "hinge moment 'chm' needs a control_surface (plain_flap or microflap)");
+      c.loads.push_back(*load);
     }
   } else {
-    c.loads = {"cl", "cm", "cd"};
+    c.loads = {Load::cl, Load::cm, Load::cd};
   }
 }
 
@@ -238,15 +240,15 @@ void parse_run_fields(const Ctx& cx, const json& rj, const std::string& w, CaseR
 
 // The run's motion against the case's control surface.
 void check_run_control_surface(const Ctx& cx, const std::string& w, const CaseRun& r, const Case& c) {
-  const bool has_cs = c.control_surface != "none";
-  const auto& cs = c.control_surface;
-  if (r.motion == MotionKind::flap && cs != "plain_flap")
+  const bool has_cs = c.control_surface != ControlSurface::none;
+  const auto cs = name(c.control_surface);
+  if (r.motion == MotionKind::flap && c.control_surface != ControlSurface::plain_flap)
     cx.fail(field(w, "motion"), fmt::format("motion 'flap' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
-  if (r.motion == MotionKind::microflap && cs != "microflap")
+  if (r.motion == MotionKind::microflap && c.control_surface != ControlSurface::microflap)
     cx.fail(field(w, "motion"), fmt::format("motion 'microflap' needs control_surface.type \"microflap\" (case has '{}')", cs));
   if (r.motion == MotionKind::D0 && !has_cs)
     cx.fail(field(w, "motion"), "motion 'D0' needs a control_surface (plain_flap or microflap)");
-  if (r.motion == MotionKind::D1 && cs != "plain_flap")
+  if (r.motion == MotionKind::D1 && c.control_surface != ControlSurface::plain_flap)
     cx.fail(field(w, "motion"), fmt::format("motion 'D1' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
   if (r.delta_mean != 0 && !has_cs)
     cx.fail(field(w, "delta_mean"), "delta_mean given but the case has no control_surface");

@@ -20,7 +20,7 @@ Case make_case(const std::string& cs = "none") {
   Case c;
   c.chord_m = 0.5;
   c.speed_of_sound_mps = 340;
-  c.control_surface = cs;
+  c.control_surface = parse_control_surface(cs).value();
   c.control_x_c = cs == "none" ? 0 : 0.9;
   return c;
 }

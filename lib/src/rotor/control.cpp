@@ -69,13 +69,13 @@ std::vector<rotor::SurfaceLimits> control_limits(const RotorConfig& cfg,
     const auto& sf = cfg.surfaces[i];
     const auto it = tables.find(sf.table);
     if (it == tables.end() || !it->second) throw Error(fmt::format("control: surfaces[{}].table '{}' is not loaded", i, sf.table));
-    const std::string& kind = it->second->data().control_surface;
-    if (kind == "microflap")
+    const ControlSurface kind = it->second->data().control_surface;
+    if (kind == ControlSurface::microflap)
       out.push_back(rotor::SurfaceLimits::microflap(limits.microflap_height));
-    else if (kind == "plain_flap")
+    else if (kind == ControlSurface::plain_flap)
       out.push_back(rotor::SurfaceLimits::symmetric(limits.plain_flap_limit_deg * kDeg));
     else
-      throw Error(fmt::format("control: surfaces[{}] ('{}'): its table has no control surface (kind '{}')", i, sf.name, kind));
+      throw Error(fmt::format("control: surfaces[{}] ('{}'): its table has no control surface (kind '{}')", i, sf.name, name(kind)));
   }
   if (out.empty()) throw Error("control: the rotor config has no control surface");
   return out;
@@ -206,7 +206,7 @@ RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, st
   s.inputs.surfaces = control_limits(cfg, tables, ho.limits);
   for (const auto& sf : cfg.surfaces) {
     s.surfaces.push_back(sf.name);
-    s.kinds.push_back(tables.at(sf.table)->data().control_surface);
+    s.kinds.emplace_back(name(tables.at(sf.table)->data().control_surface));
   }
   s.J_undeflected = baseline.J;
   s.force_unit_N = baseline.force_unit_N;

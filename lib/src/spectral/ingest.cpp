@@ -296,7 +296,7 @@ void zero_frequency(const Case& c, const std::vector<RunResult>& res, const NdAr
   std::size_t iD0 = 0;  // static delta nearest the undeflected surface
   for (std::size_t d = 1; d < sD; ++d)
     if (std::abs(st.delta[d]) < std::abs(st.delta[iD0])) iD0 = d;
-  const double delta_unit = c.control_surface == "plain_flap" ? 1 / kDeg : 1.0;  // d/d(delta in rad or c)
+  const double delta_unit = c.control_surface == ControlSurface::plain_flap ? 1 / kDeg : 1.0;  // d/d(delta in rad or c)
   if (sA < 2)
     throw InputError(c.manifest_path, "runs",
                      "the static data hold one angle of attack only: Q(0) of W0 is the slope of the static polar "
@@ -374,12 +374,7 @@ Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, Inges
   const auto start = std::chrono::steady_clock::now();
   opt.validate();
   const Case c = load_case(manifest_path);
-  std::vector<Load> loads;
-  for (std::size_t i = 0; i < c.loads.size(); ++i) {
-    auto l = parse_load(c.loads[i]);
-    if (!l) throw InputError(c.manifest_path, fmt::format("loads[{}]", i), "unknown load \"" + c.loads[i] + "\"");
-    loads.push_back(*l);
-  }
+  const std::vector<Load>& loads = c.loads;
   const std::size_t L = loads.size();
   spectral::HarmonicOptions ho{opt.cycle_tolerance, opt.allow_transient, opt.fit_transient, opt.min_cycles};
 

@@ -40,7 +40,7 @@ InspectReport inspect_spectra(const std::string& path) {
   std::string t;
   t += fmt::format("{}: aerorom spectra (format aerorom-spectra/1), created {}\n", path, s.created);
   t += fmt::format("case      {} ({}), control surface {}, chord {:g} m, a = {:g} m/s\n", s.case_name, s.airfoil,
-                   s.control_surface, s.chord_m, s.speed_of_sound_mps);
+                   name(s.control_surface), s.chord_m, s.speed_of_sound_mps);
   t += fmt::format("source    {} (sha256 {})\n", s.source_manifest, s.source_manifest_sha256);
   t += fmt::format("grid      {} Mach x {} alpha x {} k = {} points\n", nM, nA, nK, nM * nA * nK);
   t += fmt::format("  mach    {}\n  alpha   {} deg\n  k       {}\n", list(s.mach), list(s.alpha_deg), list(s.k));
@@ -52,7 +52,7 @@ InspectReport inspect_spectra(const std::string& path) {
             {"created", s.created},
             {"case", s.case_name},
             {"airfoil", s.airfoil},
-            {"control_surface", s.control_surface},
+            {"control_surface", name(s.control_surface)},
             {"source_manifest", s.source_manifest},
             {"source_manifest_sha256", s.source_manifest_sha256},
             {"grid", {{"mach", s.mach}, {"alpha_deg", s.alpha_deg}, {"k", s.k}}},

@@ -90,7 +90,7 @@ void write_reference_group(hid_t root, const ModelData& m) {
             "moment reference point of cm: x / c from the leading edge (the quarter chord)");
   if (m.reynolds)
     h5::write(g.id(), "reynolds", V{*m.reynolds}, "1", "chord Reynolds number U c / nu of the data (from the case)");
-  if (m.control_surface != "none")
+  if (m.control_surface != ControlSurface::none)
     h5::write(g.id(), "control_x_c", V{m.control_x_c}, "1", "hinge (plain flap) or microflap position, x / c");
   std::vector<std::string> ld, md;
   for (Load l : m.loads) ld.push_back(load_definition(l));
@@ -256,10 +256,7 @@ ModelData read_model(const std::string& path) {
   ModelData m;
   m.case_name = h5::read_attr_string(root, "case_name").value_or("");
   m.airfoil = h5::read_attr_string(root, "airfoil").value_or("");
-  m.control_surface = h5::read_attr_string(root, "control_surface").value_or("none");
-  if (m.control_surface != "none" && m.control_surface != "plain_flap" && m.control_surface != "microflap")
-    throw InputError(path, "root attribute 'control_surface'",
-                     fmt::format("\"{}\" is not one of none, plain_flap, microflap", m.control_surface));
+  m.control_surface = read_control_surface(root, path);
   m.control_x_c = h5::read_attr_double(root, "control_x_c").value_or(0.0);
   m.chord_m = required_double_attr(root, "chord_m", path);
   m.speed_of_sound_mps = required_double_attr(root, "speed_of_sound_mps", path);
