@@ -33,6 +33,7 @@
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "aerorom/error.hpp"
 #include "aerorom/export.hpp"

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "aerorom/error.hpp"
 #include "aerorom/export.hpp"

@@ -34,6 +34,7 @@
 #include <cstring>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "aerorom/error.hpp"
 #include "aerorom/export.hpp"

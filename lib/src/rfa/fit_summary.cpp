@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 
 #include "rfa/fit_setup.hpp"
 #include "spectral/rate_noise.hpp"

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <nlohmann/json.hpp>
 
 #include "aerorom/theory.hpp"
 #include "aerorom/error.hpp"

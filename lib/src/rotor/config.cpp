@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <numbers>
+#include <nlohmann/json.hpp>
 
 #include "aerorom/ingest.hpp"
 #include "aerorom/model.hpp"

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <numbers>
+#include <nlohmann/json.hpp>
 
 #include "aerorom/hhc.hpp"
 #include "aerorom/safety.hpp"

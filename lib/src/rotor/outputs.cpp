@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <numbers>
+#include <nlohmann/json.hpp>
 
 #include "aerorom/export.hpp"
 #include "aerorom/report.hpp"

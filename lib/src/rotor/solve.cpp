@@ -2,6 +2,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
+#include <nlohmann/json.hpp>
 
 #include "aerorom/model_table.hpp"
 #include "aerorom/rotor.hpp"

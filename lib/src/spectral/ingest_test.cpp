@@ -11,6 +11,7 @@
 #include <fstream>
 #include <numbers>
 #include <random>
+#include <nlohmann/json.hpp>
 
 #include "aerorom/error.hpp"
 #include "aerorom/inspect.hpp"

@@ -119,7 +119,7 @@ Spectra detail::read_spectra_at(hid_t r, const std::string& path, const std::str
   auto attr = [&](const char* n) { return h5::read_attr_string(r, n).value_or(""); };
   s.case_name = attr("case_name");
   s.airfoil = attr("airfoil");
-  s.control_surface = read_control_surface(r, path);
+  s.control_surface = detail::read_control_surface(r, path);
   s.source_manifest = attr("source_manifest");
   s.source_manifest_sha256 = attr("source_manifest_sha256");
   s.ingest_options = attr("ingest_options");

@@ -256,7 +256,7 @@ ModelData read_model(const std::string& path) {
   ModelData m;
   m.case_name = h5::read_attr_string(root, "case_name").value_or("");
   m.airfoil = h5::read_attr_string(root, "airfoil").value_or("");
-  m.control_surface = read_control_surface(root, path);
+  m.control_surface = detail::read_control_surface(root, path);
   m.control_x_c = h5::read_attr_double(root, "control_x_c").value_or(0.0);
   m.chord_m = required_double_attr(root, "chord_m", path);
   m.speed_of_sound_mps = required_double_attr(root, "speed_of_sound_mps", path);
