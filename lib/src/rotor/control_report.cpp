@@ -73,8 +73,15 @@ void hhc_plots(const RotorHhcSummary& s, const fs::path& out, report::PlotScript
   for (std::size_t sf = 0; sf < s.surfaces.size(); ++sf)
     plot += fmt::format("{}'data/deflection.dat' using 1:{} with lines lw 2 title {}", sf ? ", " : "", sf + 2,
                         gnuplot_label(s.surfaces[sf] + (s.kinds[sf] == "microflap" ? " (% c)" : " (deg)")));
+  for (std::size_t sf = 0; sf < s.surfaces.size(); ++sf) {  // the device range of each surface
+    const auto& l = s.inputs.surfaces[sf];
+    const double unit = s.kinds[sf] == "microflap" ? 100 : 180 / std::numbers::pi;
+    for (double v : {l.offset - l.authority, l.offset + l.authority})
+      plot += fmt::format(", {} with lines dt 2 lc rgb 'black' {}", num(v * unit), v == l.offset - l.authority && sf == 0
+                                                                                   ? "title 'range'" : "notitle");
+  }
   ps.add("deflection", 900, 480,
-         fmt::format("set xlabel 'azimuth psi (deg)'\nset xrange [0:360]\nset xtics 45\nset ylabel 'deflection'\nset grid\n"
+         fmt::format("set xlabel 'azimuth psi (deg)'\nset xrange [0:360]\nset xtics 45\nset ylabel 'deflection'\nset grid\nset offsets 0, 0, graph 0.04, graph 0.04\n"
                      "set key outside right\nplot {}\n",
                      plot));
   d.clear();
