@@ -23,7 +23,7 @@ struct Options {
   aerorom::RotorHhcOptions h;
 };
 
-void add_control_options(CLI::App& sub, Options& o) {
+void add_control_options(aerorom::cli::Command& sub, Options& o) {
   sub.add_flag("--sweep", o.sweep, "open-loop phase sweep delta = A [1 - cos(n psi + phi_c)] of every control surface");
   sub.add_option("--amplitude", o.sw.amplitude, "sweep amplitude A (microflap: chord fraction; plain flap: rad)")
       ->default_val(o.sw.amplitude);
@@ -43,7 +43,7 @@ void add_control_options(CLI::App& sub, Options& o) {
                  "HHC: R per input as a fraction of the undeflected J at the amplitude limit (negative: automatic)")
       ->default_val(o.h.input_weight);
   sub.add_option("--saturation", o.saturation, "HHC limits: optimize (constrained update) | truncate")
-      ->check(CLI::IsMember({"optimize", "truncate"}))->default_val(o.saturation);
+      ->check(aerorom::cli::one_of({"optimize", "truncate"}))->default_val(o.saturation);
   sub.add_option("--microflap-height", o.h.limits.microflap_height, "microflap deflection range [0, height], chord fraction")
       ->default_val(o.h.limits.microflap_height);
   sub.add_option("--plain-flap-limit", o.h.limits.plain_flap_limit_deg, "plain flap deflection limit, +- deg")
@@ -51,14 +51,14 @@ void add_control_options(CLI::App& sub, Options& o) {
 }
 const bool registered = aerorom::cli::register_command(
     "rotor", "Trim the rotor of a config on its model tables: periodic blade response, hub loads, N_b/rev vibration",
-    [](CLI::App& sub, const aerorom::cli::Common& c) {
+    [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
       auto o = std::make_shared<Options>();
       sub.add_option("config", o->config, "rotor config (aerorom-rotor/1 JSON)")->required();
       sub.add_option("-o,--output", o->output, "output directory (CSV, summary.json, plots/)")->default_val(o->output);
       sub.add_option("--mu", o->r.mu, "advance ratio")->default_val(o->r.mu);
-      sub.add_option("--trim", o->trim, "trim: propulsive | windtunnel")->check(CLI::IsMember({"propulsive", "windtunnel"}))
+      sub.add_option("--trim", o->trim, "trim: propulsive | windtunnel")->check(aerorom::cli::one_of({"propulsive", "windtunnel"}))
           ->default_val(o->trim);
-      sub.add_option("--inflow", o->inflow, "inflow: drees | uniform")->check(CLI::IsMember({"drees", "uniform"}))
+      sub.add_option("--inflow", o->inflow, "inflow: drees | uniform")->check(aerorom::cli::one_of({"drees", "uniform"}))
           ->default_val(o->inflow);
       sub.add_option("--shaft-angle", o->r.shaft_angle_deg, "wind-tunnel trim: shaft angle, deg (forward tilt +)")
           ->default_val(o->r.shaft_angle_deg);
