@@ -127,7 +127,16 @@ bad phase_step_deg --sweep --phase-step 0
 bad amplitude --sweep --amplitude 0.01   # 2 A = 2 % c exceeds the 1.5 % c microflap
 bad harmonics --sweep --harmonics 7
 bad relaxation --hhc --relaxed 1.5
+bad relaxation --hhc --relaxed 0
 bad max_updates --hhc --max-updates 0
 bad microflap_height --hhc --microflap-height 0.2
 test ! -e "$out/bad/sweep.csv" && test ! -e "$out/bad/hhc.csv"
+# A config without a control surface has nothing to sweep or control.
+/usr/bin/python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); j["surfaces"]=[]; json.dump(j,open(sys.argv[2],"w"))' \
+  "$cfg" "$out/bare.json"
+for mode in --sweep --hhc; do
+  if "$CLI" rotor "$out/bare.json" -o "$out/bare" --quiet $mode 2> "$out/err"; then echo "bare $mode accepted"; exit 1; fi
+  grep -q "no control surface" "$out/err"
+done
+test ! -e "$out/bare"
 echo "rotor_control: ok"

@@ -16,7 +16,7 @@ struct Options {
   std::vector<std::string> tables;
   aerorom::RotorOptions r;
   bool no_plots = false, sweep = false, hhc = false;
-  double relaxed = 0;
+  std::optional<double> relaxed;
   std::vector<int> harmonics = {2, 3, 4, 5};
   std::string saturation = "optimize";
   aerorom::PhaseSweepOptions sw;
@@ -75,7 +75,7 @@ const bool registered = aerorom::cli::register_command(
         o->r.validate(cfg.blades);
         o->sw.harmonics = o->h.harmonics = o->harmonics;
         o->sw.limits = o->h.limits;
-        if (o->relaxed != 0) o->h.law = aerorom::rotor::HhcLaw::relaxed, o->h.relaxation = o->relaxed;
+        if (o->relaxed) o->h.law = aerorom::rotor::HhcLaw::relaxed, o->h.relaxation = *o->relaxed;
         o->h.saturation = o->saturation == "truncate" ? aerorom::rotor::HhcSaturation::truncate
                                                       : aerorom::rotor::HhcSaturation::optimize;
         if (o->sweep) o->sw.validate();
