@@ -23,6 +23,10 @@ int main(int argc, char** argv) {
     const auto eq = a.find('=');
     if (eq != std::string::npos) overrides[a.substr(0, eq)] = a.substr(eq + 1);
   }
+  if (std::getenv("BENCH_ROTOR_LOG")) {
+    o.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+    o.per_revolution = [](int rev, double change) { std::fprintf(stderr, "  rev %d change %.3e\n", rev, change); };
+  }
   const auto cfg = aerorom::read_rotor_config(path);
   const auto tables = aerorom::load_rotor_tables(cfg, overrides);
   const auto t0 = std::chrono::steady_clock::now();

@@ -127,6 +127,9 @@ class AEROROM_API SectionRom {
   /// Loads for states x at the inputs (U f = C0 h + C1 (b/U) hdot + sum_n C_{n+1} x_n). Allocation-free.
   void loads(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc,
              SectionLoads& out);
+  /// derivatives() and loads() at one schedule look-up (same results as both calls). Allocation-free.
+  void derivatives_and_loads(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc,
+                             std::span<double> xdot, SectionLoads& out);
 
  private:
   void check_inputs(const SectionInputs& in) const;

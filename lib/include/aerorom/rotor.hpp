@@ -187,9 +187,11 @@ struct RotorOptions {
   int max_trim_iterations = 40;
   double relaxation = 1.0;                // Newton / Broyden step factor, in (0, 1]
   int jacobian_refresh = 8;               // Broyden iterations before a fresh finite-difference Jacobian
+  int threads = 0;                        // finite-difference Jacobian columns run at once (0 = hardware concurrency), in [0, 64]
   ProgressFn progress;                    // (iteration, max, label) per trim iteration; may be empty
   std::function<void(const std::string&)> log;  // one line per trim iteration; may be empty
-  std::function<void(int, double)> per_revolution;  // (revolution, change) of every periodic solve; may be empty
+  std::function<void(int, double)> per_revolution;  // (revolution, change) of the periodic solves of the trim iterations
+                                                    // (not of the Jacobian columns; calling thread only); may be empty
   void validate(int blades) const;
 };
 

@@ -289,4 +289,21 @@ void SectionRom::loads(std::span<const double> x, const SectionInputs& in, const
   output(x, in, coef_tmp_, h_, hdot_, flags, out);
 }
 
+void SectionRom::derivatives_and_loads(std::span<const double> x, const SectionInputs& in,
+                                       const SectionAccelerations& acc, std::span<double> xdot, SectionLoads& out) {
+  check_inputs(in);
+  const std::size_t nH = nH_, nP = nP_, nc = nC_;
+  if (x.size() < n_states() || xdot.size() < n_states())
+    throw Error(fmt::format("SectionRom::derivatives_and_loads: state spans must hold {} values", n_states()));
+  const unsigned flags = schedule(in, coef_tmp_);
+  motions(in, h_);
+  motion_rates(in, acc, hdot_);
+  output(x, in, coef_tmp_, h_, hdot_, flags, out);
+  const double Ub = in.U / b_;
+  for (std::size_t n = 0; n < nP; ++n) {
+    const double lam = Ub * coef_tmp_[nc + n];
+    for (std::size_t m = 0; m < nH; ++m) xdot[n * nH + m] = -lam * x[n * nH + m] + hdot_[m];
+  }
+}
+
 }  // namespace aerorom

@@ -408,6 +408,37 @@ TEST(RomSection, DerivativeInterfaceMatchesStepWithVaryingSpeed) {
   EXPECT_LT(err / (hi - lo), kDerivativeTol);
 }
 
+// derivatives_and_loads() gives exactly what derivatives() and loads() give, including the
+// out-of-grid flags, inside and outside the grid.
+TEST(RomSection, FusedDerivativesAndLoadsEqualTheSeparateCalls) {
+  auto model = std::make_shared<const ModelTable>(romtest::synthetic_model());
+  SectionRom a(model), b(model);
+  const std::size_t n = a.n_states();
+  std::vector<double> x(n), da(n), db(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = 0.01 * std::sin(1.0 + 3.0 * static_cast<double>(i));
+  for (double U : {136.0, 20.0, 400.0})
+    for (double alpha : {0.03, -0.5, 0.6}) {
+      SectionInputs in;
+      in.U = U;
+      in.alpha = alpha;
+      in.alphadot = 0.7;
+      in.hdot = -1.2;
+      in.delta = 0.004;
+      in.deltadot = 0.3;
+      SectionAccelerations acc;
+      acc.Udot = 5;
+      acc.alphaddot = -2;
+      acc.hddot = 3;
+      SectionLoads la, lb;
+      a.derivatives(x, in, acc, da);
+      a.loads(x, in, acc, la);
+      b.derivatives_and_loads(x, in, acc, db, lb);
+      for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(da[i], db[i]) << U << " " << alpha << " " << i;
+      for (std::size_t l = 0; l < la.f.size(); ++l) EXPECT_EQ(la.f[l], lb.f[l]) << U << " " << alpha << " " << l;
+      EXPECT_EQ(la.out_of_grid, lb.out_of_grid);
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Scheduled lag coefficients (the output-scheduled form, design §4). Pitch A sin(w t) about the
 // middle of a table whose slow-pole coefficients C_2 vary linearly with alpha (everything else

@@ -126,6 +126,8 @@ BladeModel::BladeModel(const RotorConfig& cfg, const BladeModes& modes,
     for (int kk = 0; kk < nv_; ++kk) G_[static_cast<std::size_t>(kk)] += w * C[kk] * gWp_.back() * gWp_.back().transpose();
   }
   Q_.resize(n);
+  delta_.assign(cfg.surfaces.size(), 0.0);
+  deltadot_.assign(cfg.surfaces.size(), 0.0);
 }
 
 State BladeModel::initial_state() const { return State(n_states_, 0.0); }

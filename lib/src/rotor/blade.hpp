@@ -44,7 +44,12 @@ class BladeModel {
   State initial_state() const;
 
  private:
-  void station_loads(Station& s, const State& y, State& dy, double psi, Eigen::VectorXd& Q, Record* rec, std::size_t i);
+  // Azimuth terms shared by every station of one rhs evaluation.
+  struct Azimuth {
+    double c = 1, s = 0;  // cos psi, sin psi
+  };
+  void station_loads(Station& s, const State& y, State& dy, const Azimuth& az, Eigen::VectorXd& Q, Record* rec,
+                     std::size_t i);
   const RotorConfig& cfg_;
   const BladeModes& modes_;
   int nw_ = 0, nv_ = 0, nf_ = 0;
@@ -63,6 +68,7 @@ class BladeModel {
   double mu_ = 0, lambda_free_ = 0, lambda_i_ = 0, kx_ = 0, ky_ = 0;
   TrimState t_;
   Eigen::VectorXd Q_;
+  std::vector<double> delta_, deltadot_;  // per control surface at the current azimuth
 };
 
 }  // namespace aerorom::rotor

@@ -10,11 +10,11 @@ namespace {
 constexpr double kUmin = 0.02;  // smallest speed given to a section ROM (/ Omega R)
 }
 
-void BladeModel::station_loads(Station& s, const State& y, State& dy, double psi, Eigen::VectorXd& Q, Record* rec,
-                               std::size_t i) {
+void BladeModel::station_loads(Station& s, const State& y, State& dy, const Azimuth& az, Eigen::VectorXd& Q,
+                               Record* rec, std::size_t i) {
   const Eigen::Index n = static_cast<Eigen::Index>(n_modes());
   const Eigen::Map<const Eigen::VectorXd> q(y.data(), n), qd(y.data() + n, n);
-  const double c = std::cos(psi), sn = std::sin(psi), x = s.x;
+  const double c = az.c, sn = az.s, x = s.x;
   const double wd = s.W.dot(qd.head(nw_)), wp = s.Wp.dot(q.head(nw_));
   const double vd = s.V.dot(qd.segment(nw_, nv_));
   const double ph = s.Phi.dot(q.tail(nf_)), phd = s.Phi.dot(qd.tail(nf_));
@@ -31,12 +31,8 @@ void BladeModel::station_loads(Station& s, const State& y, State& dy, double psi
   in.alphadot = thd * omega_;
   in.hdot = -UP * omega_r_;
   if (s.surface >= 0) {
-    const auto& sf = cfg_.surfaces[static_cast<std::size_t>(s.surface)];
-    in.delta = sf.deflection(psi);
-    double dd = 0;
-    for (int h = 0; h < 4; ++h) dd += (h + 2) * (-sf.cos_n[static_cast<std::size_t>(h)] * std::sin((h + 2) * psi) +
-                                                 sf.sin_n[static_cast<std::size_t>(h)] * std::cos((h + 2) * psi));
-    in.deltadot = dd * omega_;
+    in.delta = delta_[static_cast<std::size_t>(s.surface)];
+    in.deltadot = deltadot_[static_cast<std::size_t>(s.surface)] * omega_;
   }
   SectionAccelerations acc;
   acc.Udot = (UT >= 0 ? 1 : -1) * mu_ * c * omega_r_ * omega_;
@@ -45,17 +41,16 @@ void BladeModel::station_loads(Station& s, const State& y, State& dy, double psi
   const std::size_t m = s.rom->n_states();
   double xs[64], xd[64];
   for (std::size_t j = 0; j < m; ++j) xs[j] = y[s.offset + j] * omega_r_;
-  s.rom->derivatives(std::span<const double>(xs, m), in, acc, std::span<double>(xd, m));
-  for (std::size_t j = 0; j < m; ++j) dy[s.offset + j] = xd[j] / (omega_r_ * omega_);
   SectionLoads L;
-  s.rom->loads(std::span<const double>(xs, m), in, acc, L);
+  s.rom->derivatives_and_loads(std::span<const double>(xs, m), in, acc, std::span<double>(xd, m), L);
+  for (std::size_t j = 0; j < m; ++j) dy[s.offset + j] = xd[j] / (omega_r_ * omega_);
   // Reversed flow: no lift or moment (R_LM = 0 for UT <= 0). The factor ramps over 0 < UT < kUmin
   // and the dynamic pressure uses UT itself, so the loads stay continuous in the blade motion and
   // controls (a step would make the fixed-step response, and the trim residual, discontinuous).
   const double rlm = std::clamp(UT / kUmin, 0.0, 1.0);
   const double qc = 0.5 * rho_ * UT * UT * cfg_.chord;
   const double lift = qc * L[Load::cl] * rlm, drag = qc * L[Load::cd], mom = qc * cfg_.chord * L[Load::cm] * rlm;
-  const double Ures = std::max(std::hypot(UT, UP), 1e-12);
+  const double Ures = std::max(std::sqrt(UT * UT + UP * UP), 1e-12);
   const double py = (-drag * UT - lift * UP) / Ures, pz = (-drag * UP + lift * UT) / Ures;
   Q.head(nw_) += s.w * pz * s.W;
   Q.segment(nw_, nv_) += s.w * py * s.V;
@@ -81,7 +76,16 @@ void BladeModel::rhs(const State& y, State& dy, double psi, Record* rec) {
     for (auto* v : {&rec->cl, &rec->cm, &rec->alpha_eff, &rec->mach, &rec->pz, &rec->py, &rec->qx}) v->assign(ns, 0.0);
     rec->oog.assign(ns, 0u);
   }
-  for (std::size_t i = 0; i < st_.size(); ++i) station_loads(st_[i], y, dy, psi, Q_, rec, i);
+  const Azimuth az{std::cos(psi), std::sin(psi)};
+  for (std::size_t k = 0; k < cfg_.surfaces.size(); ++k) {  // delta(psi) and d delta / d psi of each surface
+    const auto& sf = cfg_.surfaces[k];
+    delta_[k] = sf.deflection(psi);
+    double dd = 0;
+    for (int h = 0; h < 4; ++h) dd += (h + 2) * (-sf.cos_n[static_cast<std::size_t>(h)] * std::sin((h + 2) * psi) +
+                                                 sf.sin_n[static_cast<std::size_t>(h)] * std::cos((h + 2) * psi));
+    deltadot_[k] = dd;
+  }
+  for (std::size_t i = 0; i < st_.size(); ++i) station_loads(st_[i], y, dy, az, Q_, rec, i);
   // Precone, Coriolis flap-lag coupling, control-pitch inertia and propeller moment.
   const auto qw = q.head(nw_), qwd = qd.head(nw_), qvd = qd.segment(nw_, nv_);
   Q_.head(nw_) += precone_w_ - 2 * beta_p_ * A_vw_.transpose() * qvd;
@@ -91,7 +95,7 @@ void BladeModel::rhs(const State& y, State& dy, double psi, Record* rec) {
     Q_[nw_ + k] += 2 * qw.dot(G * qwd);
     Q_.head(nw_) -= 2 * qvd[k] * (G * qw);
   }
-  const double c = std::cos(psi), sn = std::sin(psi);
+  const double c = az.c, sn = az.s;
   const double cyc = t_.theta1c * c + t_.theta1s * sn;
   const auto& S = cfg_.structure;
   Q_.tail(nf_) -= (S.I_MB3 - S.I_MB2) * ((t_.theta0 + cyc) * int_phi_ + twist_ * int_xphi_) - (S.I_MB2 + S.I_MB3) * cyc * int_phi_;

@@ -1,7 +1,9 @@
 // One operating point: modes, blade model, trim, and the periodic solution's hub loads.
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
+#include <thread>
 
 #include "aerorom/model_table.hpp"
 #include "aerorom/rotor.hpp"
@@ -21,6 +23,7 @@ void RotorOptions::validate(int blades) const {
   if (max_trim_iterations < 1) throw Error("rotor options: max_trim_iterations must be >= 1");
   if (!(relaxation > 0 && relaxation <= 1)) throw Error("rotor options: relaxation must be in (0, 1]");
   if (jacobian_refresh < 1) throw Error("rotor options: jacobian_refresh must be >= 1");
+  if (threads < 0 || threads > 64) throw Error(fmt::format("rotor options: threads must be in [0, 64] (got {})", threads));
 }
 
 namespace {
@@ -52,13 +55,29 @@ struct RotorSolver::Impl {
   RotorOptions o;
   BladeModes modes;
   rotor::BladeModel blade;
+  std::vector<std::unique_ptr<rotor::BladeModel>> workers;  // further blade models for the Jacobian columns
   rotor::Trim trim;
   bool solved = false;
   TrimState last;
 
   Impl(const RotorConfig& c, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
        const RotorOptions& opt)
-      : cfg(checked(c, opt)), o(opt), modes(blade_modes(cfg.structure)), blade(cfg, modes, tables), trim(cfg, o, blade) {}
+      : cfg(checked(c, opt)), o(opt), modes(blade_modes(cfg.structure)), blade(cfg, modes, tables),
+        workers(make_workers(tables)), trim(cfg, o, pool()) {}
+
+  std::vector<std::unique_ptr<rotor::BladeModel>> make_workers(
+      const std::map<std::string, std::shared_ptr<const ModelTable>>& tables) const {
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const int n = std::min(o.threads > 0 ? o.threads : static_cast<int>(hw), 5);  // at most 5 rotor-driving unknowns
+    std::vector<std::unique_ptr<rotor::BladeModel>> w;
+    for (int i = 1; i < n; ++i) w.push_back(std::make_unique<rotor::BladeModel>(cfg, modes, tables));
+    return w;
+  }
+  std::vector<rotor::BladeModel*> pool() {
+    std::vector<rotor::BladeModel*> p{&blade};
+    for (auto& w : workers) p.push_back(w.get());
+    return p;
+  }
 
   // Trim from `start` (see RotorSolver::vibration); on failure the kept state is restored.
   void run(const RotorWarmStart* start) {

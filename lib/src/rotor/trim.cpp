@@ -4,6 +4,9 @@
 #include <cmath>
 #include <numbers>
 #include <fmt/format.h>
+#include <mutex>
+
+#include "core/parallel.hpp"
 
 namespace aerorom::rotor {
 
@@ -35,8 +38,8 @@ double tail_thrust(const RotorConfig& c, double theta0t, double mu) {
   return ct * s * s;
 }
 
-Trim::Trim(const RotorConfig& cfg, const RotorOptions& o, BladeModel& blade)
-    : cfg_(cfg), o_(o), blade_(blade), y_(blade.initial_state()) {}
+Trim::Trim(const RotorConfig& cfg, const RotorOptions& o, std::vector<BladeModel*> blades)
+    : cfg_(cfg), o_(o), blades_(std::move(blades)), blade_(*blades_.at(0)), y_(blade_.initial_state()) {}
 
 // Unknowns: propulsive {alpha_R, theta0, theta1c, theta1s, lambda_i, theta0t, phi_R} (the first
 // five drive the rotor); wind-tunnel {theta0, theta1c, theta1s, lambda_i}.
@@ -67,25 +70,36 @@ TrimState Trim::unpack(const Eigen::VectorXd& u, TrimState t) const {
 //  inflow      2 lambda_i sqrt(mu^2 + lambda^2) - C_T
 // with D = f_cdf mu^2 / (2 pi cos^2 a) on rho pi R^2 (Omega R)^2 (f_cdf = f C_df / R^2, the reference's
 // Table 7.1; Eq. C.13 writes D = rho V^2 C_df pi R^2 / 2 with C_df = f_cdf / pi). Wind tunnel: C_T - target, C_Mx, C_My, inflow.
+// Inexact Newton: the periodic response is solved as tightly as the trim needs it now (1 % of
+// the current residual), down to 1e-9 for the final residual; a finite-difference perturbation to
+// at most 1e-7 (its error then stays below 1e-3 of the Jacobian column).
+double Trim::periodic_tolerance(bool keep) const {
+  const double want = std::clamp(1e-2 * rmax_, 1e-9, std::min(o_.periodicity, 1e-7));
+  return keep ? want : std::clamp(want, 1e-8, 1e-7);
+}
+
+MeanLoads Trim::response(BladeModel& b, const TrimState& t, double tol, State& y, RevolutionRecord& rec, bool report,
+                         PeriodicResult& pr) const {
+  b.set_point(o_.mu, t, o_.inflow);
+  pr = periodic_response(b, y, o_.steps_per_rev, tol, o_.max_revolutions, rec,
+                         report ? o_.per_revolution : std::function<void(int, double)>());
+  return mean_loads(hub_loads(rec.root, cfg_.blades), b.rho());
+}
+
 Eigen::VectorXd Trim::evaluate(const Eigen::VectorXd& u, bool keep) {
   const TrimState t = unpack(u, base_);
-  const int nr = o_.trim == TrimMode::windtunnel ? 4 : 5;
+  const int nr = rotor_unknowns();
   const Eigen::VectorXd ru = u.head(nr);
   MeanLoads m = cached_;
   if (rotor_u_.size() != nr || (ru - rotor_u_).cwiseAbs().maxCoeff() > 0) {
     State y = y_;  // every response starts from the current periodic state
     RevolutionRecord rec;
-    blade_.set_point(o_.mu, t, o_.inflow);
-    // Inexact Newton: the periodic response is solved as tightly as the trim needs it now
-    // (1 % of the current residual), down to 1e-9 for the final residual; a finite-difference
-    // perturbation to at most 1e-7 (its error then stays below 1e-3 of the Jacobian column).
-    const double want = std::clamp(1e-2 * rmax_, 1e-9, std::min(o_.periodicity, 1e-7));
-    const double tol = keep ? want : std::clamp(want, 1e-8, 1e-7);
-    const auto pr = periodic_response(blade_, y, o_.steps_per_rev, tol, o_.max_revolutions, rec, o_.per_revolution);
+    const double tol = periodic_tolerance(keep);
+    PeriodicResult pr;
+    m = response(blade_, t, tol, y, rec, true, pr);
     revolutions += pr.revolutions;
-    if (keep) last_tol_ = tol;
-    m = mean_loads(hub_loads(rec.root, cfg_.blades), blade_.rho());
     if (keep) {
+      last_tol_ = tol;
       rotor_u_ = ru;
       y_ = y;
       rec_ = std::move(rec);
@@ -97,6 +111,20 @@ Eigen::VectorXd Trim::evaluate(const Eigen::VectorXd& u, bool keep) {
     loads = m;
     periodicity = cached_periodicity_;
   }
+  return residuals(t, m);
+}
+
+// Residuals / C_W. Propulsive (hub frame x aft, y starboard, z up; level flight):
+//  vertical    C_T - W cos a cos f - D sin a
+//  longitudinal C_H - W sin a cos f + D cos a
+//  lateral     C_Y - W cos a sin f + T_t
+//  pitch       C_My + W (Z_FC sin a - X_FC cos a) cos f - D (Z_FA cos a + X_FA sin a)
+//  roll        C_Mx - Z_FC W cos a sin f + Z_t T_t
+//  yaw         C_Mz + X_t T_t + X_FC W cos a sin f
+//  inflow      2 lambda_i sqrt(mu^2 + lambda^2) - C_T
+// with D = f_cdf mu^2 / (2 pi cos^2 a) on rho pi R^2 (Omega R)^2 (f_cdf = f C_df / R^2, the reference's
+// Table 7.1; Eq. C.13 writes D = rho V^2 C_df pi R^2 / 2 with C_df = f_cdf / pi). Wind tunnel: C_T - target, C_Mx, C_My, inflow.
+Eigen::VectorXd Trim::residuals(const TrimState& t, const MeanLoads& m) const {
   const double W = cfg_.CW, a = t.alpha_shaft, f = t.phi_roll, mu = o_.mu;
   const double lam = mu * std::tan(a) + t.lambda_i;
   const double inflow = 2 * t.lambda_i * std::sqrt(mu * mu + lam * lam) - m.CT;
@@ -118,12 +146,43 @@ Eigen::VectorXd Trim::evaluate(const Eigen::VectorXd& u, bool keep) {
   return r / W;
 }
 
+// Forward differences; the columns of the rotor-driving unknowns are periodic solves from the kept
+// state, run in parallel on the blade models (identical results in any order).
 Eigen::MatrixXd Trim::jacobian(const Eigen::VectorXd& u, const Eigen::VectorXd& r0) {
   ++jacobians;
+  const double h = 1e-4;
+  const std::size_t nr = static_cast<std::size_t>(rotor_unknowns());
   Eigen::MatrixXd J(r0.size(), u.size());
-  for (Eigen::Index j = 0; j < u.size(); ++j) {
+  std::vector<MeanLoads> m(nr);
+  std::vector<int> revs(nr, 0);
+  std::vector<BladeModel*> idle = blades_;
+  std::mutex mu;
+  const double tol = periodic_tolerance(false);
+  detail::parallel_for(nr, static_cast<int>(blades_.size()), [&](std::size_t j) {
+    BladeModel* b = nullptr;
+    {
+      std::lock_guard<std::mutex> lk(mu);
+      b = idle.back();
+      idle.pop_back();
+    }
     Eigen::VectorXd up = u;
-    const double h = 1e-4;
+    up[static_cast<Eigen::Index>(j)] += h;
+    State y = y_;
+    RevolutionRecord rec;
+    PeriodicResult pr;
+    m[j] = response(*b, unpack(up, base_), tol, y, rec, false, pr);
+    revs[j] = pr.revolutions;
+    std::lock_guard<std::mutex> lk(mu);
+    idle.push_back(b);
+  }, [](std::size_t, std::size_t) {});
+  for (std::size_t j = 0; j < nr; ++j) {
+    Eigen::VectorXd up = u;
+    up[static_cast<Eigen::Index>(j)] += h;
+    J.col(static_cast<Eigen::Index>(j)) = (residuals(unpack(up, base_), m[j]) - r0) / h;
+    revolutions += revs[j];
+  }
+  for (Eigen::Index j = static_cast<Eigen::Index>(nr); j < u.size(); ++j) {  // fuselage / tail unknowns: no new response
+    Eigen::VectorXd up = u;
     up[j] += h;
     J.col(j) = (evaluate(up, false) - r0) / h;
   }

@@ -18,7 +18,9 @@ double tail_thrust(const RotorConfig& c, double theta0t, double mu);
 
 class Trim {
  public:
-  Trim(const RotorConfig& cfg, const RotorOptions& o, BladeModel& blade);
+  /// blades[0] carries the kept response; the others (same config, modes and tables) run
+  /// finite-difference Jacobian columns in parallel, one periodic solve each.
+  Trim(const RotorConfig& cfg, const RotorOptions& o, std::vector<BladeModel*> blades);
   /// Solve from `t` with the Jacobian `J0` (residuals / C_W per unknown, as jacobian() returns;
   /// null or mis-sized: finite differences) and the blade starting from its kept periodic state.
   /// Returns the trimmed state. The blade state, the record of the last residual and the last
@@ -39,9 +41,16 @@ class Trim {
   Eigen::VectorXd pack(const TrimState& t) const;
   TrimState unpack(const Eigen::VectorXd& u, TrimState t) const;
   Eigen::VectorXd evaluate(const Eigen::VectorXd& u, bool keep);
+  Eigen::VectorXd residuals(const TrimState& t, const MeanLoads& m) const;
+  // Periodic response of b at t from y to tol: mean loads; y, rec return the periodic state and record.
+  MeanLoads response(BladeModel& b, const TrimState& t, double tol, State& y, RevolutionRecord& rec, bool report,
+                     PeriodicResult& pr) const;
+  int rotor_unknowns() const { return o_.trim == TrimMode::windtunnel ? 4 : 5; }
+  double periodic_tolerance(bool keep) const;
   Eigen::MatrixXd jacobian(const Eigen::VectorXd& u, const Eigen::VectorXd& r0);
   const RotorConfig& cfg_;
   const RotorOptions& o_;
+  std::vector<BladeModel*> blades_;
   BladeModel& blade_;
   State y_;
   Eigen::MatrixXd J_;
