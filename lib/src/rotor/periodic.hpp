@@ -2,6 +2,7 @@
 // the revolution map y -> P(y) (the slow lightly damped lag and torsion modes converge in a few
 // revolutions instead of hundreds), and the recorded last revolution.
 #pragma once
+#include <Eigen/Dense>
 #include <functional>
 #include <string>
 #include <vector>
@@ -22,9 +23,25 @@ struct PeriodicResult {
   bool converged = false;
 };
 
+/// Sensitivity of the revolution map P to the blade's modal states (q, q'): the columns
+/// dP / dq_j of every state (n x 2 n_modes), and the factorisation of I - (its modal rows). The
+/// aerodynamic lag states decay within a revolution, so P barely depends on their start values:
+/// a Newton step on the modal states with this matrix converges the periodic response in a few
+/// revolutions. The matrix changes little with the controls; one serves a whole trim.
+struct Monodromy {
+  Eigen::MatrixXd M;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  bool valid() const { return M.size() > 0; }
+};
+
+/// One revolution from y (unrecorded): returns P(y) in y.
+void revolution_map(BladeModel& b, State& y, int steps);
+
 /// March from y until the revolution-to-revolution change is below `tol` (or max_revs); `y`
-/// returns the state after the recorded revolution, `out` the recorded revolution.
+/// returns the state after the recorded revolution, `out` the recorded revolution. Anderson
+/// acceleration of the revolution map, or with a valid `mono` of its Newton step.
 PeriodicResult periodic_response(BladeModel& b, State& y, int steps, double tol, int max_revs,
-                                 RevolutionRecord& out, const std::function<void(int, double)>& per_rev);
+                                 RevolutionRecord& out, const std::function<void(int, double)>& per_rev,
+                                 const Monodromy* mono = nullptr);
 
 }  // namespace aerorom::rotor

@@ -74,7 +74,7 @@ TrimState Trim::unpack(const Eigen::VectorXd& u, TrimState t) const {
 // the current residual), down to 1e-9 for the final residual; a finite-difference perturbation to
 // at most 1e-7 (its error then stays below 1e-3 of the Jacobian column).
 double Trim::periodic_tolerance(bool keep) const {
-  const double want = std::clamp(1e-2 * rmax_, 1e-9, std::min(o_.periodicity, 1e-7));
+  const double want = std::clamp(1e-3 * rmax_, 1e-9, std::min(o_.periodicity, 1e-7));
   return keep ? want : std::clamp(want, 1e-8, 1e-7);
 }
 
@@ -82,7 +82,7 @@ MeanLoads Trim::response(BladeModel& b, const TrimState& t, double tol, State& y
                          PeriodicResult& pr) const {
   b.set_point(o_.mu, t, o_.inflow);
   pr = periodic_response(b, y, o_.steps_per_rev, tol, o_.max_revolutions, rec,
-                         report ? o_.per_revolution : std::function<void(int, double)>());
+                         report ? o_.per_revolution : std::function<void(int, double)>(), &mono_);
   return mean_loads(hub_loads(rec.root, cfg_.blades), b.rho());
 }
 
@@ -105,6 +105,7 @@ Eigen::VectorXd Trim::evaluate(const Eigen::VectorXd& u, bool keep) {
       rec_ = std::move(rec);
       cached_ = m;
       cached_periodicity_ = pr.change;
+      if (!mono_.valid() && pr.converged) compute_monodromy(t);  // at the first periodic state
     }
   }
   if (keep) {
@@ -146,6 +147,49 @@ Eigen::VectorXd Trim::residuals(const TrimState& t, const MeanLoads& m) const {
   return r / W;
 }
 
+void Trim::on_blades(std::size_t n, const std::function<void(BladeModel&, std::size_t)>& body) {
+  std::vector<BladeModel*> idle = blades_;
+  std::mutex mu;
+  detail::parallel_for(n, static_cast<int>(blades_.size()), [&](std::size_t i) {
+    BladeModel* b = nullptr;
+    {
+      std::lock_guard<std::mutex> lk(mu);
+      b = idle.back();
+      idle.pop_back();
+    }
+    try {
+      body(*b, i);
+    } catch (...) {
+      std::lock_guard<std::mutex> lk(mu);
+      idle.push_back(b);
+      throw;
+    }
+    std::lock_guard<std::mutex> lk(mu);
+    idle.push_back(b);
+  }, [](std::size_t, std::size_t) {});
+}
+
+// Forward differences of one revolution from the kept state in each modal state (the last index
+// is the unperturbed revolution).
+void Trim::compute_monodromy(const TrimState& t) {
+  const std::size_t n = y_.size(), ns = 2 * blade_.n_modes();
+  const double eps = 1e-6;
+  std::vector<State> p(ns + 1, y_);
+  on_blades(ns + 1, [&](BladeModel& b, std::size_t j) {
+    b.set_point(o_.mu, t, o_.inflow);
+    if (j < ns) p[j][j] += eps;
+    revolution_map(b, p[j], o_.steps_per_rev);
+  });
+  mono_.M.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(ns));
+  const Eigen::Map<const Eigen::VectorXd> p0(p[ns].data(), static_cast<Eigen::Index>(n));
+  for (std::size_t j = 0; j < ns; ++j)
+    mono_.M.col(static_cast<Eigen::Index>(j)) = (Eigen::Map<const Eigen::VectorXd>(p[j].data(), static_cast<Eigen::Index>(n)) - p0) / eps;
+  const Eigen::Index m = static_cast<Eigen::Index>(ns);
+  mono_.lu.compute(Eigen::MatrixXd::Identity(m, m) - mono_.M.topRows(m));
+  monodromy_revolutions += static_cast<int>(ns) + 1;
+  revolutions += static_cast<int>(ns) + 1;
+}
+
 // Forward differences; the columns of the rotor-driving unknowns are periodic solves from the kept
 // state, run in parallel on the blade models (identical results in any order).
 Eigen::MatrixXd Trim::jacobian(const Eigen::VectorXd& u, const Eigen::VectorXd& r0) {
@@ -155,26 +199,16 @@ Eigen::MatrixXd Trim::jacobian(const Eigen::VectorXd& u, const Eigen::VectorXd& 
   Eigen::MatrixXd J(r0.size(), u.size());
   std::vector<MeanLoads> m(nr);
   std::vector<int> revs(nr, 0);
-  std::vector<BladeModel*> idle = blades_;
-  std::mutex mu;
   const double tol = periodic_tolerance(false);
-  detail::parallel_for(nr, static_cast<int>(blades_.size()), [&](std::size_t j) {
-    BladeModel* b = nullptr;
-    {
-      std::lock_guard<std::mutex> lk(mu);
-      b = idle.back();
-      idle.pop_back();
-    }
+  on_blades(nr, [&](BladeModel& b, std::size_t j) {
     Eigen::VectorXd up = u;
     up[static_cast<Eigen::Index>(j)] += h;
     State y = y_;
     RevolutionRecord rec;
     PeriodicResult pr;
-    m[j] = response(*b, unpack(up, base_), tol, y, rec, false, pr);
+    m[j] = response(b, unpack(up, base_), tol, y, rec, false, pr);
     revs[j] = pr.revolutions;
-    std::lock_guard<std::mutex> lk(mu);
-    idle.push_back(b);
-  }, [](std::size_t, std::size_t) {});
+  });
   for (std::size_t j = 0; j < nr; ++j) {
     Eigen::VectorXd up = u;
     up[static_cast<Eigen::Index>(j)] += h;

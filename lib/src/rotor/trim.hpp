@@ -31,6 +31,7 @@ class Trim {
   void set_state(const State& y) { y_ = y; }
   void set_jacobian(const Eigen::MatrixXd& J) { J_ = J; }
   const Eigen::MatrixXd& jacobian_matrix() const { return J_; }
+  int monodromy_revolutions = 0;  // revolutions spent on the (one) monodromy matrix
   Eigen::VectorXd residual;
   int iterations = 0, revolutions = 0, jacobians = 0;
   double periodicity = 0;
@@ -46,6 +47,9 @@ class Trim {
   MeanLoads response(BladeModel& b, const TrimState& t, double tol, State& y, RevolutionRecord& rec, bool report,
                      PeriodicResult& pr) const;
   int rotor_unknowns() const { return o_.trim == TrimMode::windtunnel ? 4 : 5; }
+  // body(blade, i) for i in [0, n), in parallel, each call on a blade model of its own.
+  void on_blades(std::size_t n, const std::function<void(BladeModel&, std::size_t)>& body);
+  void compute_monodromy(const TrimState& t);
   double periodic_tolerance(bool keep) const;
   Eigen::MatrixXd jacobian(const Eigen::VectorXd& u, const Eigen::VectorXd& r0);
   const RotorConfig& cfg_;
@@ -54,6 +58,7 @@ class Trim {
   BladeModel& blade_;
   State y_;
   Eigen::MatrixXd J_;
+  Monodromy mono_;
   RevolutionRecord rec_;
   TrimState base_;
   Eigen::VectorXd rotor_u_;  // rotor-side unknowns of the cached response
