@@ -13,7 +13,7 @@ namespace aerorom::bench {
 inline ModelData bench_model() {
   ModelData m;
   m.case_name = "bench";
-  m.control_surface = aerorom::ControlSurface::microflap;
+  m.control_surface = aerorom::ControlSurfaceType::microflap;
   m.chord_m = 0.27;
   m.speed_of_sound_mps = 340.3;
   for (int i = 0; i < 16; ++i) m.mach.push_back(0.3 + 0.4 * i / 15.0);

@@ -45,7 +45,7 @@ struct Case {
   std::string name, airfoil;
   double chord_m = 0, speed_of_sound_mps = 0;
   std::optional<double> reynolds;        // chord Reynolds number U c / nu of the data (optional)
-  ControlSurface control_surface = ControlSurface::none;
+  ControlSurfaceType control_surface = ControlSurfaceType::none;
   double control_x_c = 0;
   std::vector<Load> loads;               // subset of cl, cm, cd, chm in manifest order
   std::vector<CaseRun> runs;

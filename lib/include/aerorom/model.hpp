@@ -18,7 +18,7 @@ enum class PoleSharing { grid, point };
 /// Roger's form (design §4): Q~(sbar) = C0 + C1 sbar + sum_n sbar/(sbar + gamma_n) C_{n+1}.
 struct ModelData {
   std::string case_name, airfoil;
-  ControlSurface control_surface = ControlSurface::none;
+  ControlSurfaceType control_surface = ControlSurfaceType::none;
   double control_x_c = 0, chord_m = 0, speed_of_sound_mps = 0;
   std::optional<double> reynolds;  // chord Reynolds number of the data, when the case gives it
   std::vector<double> mach;

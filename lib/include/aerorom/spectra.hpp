@@ -41,7 +41,7 @@ struct RunDiagnostics {
 struct Spectra {
   std::string case_name;
   std::string airfoil;
-  ControlSurface control_surface = ControlSurface::none;
+  ControlSurfaceType control_surface = ControlSurfaceType::none;
   double control_x_c = 0;
   double chord_m = 0, speed_of_sound_mps = 0;
   std::optional<double> reynolds;        // chord Reynolds number of the data, when the case gives it

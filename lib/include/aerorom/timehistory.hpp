@@ -36,7 +36,7 @@ TimeHistory read_run(const CaseRun& run, const Case& c);
 
 /// Individual readers (exposed for tests and for `eval`): our CSV, OpenFOAM ESI coefficient.dat,
 /// OpenFOAM Foundation forceCoeffs.dat, SU2 history.csv, polar CSV (alpha_deg, cl, cm, cd).
-TimeHistory read_csv_history(const std::string& path, ControlSurface control_surface);
+TimeHistory read_csv_history(const std::string& path, ControlSurfaceType control_surface);
 TimeHistory read_openfoam(const std::string& path);      // detects ESI vs Foundation header
 // SU2: time from the "Cur_Time" column, else Time_Iter * time_step_s (InputError when neither).
 TimeHistory read_su2_history(const std::string& path, std::optional<double> time_step_s = std::nullopt);

@@ -22,7 +22,7 @@ enum class Motion { W0 = 0, W1 = 1, D0 = 2, D1 = 3 };
 
 /// Control surface of the section: none, a plain trailing-edge flap (deflection delta in deg,
 /// trailing edge down +) or a microflap (deployed height delta / c).
-enum class ControlSurface { none = 0, plain_flap = 1, microflap = 2 };
+enum class ControlSurfaceType { none = 0, plain_flap = 1, microflap = 2 };
 
 inline constexpr std::array<std::string_view, 4> kLoadNames{"cl", "cm", "cd", "chm"};
 inline constexpr std::array<std::string_view, 4> kMotionNames{"W0", "W1", "D0", "D1"};
@@ -31,11 +31,11 @@ inline constexpr std::array<std::string_view, 3> kControlSurfaceNames{"none", "p
 
 AEROROM_API std::string_view name(Load l);
 AEROROM_API std::string_view name(Motion m);
-AEROROM_API std::string_view name(ControlSurface c);
+AEROROM_API std::string_view name(ControlSurfaceType c);
 /// Parse "cl" / "W0" etc. Returns nullopt for unknown names.
 AEROROM_API std::optional<Load> parse_load(std::string_view s);
 AEROROM_API std::optional<Motion> parse_motion(std::string_view s);
-AEROROM_API std::optional<ControlSurface> parse_control_surface(std::string_view s);
+AEROROM_API std::optional<ControlSurfaceType> parse_control_surface(std::string_view s);
 
 /// Row-major dense N-d array of T with a shape; the storage layout of every HDF5 dataset.
 template <class T>

@@ -9,7 +9,7 @@ namespace aerorom {
 
 std::string_view name(Load l) { return kLoadNames.at(static_cast<std::size_t>(l)); }
 std::string_view name(Motion m) { return kMotionNames.at(static_cast<std::size_t>(m)); }
-std::string_view name(ControlSurface c) { return kControlSurfaceNames.at(static_cast<std::size_t>(c)); }
+std::string_view name(ControlSurfaceType c) { return kControlSurfaceNames.at(static_cast<std::size_t>(c)); }
 std::string_view name(Status s) {
   switch (s) {
     case Status::ok: return "ok";
@@ -29,9 +29,9 @@ std::optional<Motion> parse_motion(std::string_view s) {
     if (kMotionNames[i] == s) return static_cast<Motion>(i);
   return std::nullopt;
 }
-std::optional<ControlSurface> parse_control_surface(std::string_view s) {
+std::optional<ControlSurfaceType> parse_control_surface(std::string_view s) {
   for (std::size_t i = 0; i < kControlSurfaceNames.size(); ++i)
-    if (kControlSurfaceNames[i] == s) return static_cast<ControlSurface>(i);
+    if (kControlSurfaceNames[i] == s) return static_cast<ControlSurfaceType>(i);
   return std::nullopt;
 }
 

@@ -18,13 +18,13 @@ std::string now_utc_iso8601() {
   return buf;
 }
 
-std::string delta_units(ControlSurface control_surface) {
-  return control_surface == ControlSurface::plain_flap ? "deg" : control_surface == ControlSurface::microflap ? "c" : "1";
+std::string delta_units(ControlSurfaceType control_surface) {
+  return control_surface == ControlSurfaceType::plain_flap ? "deg" : control_surface == ControlSurfaceType::microflap ? "c" : "1";
 }
 
-ControlSurface read_control_surface(hid_t root, const std::string& path) {
+ControlSurfaceType read_control_surface(hid_t root, const std::string& path) {
   const auto text = h5::read_attr_string(root, "control_surface");
-  if (!text) return ControlSurface::none;
+  if (!text) return ControlSurfaceType::none;
   const auto cs = parse_control_surface(*text);
   if (!cs)
     throw InputError(path, "root attribute 'control_surface'",

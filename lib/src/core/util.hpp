@@ -14,11 +14,11 @@ std::string now_utc_iso8601();
 
 /// Units of a control deflection for `control_surface` (schemas/spectra.md, schemas/model.md):
 /// plain_flap -> "deg" (trailing edge down), microflap -> "c" (height / chord), anything else -> "1".
-std::string delta_units(ControlSurface control_surface);
+std::string delta_units(ControlSurfaceType control_surface);
 
 /// The root attribute `control_surface` of a spectra or model file (absent: none); InputError
 /// naming `path` and the attribute when it is not one of none, plain_flap, microflap.
-ControlSurface read_control_surface(hid_t root, const std::string& path);
+ControlSurfaceType read_control_surface(hid_t root, const std::string& path);
 
 /// The names of a list of Load or Motion values, in order.
 template <class E>

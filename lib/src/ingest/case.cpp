@@ -130,11 +130,11 @@ void parse_control_surface(const Ctx& cx, const json& j, Case& c) {
   if (!parsed)
     cx.fail("control_surface.type", fmt::format("unknown control surface '{}'; expected none, plain_flap or microflap", type));
   c.control_surface = *parsed;
-  if (c.control_surface != ControlSurface::none) {
+  if (c.control_surface != ControlSurfaceType::none) {
     if (!cs.contains("x_c"))
       cx.fail("control_surface.x_c",
               fmt::format("missing required field 'x_c' (chordwise {} position, fraction of c)",
-                          c.control_surface == ControlSurface::plain_flap ? "hinge" : "microflap"));
+                          c.control_surface == ControlSurfaceType::plain_flap ? "hinge" : "microflap"));
     c.control_x_c = cx.number(cs, "control_surface.x_c", "x_c");
     if (!(c.control_x_c > 0 && c.control_x_c < 1))
       cx.fail("control_surface.x_c", fmt::format("x_c = {}; expected a chord fraction in (0, 1)", c.control_x_c));
@@ -145,7 +145,7 @@ void parse_control_surface(const Ctx& cx, const json& j, Case& c) {
 
 // "loads": cl, cm, cd, chm (default cl, cm, cd); chm needs a control surface.
 void parse_loads(const Ctx& cx, const json& j, Case& c) {
-  const bool has_cs = c.control_surface != ControlSurface::none;
+  const bool has_cs = c.control_surface != ControlSurfaceType::none;
   if (j.contains("loads")) {
     const json& l = j["loads"];
     if (!l.is_array() || l.empty()) cx.fail("loads", "expected a non-empty array of cl, cm, cd, chm");
@@ -240,15 +240,15 @@ void parse_run_fields(const Ctx& cx, const json& rj, const std::string& w, CaseR
 
 // The run's motion against the case's control surface.
 void check_run_control_surface(const Ctx& cx, const std::string& w, const CaseRun& r, const Case& c) {
-  const bool has_cs = c.control_surface != ControlSurface::none;
+  const bool has_cs = c.control_surface != ControlSurfaceType::none;
   const auto cs = name(c.control_surface);
-  if (r.motion == MotionKind::flap && c.control_surface != ControlSurface::plain_flap)
+  if (r.motion == MotionKind::flap && c.control_surface != ControlSurfaceType::plain_flap)
     cx.fail(field(w, "motion"), fmt::format("motion 'flap' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
-  if (r.motion == MotionKind::microflap && c.control_surface != ControlSurface::microflap)
+  if (r.motion == MotionKind::microflap && c.control_surface != ControlSurfaceType::microflap)
     cx.fail(field(w, "motion"), fmt::format("motion 'microflap' needs control_surface.type \"microflap\" (case has '{}')", cs));
   if (r.motion == MotionKind::D0 && !has_cs)
     cx.fail(field(w, "motion"), "motion 'D0' needs a control_surface (plain_flap or microflap)");
-  if (r.motion == MotionKind::D1 && c.control_surface != ControlSurface::plain_flap)
+  if (r.motion == MotionKind::D1 && c.control_surface != ControlSurfaceType::plain_flap)
     cx.fail(field(w, "motion"), fmt::format("motion 'D1' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
   if (r.delta_mean != 0 && !has_cs)
     cx.fail(field(w, "delta_mean"), "delta_mean given but the case has no control_surface");

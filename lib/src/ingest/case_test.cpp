@@ -64,7 +64,7 @@ TEST(IngestCase, LoadsRepoManifest) {
   Case c = load_case(kData + "/case_foreign.json");
   EXPECT_EQ(c.name, "io-test-foreign");
   EXPECT_EQ(c.chord_m, 0.5);
-  EXPECT_EQ(c.control_surface, ControlSurface::none);
+  EXPECT_EQ(c.control_surface, ControlSurfaceType::none);
   EXPECT_EQ(c.loads, (std::vector<Load>{Load::cl, Load::cm, Load::cd}));  // default
   ASSERT_EQ(c.runs.size(), 4u);
   EXPECT_EQ(c.runs[0].format, RunFormat::openfoam);
@@ -79,7 +79,7 @@ TEST(IngestCase, LoadsRepoManifest) {
   EXPECT_TRUE(fs::exists(c.runs[0].path));
   EXPECT_EQ(c.manifest_sha256.size(), 64u);
   Case m = load_case(kData + "/case_microflap.json");
-  EXPECT_EQ(m.control_surface, ControlSurface::microflap);
+  EXPECT_EQ(m.control_surface, ControlSurfaceType::microflap);
   EXPECT_EQ(m.control_x_c, 0.94);
   EXPECT_EQ(m.runs[0].delta_mean, 0.0075);
 }

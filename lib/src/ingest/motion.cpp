@@ -56,8 +56,8 @@ MotionKinematics motion_kinematics(const Case& c, double pitch_axis_c) {
   k.motions = {Motion::W0, Motion::W1};
   k.position = {{kDegToRad, 0, 0}, {0, 0, 0}};
   k.rate = {{-(pitch_axis_c - 0.25) * chord * kDegToRad, -chord, 0}, {b * kDegToRad, 0, 0}};
-  if (c.control_surface != ControlSurface::none) {
-    const bool flap = c.control_surface == ControlSurface::plain_flap;
+  if (c.control_surface != ControlSurfaceType::none) {
+    const bool flap = c.control_surface == ControlSurfaceType::plain_flap;
     const double s = flap ? kDegToRad : 1.0;
     k.motions.push_back(Motion::D0);
     k.position.push_back({0, 0, s});

@@ -328,7 +328,7 @@ std::string_view header_line(Lines& ln, const std::string& path, std::string_vie
 //   time_s, alpha_deg, plunge_c, [flap_deg | microflap_c], [cl], [cm], [cd], [chm], [mach]
 // Loads are optional here (a motion-only file is valid for `eval`); read_run requires the case's
 // loads. '#' lines are comments. Unknown columns are an error (typos would otherwise be lost).
-TimeHistory read_csv_history(const std::string& path, ControlSurface control_surface) {
+TimeHistory read_csv_history(const std::string& path, ControlSurfaceType control_surface) {
   const std::string_view text = read_file(path);
   Lines ln{text};
   const std::string_view l = header_line(ln, path, "time_s, alpha_deg, plunge_c, ..., cl, cm, cd");
@@ -351,10 +351,10 @@ TimeHistory read_csv_history(const std::string& path, ControlSurface control_sur
   const std::size_t cp = need(path, t, "plunge_c", expected);
   std::size_t cd = Table::npos;
   const bool has_flap = t.find("flap_deg") != Table::npos, has_micro = t.find("microflap_c") != Table::npos;
-  if (control_surface == ControlSurface::plain_flap) {
+  if (control_surface == ControlSurfaceType::plain_flap) {
     if (has_micro) throw InputError(path, "header", "column 'microflap_c' but the case's control surface is a plain_flap; expected 'flap_deg'");
     cd = need(path, t, "flap_deg", expected + " (flap_deg for a plain flap)");
-  } else if (control_surface == ControlSurface::microflap) {
+  } else if (control_surface == ControlSurfaceType::microflap) {
     if (has_flap) throw InputError(path, "header", "column 'flap_deg' but the case's control surface is a microflap; expected 'microflap_c'");
     cd = need(path, t, "microflap_c", expected + " (microflap_c for a microflap)");
   } else if (has_flap || has_micro) {

@@ -50,7 +50,7 @@ InputError error_of(F&& f) {
 }  // namespace
 
 TEST(IngestReaders, OurCsv) {
-  auto th = read_csv_history(kData + "/csv_pitch.csv", ControlSurface::none);
+  auto th = read_csv_history(kData + "/csv_pitch.csv", ControlSurfaceType::none);
   ASSERT_EQ(th.time_s.size(), 81u);
   EXPECT_EQ(th.loads, (std::vector<Load>{Load::cl, Load::cm, Load::cd}));
   EXPECT_TRUE(th.mach.empty());  // not recorded: read_run fills it
@@ -61,7 +61,7 @@ TEST(IngestReaders, OurCsv) {
   EXPECT_THROW(th.of(Load::chm), Error);
 
   // Columns in another order, recorded Mach, microflap, hinge moment.
-  auto m = read_csv_history(kData + "/csv_microflap_mach.csv", ControlSurface::microflap);
+  auto m = read_csv_history(kData + "/csv_microflap_mach.csv", ControlSurfaceType::microflap);
   ASSERT_EQ(m.mach.size(), 81u);
   EXPECT_NEAR(m.mach[20], 0.5 + 0.01 * std::sin(kOmega * m.time_s[20]), kPrintTol);
   EXPECT_NEAR(m.delta[20], 0.0075 + 0.0075 * std::sin(kOmega * m.time_s[20]), kPrintTol);
@@ -75,9 +75,9 @@ TEST(IngestReaders, ReadRunCsvFillsMachAndChecksLoads) {
   EXPECT_EQ(th.mach, std::vector<double>(th.time_s.size(), 0.5));
   EXPECT_THROW(read_run(c.runs[1], c), InputError);  // polar: not a time history
   c.loads.push_back(Load::chm);
-  c.control_surface = ControlSurface::plain_flap;
+  c.control_surface = ControlSurfaceType::plain_flap;
   EXPECT_THROW(read_run(c.runs[0], c), InputError);  // no flap_deg column for a plain-flap case
-  c.control_surface = ControlSurface::none;
+  c.control_surface = ControlSurfaceType::none;
   InputError e = error_of([&] { read_run(c.runs[0], c); });
   EXPECT_NE(e.problem().find("missing column 'chm'"), std::string::npos) << e.what();
 }
@@ -182,14 +182,14 @@ TEST(IngestReaders, BadCsvInputs) {
   };
   for (std::size_t i = 0; i < bad.size(); ++i) {
     auto p = d.write("bad" + std::to_string(i) + ".csv", bad[i].text);
-    InputError e = error_of([&] { read_csv_history(p, ControlSurface::none); });
+    InputError e = error_of([&] { read_csv_history(p, ControlSurfaceType::none); });
     EXPECT_EQ(e.file(), p);
     EXPECT_EQ(e.where(), bad[i].where) << e.what();
     EXPECT_NE(e.problem().find(bad[i].says), std::string::npos) << e.what();
   }
   // Spaces around commas and CRLF line ends are fine.
   auto ok = read_csv_history(d.write("ok.csv", "time_s ,alpha_deg,plunge_c,cl,cm,cd\r\n 0 , 1 ,0,0.1,0,0.01\r\n0.5,2,0,1,2,3\r\n"),
-                             ControlSurface::none);
+                             ControlSurfaceType::none);
   EXPECT_EQ(ok.alpha_deg, (std::vector<double>{1, 2}));
 }
 

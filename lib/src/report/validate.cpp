@@ -229,7 +229,7 @@ void quasi_steady(RunSim& s, const Case& c, const ModelData& model, const ModelT
   s.qs_f.assign(s.loads.size(), {});
   for (std::size_t l = 0; l < s.loads.size(); ++l)
     if (idx[l]) s.qs_f[l].resize(n);
-  const bool has_delta = c.control_surface != ControlSurface::none && model.control_surface != ControlSurface::none && s.th.delta.size() == n;
+  const bool has_delta = c.control_surface != ControlSurfaceType::none && model.control_surface != ControlSurfaceType::none && s.th.delta.size() == n;
   std::vector<double> fs(rm.static_count());
   for (std::size_t i = 0; i < n; ++i) {
     const double U = s.g.U[i];
@@ -262,7 +262,7 @@ RunSim simulate_run(const CaseRun& run, const Case& c, const ModelData& model,
   s.W0 = W0;
   std::vector<double> delta(n, 0.0);
   for (std::size_t i = 0; i < n && i < th.delta.size(); ++i)
-    delta[i] = c.control_surface == ControlSurface::plain_flap ? th.delta[i] * kDeg : th.delta[i];
+    delta[i] = c.control_surface == ControlSurfaceType::plain_flap ? th.delta[i] * kDeg : th.delta[i];
   const std::vector<double> deltadot = time_derivative(th.time_s, delta);
 
   for (Load l : th.loads)
@@ -341,7 +341,7 @@ void add_run_plots(std::size_t ir, const CaseRun& run, const Case& c, const RunS
   // data/run_<i>.dat: t, alpha_deg, x (loop abscissa), then CFD, ROM, quasi-steady per load; window only.
   const bool dmot = is_delta_motion(run.motion);
   const bool plunge = run.motion == MotionKind::plunge;
-  const std::string xl = dmot ? (c.control_surface == ControlSurface::plain_flap ? "delta (deg)" : "delta (h/c)")
+  const std::string xl = dmot ? (c.control_surface == ControlSurfaceType::plain_flap ? "delta (deg)" : "delta (h/c)")
                               : plunge ? "effective alpha W0/U (deg)" : "alpha (deg)";
   std::string d = "# t_s alpha_deg x";
   for (auto l : loads) d += fmt::format(" cfd_{0} rom_{0} quasi_steady_{0}", name(l));

@@ -31,7 +31,7 @@ inline ModelData synthetic_model(std::vector<double> poles = {0.05, 0.2, 0.6}) {
   ModelData m;
   m.case_name = "synthetic";
   m.airfoil = "test";
-  m.control_surface = aerorom::ControlSurface::microflap;
+  m.control_surface = aerorom::ControlSurfaceType::microflap;
   m.control_x_c = 0.94;
   m.chord_m = 0.5;
   m.speed_of_sound_mps = 340.0;

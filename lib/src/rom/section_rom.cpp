@@ -63,7 +63,7 @@ SectionRom::SectionRom(std::shared_ptr<const ModelTable> model, Options options)
     }
     if (st.delta.empty()) throw InputError("model table", "statics/delta", "empty delta axis");
   }
-  delta_scale_ = d.control_surface == ControlSurface::plain_flap ? kRadToDeg : 1.0;
+  delta_scale_ = d.control_surface == ControlSurfaceType::plain_flap ? kRadToDeg : 1.0;
   // grid-shared poles are one set: read once instead of a lookup per step
   poles_scheduled_ = d.sharing == PoleSharing::point;
   grid_poles_.assign(nP_, 0.0);

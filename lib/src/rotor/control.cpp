@@ -69,10 +69,10 @@ std::vector<rotor::SurfaceLimits> control_limits(const RotorConfig& cfg,
     const auto& sf = cfg.surfaces[i];
     const auto it = tables.find(sf.table);
     if (it == tables.end() || !it->second) throw Error(fmt::format("control: surfaces[{}].table '{}' is not loaded", i, sf.table));
-    const ControlSurface kind = it->second->data().control_surface;
-    if (kind == ControlSurface::microflap)
+    const ControlSurfaceType kind = it->second->data().control_surface;
+    if (kind == ControlSurfaceType::microflap)
       out.push_back(rotor::SurfaceLimits::microflap(limits.microflap_height));
-    else if (kind == ControlSurface::plain_flap)
+    else if (kind == ControlSurfaceType::plain_flap)
       out.push_back(rotor::SurfaceLimits::symmetric(limits.plain_flap_limit_deg * kDeg));
     else
       throw Error(fmt::format("control: surfaces[{}] ('{}'): its table has no control surface (kind '{}')", i, sf.name, name(kind)));

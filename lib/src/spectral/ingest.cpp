@@ -296,7 +296,7 @@ void zero_frequency(const Case& c, const std::vector<RunResult>& res, const NdAr
   std::size_t iD0 = 0;  // static delta nearest the undeflected surface
   for (std::size_t d = 1; d < sD; ++d)
     if (std::abs(st.delta[d]) < std::abs(st.delta[iD0])) iD0 = d;
-  const double delta_unit = c.control_surface == ControlSurface::plain_flap ? 1 / kDeg : 1.0;  // d/d(delta in rad or c)
+  const double delta_unit = c.control_surface == ControlSurfaceType::plain_flap ? 1 / kDeg : 1.0;  // d/d(delta in rad or c)
   if (sA < 2)
     throw InputError(c.manifest_path, "runs",
                      "the static data hold one angle of attack only: Q(0) of W0 is the slope of the static polar "

@@ -194,7 +194,7 @@ InspectReport inspect_model(const std::string& path) {
   std::string t;
   t += fmt::format("{}: {} (written by {}, {})\n", path, r.format, prov("software"), prov("created"));
   t += fmt::format("case        {} — {}, control surface {}{}, chord {} m, a = {} m/s\n", m.case_name, m.airfoil,
-                   name(m.control_surface), m.control_surface == ControlSurface::none ? "" : fmt::format(" at x/c = {}", m.control_x_c),
+                   name(m.control_surface), m.control_surface == ControlSurfaceType::none ? "" : fmt::format(" at x/c = {}", m.control_x_c),
                    m.chord_m, m.speed_of_sound_mps);
   if (!prov("source_manifest").empty())
     t += fmt::format("source      {} (sha256 {})\n", prov("source_manifest"), prov("source_manifest_sha256"));

@@ -90,7 +90,7 @@ void write_reference_group(hid_t root, const ModelData& m) {
             "moment reference point of cm: x / c from the leading edge (the quarter chord)");
   if (m.reynolds)
     h5::write(g.id(), "reynolds", V{*m.reynolds}, "1", "chord Reynolds number U c / nu of the data (from the case)");
-  if (m.control_surface != ControlSurface::none)
+  if (m.control_surface != ControlSurfaceType::none)
     h5::write(g.id(), "control_x_c", V{m.control_x_c}, "1", "hinge (plain flap) or microflap position, x / c");
   std::vector<std::string> ld, md;
   for (Load l : m.loads) ld.push_back(load_definition(l));

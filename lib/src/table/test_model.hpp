@@ -38,7 +38,7 @@ inline ModelData make_test_model(bool with_spectra = true) {
   ModelData m;
   m.case_name = "unit-test";
   m.airfoil = "NACA 0012";
-  m.control_surface = aerorom::ControlSurface::microflap;
+  m.control_surface = aerorom::ControlSurfaceType::microflap;
   m.control_x_c = 0.94;
   m.chord_m = 0.27;
   m.speed_of_sound_mps = 340.3;
