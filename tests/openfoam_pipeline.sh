@@ -88,5 +88,18 @@ for r in osc:
     # is limited by the model either way (70 % / 47 % of the entries within 2 sigma): see
     # sample_cfd/openfoam/README.md.
     assert abs(cl["amplitude_error_pct"]) < 5 and abs(cl["phase_error_deg"]) < 8, r
+# every load of every oscillatory run: the ROM does at least as well as the quasi-steady baseline
+# (static polar at the instantaneous angle), or the fit put that load in the quasi-steady form
+# (its unsteady part not resolved above the noise) and its summary says so. Measured: ROM NRMSE
+# cl <= 4.2 %, cm <= 9.1 %, cd <= 72 % (cd at alpha 0, quasi-steady there) against the baseline's
+# 22 %, 34 %, 72 %.
+b = json.load(open("build.json"))
+fallback = {q["load"] for q in b["quasi_steady"]}
+for r in osc:
+    for l in ("cl", "cm", "cd"):
+        v = r["loads"][l]
+        assert v["rom_beats_quasi_steady"] or l in fallback, (r["file"], l, v, b["quasi_steady"])
+        if not v["rom_beats_quasi_steady"]:
+            print(r["file"].split("/")[-2], l, "quasi-steady form (fit: %s)" % b["quasi_steady"])
 PY
 echo "openfoam_pipeline: ok"

@@ -3,6 +3,7 @@
 // projection. Spectra in, ModelData out, FitSummary as the report (Options in, Summary out).
 #pragma once
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -126,9 +127,13 @@ struct FitSummary {
   std::string message;
   std::string termination;     // Ceres termination type (or "fixed poles")
   int iterations = 0;          // Ceres iterations (summed over pole sets)
-  int n_poles = 0;
+  int n_poles = 0;              // pole count used
   bool auto_order = false;
   double gamma_min = 0, gamma_max = 0;  // pole bounds used (automatic ones resolved)
+  // Automatic choices, requested next to used (Ceres style): nullopt = automatic (the default
+  // order / the data-band bounds), else the value asked for (n_poles or the pole_list's size).
+  std::optional<int> n_poles_requested;
+  std::optional<double> gamma_min_requested, gamma_max_requested;
   struct OrderTrial {
     int n_poles = 0;
     double max_rel_error = 0;

@@ -356,6 +356,12 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
   FitSummary sum;
   sum.gamma_min = S.gmin;
   sum.gamma_max = S.gmax;
+  if (!o.pole_list.empty())
+    sum.n_poles_requested = static_cast<int>(o.pole_list.size());
+  else if (o.n_poles > 0 && o.target_error <= 0 && o.target_within_2sigma <= 0)
+    sum.n_poles_requested = o.n_poles;
+  if (o.gamma_min > 0) sum.gamma_min_requested = o.gamma_min;
+  if (o.gamma_max > 0) sum.gamma_max_requested = o.gamma_max;
   const Trial best = choose_order(S, s, o, sum);
   ModelData m = coefficients_and_metrics(S, s, o, best, sum);
   for (const auto& r : spectral::rate_noise(s)) sum.rate_noise.push_back({r.entry, r.reference, r.k, r.ratio});

@@ -168,12 +168,13 @@ void report_pressed(const std::vector<double>& g, const FitOptions& o, std::vect
 }
 
 // Why a refined pole sits at a bound: the cost with that pole moved kBeyondFactor past the bound
-// (the others kept; the linear coefficients refitted) against the cost where it is. A drop of more
-// than kAskedDrop means the data ask for a lag outside the bounds; otherwise the pole is not
-// determined by the data there.
+// (the others kept; the linear coefficients refitted) against the cost where it is. A drop (beyond
+// round-off, kAskedDrop) means the data ask for a lag outside the bounds, held there by the bound;
+// no drop means the pole is not determined by the data there. The drop's size is reported: on a
+// grid whose cost is mostly model error a lag of a few entries moves the total little.
 void report_at_bounds(const Setup& S, const std::vector<const Point*>& pts, const std::vector<double>& g,
                       std::vector<std::string>& notes) {
-  constexpr double kBeyondFactor = 2.0, kAskedDrop = 1e-3;
+  constexpr double kBeyondFactor = 2.0, kAskedDrop = 1e-7;
   double c0 = 0;
   for (auto* P : pts) c0 += data_cost(S, *P, g);
   for (std::size_t j = 0; j < g.size(); ++j) {

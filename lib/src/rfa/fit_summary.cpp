@@ -33,6 +33,9 @@ nlohmann::json FitSummary::json(const Spectra& s) const {
   j["auto_order"] = auto_order;
   j["gamma_min"] = gamma_min;
   j["gamma_max"] = gamma_max;
+  auto given = [](const auto& v) { return v ? nlohmann::json(*v) : nlohmann::json("automatic"); };
+  j["requested"] = {{"n_poles", given(n_poles_requested)}, {"gamma_min", given(gamma_min_requested)},
+                    {"gamma_max", given(gamma_max_requested)}};
   auto trials = nlohmann::json::array();
   for (auto& tr : order_trials)
     trials.push_back({{"n_poles", tr.n_poles}, {"max_rel_error", tr.max_rel_error}, {"within_2sigma", tr.within_2sigma}});
@@ -106,6 +109,9 @@ std::string FitSummary::text(const Spectra& s) const {
                        sigma_entries ? fmt::format(" ({:.0f} % in 2 sigma)", 100 * tr.within_2sigma) : "");
     t += "\n";
   }
+  auto given = [](const auto& v) { return v ? fmt::format("{:g}", static_cast<double>(*v)) : std::string("automatic"); };
+  t += fmt::format("  poles: {} used ({} requested); bounds [{:g}, {:g}] used ({}, {} requested)\n", n_poles,
+                   given(n_poles_requested), gamma_min, gamma_max, given(gamma_min_requested), given(gamma_max_requested));
   t += fmt::format("  initial poles: {}\n  final poles:   {}  (bounds [{:g}, {:g}])\n", poles(initial_poles),
                    poles(final_poles), gamma_min, gamma_max);
   const auto [at_lo, at_hi] = poles_at_bounds();

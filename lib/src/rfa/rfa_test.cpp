@@ -465,6 +465,25 @@ TEST(RfaFit, DefaultOrder) {
   EXPECT_EQ(m.n_poles, FitOptions::kDefaultPoles);
   EXPECT_FALSE(sum.auto_order);
   EXPECT_TRUE(sum.warnings.empty());
+  // requested next to used: automatic (nullopt) for the default order and the data-band bounds
+  EXPECT_FALSE(sum.n_poles_requested);
+  EXPECT_FALSE(sum.gamma_min_requested);
+  EXPECT_FALSE(sum.gamma_max_requested);
+  EXPECT_EQ(sum.n_poles, FitOptions::kDefaultPoles);
+  EXPECT_DOUBLE_EQ(sum.gamma_min, 0.02 / 8);
+  EXPECT_EQ(sum.json(s)["requested"]["n_poles"], "automatic");
+  FitOptions given;
+  given.n_poles = 3;
+  given.gamma_max = 1.5;
+  FitSummary sg;
+  fit(s, given, &sg);
+  EXPECT_EQ(sg.n_poles_requested, 3);
+  EXPECT_EQ(sg.gamma_max_requested, 1.5);
+  EXPECT_FALSE(sg.gamma_min_requested);
+  EXPECT_EQ(sg.json(s)["requested"]["gamma_max"], 1.5);
+  EXPECT_NE(sg.text(s).find("poles: 3 used (3 requested); bounds [0.0025, 1.5] used (automatic, 1.5 requested)"),
+            std::string::npos)
+      << sg.text(s);
   // With uncertainties: the fewest poles that fit exact theory to within 2 sigma = 2e-3 in 95 %
   // of the entries (Theodorsen's max relative errors fall ~10x per pole: 1.3e-2 with 1 pole).
   s.uncertainty = NdArray<double>(s.Q.shape, 1e-3);
