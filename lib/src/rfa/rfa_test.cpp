@@ -472,7 +472,7 @@ TEST(RfaFit, DefaultOrder) {
   EXPECT_FALSE(sum.gamma_max_requested);
   EXPECT_EQ(sum.n_poles, FitOptions::kDefaultPoles);
   EXPECT_DOUBLE_EQ(sum.gamma_min, 0.02 / 8);
-  EXPECT_EQ(sum.json(s)["requested"]["n_poles"], "automatic");
+  EXPECT_EQ(nlohmann::json::parse(sum.json(s))["requested"]["n_poles"], "automatic");
   FitOptions given;
   given.n_poles = 3;
   given.gamma_max = 1.5;
@@ -481,7 +481,7 @@ TEST(RfaFit, DefaultOrder) {
   EXPECT_EQ(sg.n_poles_requested, 3);
   EXPECT_EQ(sg.gamma_max_requested, 1.5);
   EXPECT_FALSE(sg.gamma_min_requested);
-  EXPECT_EQ(sg.json(s)["requested"]["gamma_max"], 1.5);
+  EXPECT_EQ(nlohmann::json::parse(sg.json(s))["requested"]["gamma_max"], 1.5);
   EXPECT_NE(sg.text(s).find("poles: 3 used (3 requested); bounds [0.0025, 1.5] used (automatic, 1.5 requested)"),
             std::string::npos)
       << sg.text(s);
