@@ -11,7 +11,8 @@ module aerorom
   integer(c_int), parameter :: AEROROM_OK = 0, AEROROM_E_IO = 1, AEROROM_E_INPUT = 2, AEROROM_E_RANGE = 3, &
                                AEROROM_E_NUMERIC = 4, AEROROM_E_INTERNAL = 5
   integer(c_int), parameter :: AEROROM_OOG_MACH = 1, AEROROM_OOG_ALPHA = 2, AEROROM_OOG_POLAR_MACH = 4, &
-                               AEROROM_OOG_POLAR_ALPHA = 8, AEROROM_OOG_POLAR_DELTA = 16
+                               AEROROM_OOG_POLAR_ALPHA = 8, AEROROM_OOG_POLAR_DELTA = 16, &
+                               AEROROM_OOG_POLAR_POST_STALL = 32
 
   ! Initialise with aerorom_section_options_init(options, c_sizeof(options)) before use.
   type, bind(c) :: aerorom_section_options

@@ -29,12 +29,14 @@ enum aerorom_status {
   AEROROM_E_INTERNAL = 5  /* anything else (a bug: please report) */
 };
 
-/* out_of_grid bits of aerorom_loads (which schedule axis was clamped). */
+/* out_of_grid bits of aerorom_loads (which schedule axis was clamped; POST_STALL: the static
+ * polar was evaluated past its data and linear margin, on the post-stall extension). */
 #define AEROROM_OOG_MACH 1
 #define AEROROM_OOG_ALPHA 2
 #define AEROROM_OOG_POLAR_MACH 4
 #define AEROROM_OOG_POLAR_ALPHA 8
 #define AEROROM_OOG_POLAR_DELTA 16
+#define AEROROM_OOG_POLAR_POST_STALL 32
 
 typedef struct aerorom_model aerorom_model;
 typedef struct aerorom_section aerorom_section;
@@ -89,8 +91,11 @@ AEROROM_API void aerorom_section_destroy(aerorom_section* section);
 /* Rest at the inputs (lag states zero). */
 AEROROM_API int aerorom_section_reset(aerorom_section* section, const aerorom_inputs* inputs);
 /* Advance from the previous inputs to these over dt seconds; loads at the end of the step.
- * On failure (AEROROM_E_INPUT, AEROROM_E_RANGE) the section is unchanged: the next step starts
- * from the same state and inputs as if the failed call had not been made. */
+ * Inputs outside their physical ranges (U and |hdot| up to Mach 10, |alpha|, |delta| up to 1e3,
+ * rates up to 1e6 per s, dt in [1e-12, 1e3] s) give AEROROM_E_INPUT; loads that would not be
+ * finite (a table with extreme coefficients) AEROROM_E_NUMERIC.
+ * On failure (AEROROM_E_INPUT, AEROROM_E_RANGE, AEROROM_E_NUMERIC) the section is unchanged: the
+ * next step starts from the same state and inputs as if the failed call had not been made. */
 AEROROM_API int aerorom_section_step(aerorom_section* section, double dt, const aerorom_inputs* inputs,
                                      aerorom_loads* loads);
 /* Loads of the last step (or reset: all zero flags, loads at rest after the first step). */

@@ -25,7 +25,10 @@
 // Out-of-grid policy (Options::out_of_grid): `clamp` (default) evaluates the schedule at the
 // nearest grid edge (ModelTable's clamp) and sets SectionLoads::out_of_grid bits; `error` throws
 // OutOfGridError (model_table.hpp). A table whose own policy is `error` throws in either case.
-// Non-finite or non-positive-speed inputs throw InputError. Outputs are never NaN.
+// Non-finite or non-positive-speed inputs, and inputs outside their physical ranges (U and |hdot|
+// up to Mach 10, |alpha| and |delta| up to 1e3, rates up to 1e6 per s, dt in [1e-12, 1e3] s),
+// throw InputError. Outputs are never NaN or Inf: loads that would overflow (extreme
+// coefficients) throw NumericError, and a call that throws changes nothing.
 //
 // No allocation in reset(), step(), derivatives() or loads(): every buffer is sized in the
 // constructor.

@@ -339,7 +339,11 @@ std::vector<std::string> read_strings(hid_t loc, const std::string& name, const 
     return out;
   }
   std::vector<char*> ptrs(n, nullptr);
-  if (n && H5Dread(d.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0) read_failed(d.id(), name, file);
+  if (n && H5Dread(d.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0) {
+    for (auto* p : ptrs)  // strings read before the failure
+      if (p) H5free_memory(p);
+    read_failed(d.id(), name, file);
+  }
   for (auto* p : ptrs) {
     out.emplace_back(p ? p : "");
     if (p) H5free_memory(p);

@@ -106,6 +106,15 @@ TEST_F(RomCApi, StatusCodesAndThreadLocalMessages) {
   EXPECT_TRUE(L.out_of_grid & AEROROM_OOG_MACH);
   EXPECT_TRUE(L.out_of_grid & AEROROM_OOG_POLAR_MACH);
   EXPECT_TRUE(std::isfinite(L.cl));
+  // far past the polar data and its linear margin: the post-stall extension, flagged as such
+  in = {0.4 * 340, 25 * M_PI / 180, 0, 0, 0.005, 0};
+  ASSERT_EQ(aerorom_section_reset(c, &in), AEROROM_OK);
+  ASSERT_EQ(aerorom_section_step(c, 1e-3, &in, &L), AEROROM_OK);
+  EXPECT_TRUE(L.out_of_grid & AEROROM_OOG_POLAR_POST_STALL);
+  EXPECT_EQ(L.out_of_grid & ~(AEROROM_OOG_MACH | AEROROM_OOG_ALPHA | AEROROM_OOG_POLAR_MACH | AEROROM_OOG_POLAR_ALPHA |
+                              AEROROM_OOG_POLAR_DELTA | AEROROM_OOG_POLAR_POST_STALL),
+            0);
+  EXPECT_TRUE(std::isfinite(L.cl));
   aerorom_section_destroy(c);
   aerorom_section_destroy(s);
   aerorom_model_close(m);
@@ -206,6 +215,17 @@ TEST_F(RomCApi, RejectedStepLeavesTheSectionAsItWas) {
       bad = in;
       bad.U = -1;
       EXPECT_EQ(aerorom_section_step(a, dt, &bad, &junk), AEROROM_E_INPUT) << j;
+      // extreme but finite inputs (found by fuzzing: a subnormal U gave NaN loads): refused, no state change
+      bad = in;
+      bad.U = 7e-309;
+      bad.hdot = -6.6e-92;
+      EXPECT_NE(aerorom_section_step(a, dt, &bad, &junk), AEROROM_OK) << j;
+      bad = in;
+      bad.deltadot = -3.9e261;
+      EXPECT_EQ(aerorom_section_step(a, dt, &bad, &junk), AEROROM_E_INPUT) << j;
+      EXPECT_NE(std::string(aerorom_last_error()).find("deltadot"), std::string::npos);
+      EXPECT_EQ(aerorom_section_step(a, 1e-300, &in, &junk), AEROROM_E_INPUT) << j;
+      EXPECT_EQ(aerorom_section_step(a, 1e300, &in, &junk), AEROROM_E_INPUT) << j;
     }
     aerorom_loads La, Lb;
     ASSERT_EQ(aerorom_section_step(a, dt, &in, &La), AEROROM_OK) << aerorom_last_error();

@@ -7,6 +7,7 @@
 
 #include "aerorom/error.hpp"
 #include "aerorom/rom.hpp"
+#include "aerorom/safety.hpp"
 
 namespace aerorom {
 namespace {
@@ -83,13 +84,33 @@ SectionRom::SectionRom(std::shared_ptr<const ModelTable> model, Options options)
   phi_.assign(nP_, 0.0);
 }
 
+// Input ranges: wide enough for any solver (a rotor section in reverse flow passes a small U),
+// narrow enough that the motions U alpha + hdot, b alphadot, ... cannot overflow.
 void SectionRom::check_inputs(const SectionInputs& in) const {
   if (!std::isfinite(in.U) || !(in.U > 0))
     throw InputError("", "SectionRom inputs: U", fmt::format("freestream speed {} m/s must be finite and > 0", in.U));
   if (!std::isfinite(in.alpha) || !std::isfinite(in.alphadot) || !std::isfinite(in.hdot) ||
       !std::isfinite(in.delta) || !std::isfinite(in.deltadot))
     throw InputError("", "SectionRom inputs", "alpha, alphadot, hdot, delta and deltadot must be finite");
+  constexpr double kMaxMach = 10, kMaxAngle = 1e3, kMaxRate = 1e6;  // angles rad (delta: rad or h/c), rates 1/s
+  check_range(in.U, Range::positive(kMaxMach * a_), "", "SectionRom inputs: U", "at most Mach 10");
+  check_range(in.hdot, Range::closed(-kMaxMach * a_, kMaxMach * a_), "", "SectionRom inputs: hdot");
+  check_range(in.alpha, Range::closed(-kMaxAngle, kMaxAngle), "", "SectionRom inputs: alpha");
+  check_range(in.delta, Range::closed(-kMaxAngle, kMaxAngle), "", "SectionRom inputs: delta");
+  check_range(in.alphadot, Range::closed(-kMaxRate, kMaxRate), "", "SectionRom inputs: alphadot");
+  check_range(in.deltadot, Range::closed(-kMaxRate, kMaxRate), "", "SectionRom inputs: deltadot");
 }
+
+namespace {
+// A table with extreme coefficients or an extreme (still finite) input can overflow the loads;
+// they are refused rather than returned (the callers commit nothing before this check).
+void require_finite(std::span<const double> v, const char* what) {
+  for (double x : v)
+    if (!std::isfinite(x))
+      throw NumericError(fmt::format("SectionRom: the {} overflowed (non-finite) at these inputs; the inputs or the "
+                                     "model's coefficients are out of any physical range", what));
+}
+}  // namespace
 
 void SectionRom::motions(const SectionInputs& in, std::span<double> h) const {
   for (std::size_t m = 0; m < motion_kind_.size(); ++m) {
@@ -157,7 +178,7 @@ void SectionRom::output(std::span<const double> x, const SectionInputs& in, std:
     flags |= fs_flags;
   }
   const double inv_U = 1.0 / in.U, bU = b_ / in.U;
-  out.f.fill(0.0);
+  decltype(out.f) f{};  // into out only when finite: a refused call leaves out as it was
   const double* C0 = coef.data();
   const double* C1 = C0 + nL * nH;
   for (std::size_t l = 0; l < nL; ++l) {
@@ -171,8 +192,10 @@ void SectionRom::output(std::span<const double> x, const SectionInputs& in, std:
       const double* xn = x.data() + n * nH;
       for (std::size_t m = 0; m < nH; ++m) uf += C[m] * xn[m];
     }
-    out.f[static_cast<std::size_t>(load_kind_[l])] = (nonlinear ? fs_[static_index_[l]] : 0.0) + uf * inv_U;
+    f[static_cast<std::size_t>(load_kind_[l])] = (nonlinear ? fs_[static_index_[l]] : 0.0) + uf * inv_U;
   }
+  require_finite(f, "loads");
+  out.f = f;
   out.out_of_grid = flags;
 }
 
@@ -193,6 +216,7 @@ void SectionRom::reset(const SectionInputs& in) {
 void SectionRom::step(double dt, const SectionInputs& in, SectionLoads& out, const SectionAccelerations* acc) {
   if (!std::isfinite(dt) || !(dt > 0))
     throw InputError("", "SectionRom::step: dt", fmt::format("time step {} s must be finite and > 0", dt));
+  check_range(dt, Range::closed(1e-12, 1e3), "", "SectionRom::step: dt", "time step in s");
   // A rejected step (bad input, out of grid with policy 'error') leaves the section as it was:
   // the new states go to x_next_ and everything is committed after the loads are computed; a
   // first step that reset the section un-starts it again.
@@ -276,6 +300,7 @@ void SectionRom::derivatives(std::span<const double> x, const SectionInputs& in,
     const double lam = Ub * coef_tmp_[nc + n];
     for (std::size_t m = 0; m < nH; ++m) xdot[n * nH + m] = -lam * x[n * nH + m] + hdot_[m];
   }
+  require_finite(xdot.first(n_states()), "state derivatives");
 }
 
 void SectionRom::loads(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc,
