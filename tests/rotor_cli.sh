@@ -4,10 +4,10 @@
 # outputs exist, and the summary holds the keys of the rotor contract. Also the schema check of the
 # example and refusals of bad input.
 # Baseline figures (2026-12-16, 360 steps/rev, tables from sample_cfd/naca0012_rotor/):
-#  mu 0.15: alpha_s 3.22, theta0 12.32 (root), theta1c 1.42, theta1s -2.65 deg; residual 9.3e-7 C_W;
+#  mu 0.15: alpha_s 3.22, theta0 12.32 (root), theta1c 1.42, theta1s -2.65 deg; residual 5.5e-7 C_W;
 #           4/rev F_HX/Y/Z 7.5e-5 / 7.9e-5 / 8.3e-5 (22 N), M_HX/Y/Z 4.1e-5 / 3.6e-5 / 3.9e-6;
 #           J 4.9e-8; out-of-grid 41 samples (0.22 R only)
-#  mu 0.30: alpha_s 7.57, theta0 15.29, theta1c 1.34, theta1s -5.62 deg; residual 6.0e-8 C_W;
+#  mu 0.30: alpha_s 7.57, theta0 15.29, theta1c 1.34, theta1s -5.62 deg; residual 3.0e-7 C_W;
 #           4/rev F_HZ 1.7e-3 (445 N); J 8.9e-6; out-of-grid 382 samples (inboard, retreating side)
 set -euo pipefail
 CLI=${AEROROM:-build/bin/aerorom}

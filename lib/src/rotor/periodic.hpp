@@ -27,7 +27,8 @@ struct PeriodicResult {
 /// dP / dq_j of every state (n x 2 n_modes), and the factorisation of I - (its modal rows). The
 /// aerodynamic lag states decay within a revolution, so P barely depends on their start values:
 /// a Newton step on the modal states with this matrix converges the periodic response in a few
-/// revolutions. The matrix changes little with the controls; one serves a whole trim.
+/// revolutions. The matrix changes little with the controls and the blade state; one, taken at
+/// the start state of the first solve, serves a whole trim and every re-trim after it.
 struct Monodromy {
   Eigen::MatrixXd M;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;

@@ -96,6 +96,7 @@ Eigen::VectorXd Trim::evaluate(const Eigen::VectorXd& u, bool keep) {
     RevolutionRecord rec;
     const double tol = periodic_tolerance(keep);
     PeriodicResult pr;
+    if (!mono_.valid()) compute_monodromy(t);  // at the start state; one serves every later solve
     m = response(blade_, t, tol, y, rec, true, pr);
     revolutions += pr.revolutions;
     if (keep) {
@@ -105,7 +106,6 @@ Eigen::VectorXd Trim::evaluate(const Eigen::VectorXd& u, bool keep) {
       rec_ = std::move(rec);
       cached_ = m;
       cached_periodicity_ = pr.change;
-      if (!mono_.valid() && pr.converged) compute_monodromy(t);  // at the first periodic state
     }
   }
   if (keep) {
