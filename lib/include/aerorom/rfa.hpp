@@ -101,6 +101,19 @@ struct FitOptions {
   // Refine from the Bode poles and also (true, default) from poles log-spaced over the data band
   // and over [kmin / 2, 2 kmax], keeping the lowest cost (no effect with pole_list).
   bool restarts = true;
+  // Near-duplicate poles (grid sharing): after the refinement, consecutive poles whose ratio is
+  // below merge_pole_ratio are a candidate pair; one of them is dropped (the one whose removal
+  // raises the projected cost least), the coefficients are re-projected and the reduced set is
+  // refined briefly. The reduced set is kept when its cost is at most merge_cost_factor x the cost
+  // before (plus round-off); every attempt is reported (FitSummary::pole_merges and a note), and
+  // the pole count used is then one less than requested.
+  //   merge_pole_ratio: 0 (default) = automatic, 1.1 x min_pole_ratio (1.155 by default: the
+  //     distinctness penalty holds coalescing poles near min_pole_ratio, so the automatic value
+  //     is where poles count as pressed together); > 1 explicit; 1 = never merge.
+  //   merge_cost_factor: >= 1, default 1.01 (at most 1 % more weighted residual energy for one pole
+  //     less).
+  double merge_pole_ratio = 0;
+  double merge_cost_factor = 1.01;
   // Ceres settings.
   int max_iterations = 200;
   double function_tolerance = 1e-15;
@@ -176,6 +189,16 @@ struct FitSummary {
     double k = 0, ratio = 0;
   };
   std::vector<RateNoise> rate_noise;
+  // Near-duplicate pole pairs found after the refinement (FitOptions::merge_pole_ratio), merged
+  // or not: the pair, its ratio, the pole kept, the cost with the pair and with the reduced set
+  // (after its re-projection and brief refinement) and whether the reduced set was kept.
+  struct PoleMerge {
+    double pole_a = 0, pole_b = 0, ratio = 0, kept_pole = 0;
+    double cost_before = 0, cost_after = 0;
+    int poles_before = 0;
+    bool merged = false;
+  };
+  std::vector<PoleMerge> pole_merges;
   std::vector<std::string> warnings;
   std::vector<std::string> notes;  // observations that need no action (e.g. poles pressed together)
   double seconds = 0;

@@ -52,6 +52,12 @@ void FitOptions::validate() const {
   if (gamma_min > 0 && gamma_max > 0 && !(gamma_max > gamma_min))
     bad("gamma_min/gamma_max", fmt::format("need gamma_min < gamma_max (got {:g}, {:g})", gamma_min, gamma_max));
   if (!(min_pole_ratio > 1)) bad("min_pole_ratio", "must be > 1");
+  if (!(merge_pole_ratio == 0 || (merge_pole_ratio >= 1 && std::isfinite(merge_pole_ratio))))
+    bad("merge_pole_ratio", fmt::format("must be 0 (automatic, 1.1 x min_pole_ratio), 1 (never merge) or a finite ratio > 1 "
+                                        "(got {:g})",
+                                        merge_pole_ratio));
+  if (!(merge_cost_factor >= 1) || !std::isfinite(merge_cost_factor))
+    bad("merge_cost_factor", fmt::format("must be a finite factor >= 1 (got {:g})", merge_cost_factor));
   if (!(noise_fraction >= 0 && noise_fraction < 1))
     bad("noise_fraction", fmt::format("must be in [0, 1): a fraction of the entry scale, 0 = scale weights only (got {:g})",
                                       noise_fraction));
@@ -72,6 +78,7 @@ nlohmann::json FitOptions::json() const {
           {"constrain_k", constrain_k},
           {"reduce_poles", reduce_poles}, {"max_iterations", max_iterations},
           {"free_rate_c0", free_rate_c0}, {"noise_only_fixed_poles", noise_only_fixed_poles}, {"restarts", restarts},
+          {"merge_pole_ratio", merge_pole_ratio}, {"merge_cost_factor", merge_cost_factor},
           {"function_tolerance", function_tolerance}, {"parameter_tolerance", parameter_tolerance},
           {"gradient_tolerance", gradient_tolerance}, {"threads", threads}, {"keep_spectra", keep_spectra}};
 }
@@ -307,10 +314,14 @@ void summarise(const Trial& best, const ModelData& m, const FitOptions& o, FitSu
         sum.extrapolation.alpha_deg, sum.extrapolation.k));
   for (auto& w : best.warnings) sum.warnings.push_back(w);
   sum.notes = best.notes;
+  sum.pole_merges = best.merges;
   sum.status = sum.warnings.empty() ? Status::ok : Status::warning;
-  sum.message = fmt::format("{} poles ({} sharing), cost {:.4g} -> {:.4g}, max relative error {:.3g} -> {:.3g} "
+  const auto merged = std::count_if(best.merges.begin(), best.merges.end(), [](const auto& pm) { return pm.merged; });
+  sum.message = fmt::format("{} poles{} ({} sharing), cost {:.4g} -> {:.4g}, max relative error {:.3g} -> {:.3g} "
                             "(worst {}/{} at M = {:g}, alpha = {:g} deg, k = {:g})",
-                            best.n, o.sharing == PoleSharing::grid ? "grid" : "point", sum.initial_cost, sum.final_cost,
+                            best.n,
+                            merged ? fmt::format(" ({} before merging near-duplicates)", best.n + merged) : "",
+                            o.sharing == PoleSharing::grid ? "grid" : "point", sum.initial_cost, sum.final_cost,
                             sum.initial_max_rel_error, sum.final_max_rel_error, name(sum.worst.load),
                             name(sum.worst.motion), sum.worst.mach, sum.worst.alpha_deg, sum.worst.k);
 

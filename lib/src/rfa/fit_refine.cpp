@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <memory>
 
 #include "aerorom/error.hpp"
@@ -19,6 +20,11 @@ constexpr double kPenaltyGain = 10.0;       // pole-distinctness penalty, x sqrt
 constexpr double kStartParam = 3.9;
 // Consecutive refined poles closer than this x min_pole_ratio are reported as pressed together.
 constexpr double kPressedRatio = 1.1;
+// Refinement iterations of a pole set reduced by a merge (it starts next to the full set's optimum).
+constexpr int kMergeIterations = 50;
+// Cost allowance of a merge relative to the data's weighted energy (0.5 |W Y|^2): round-off of
+// exact fits, where the costs before and after are both ~0.
+constexpr double kMergeRoundoff = 1e-24;
 
 /// Reports Ceres iterations of the grid refinement as progress (done = iteration, total = limit).
 struct ProgressCallback final : ceres::IterationCallback {
@@ -101,6 +107,65 @@ PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::
   return r;
 }
 
+// The cost with every coefficient zero, 0.5 |Wr Y|^2 over the points: the scale of round-off.
+double data_energy(const std::vector<const Point*>& pts) {
+  double e = 0;
+  for (auto* P : pts) e += 0.5 * P->Y.cwiseProduct(P->Wr).squaredNorm();
+  return e;
+}
+
+std::string merge_note(const FitSummary::PoleMerge& m, double tol, const FitOptions& o) {
+  const std::string pair = fmt::format("near-duplicate poles {:.4g} and {:.4g} (ratio {:.3f}, below merge_pole_ratio = {:g})",
+                                       m.pole_a, m.pole_b, m.ratio, tol);
+  if (m.merged)
+    return fmt::format("{} merged into {:.4g}: {} -> {} poles, cost {:.6g} -> {:.6g} (within merge_cost_factor = {:g}); "
+                       "the pole count used is {}",
+                       pair, m.kept_pole, m.poles_before, m.poles_before - 1, m.cost_before, m.cost_after,
+                       o.merge_cost_factor, m.poles_before - 1);
+  return fmt::format("{} both kept: with one of them dropped (coefficients re-projected, poles refined) the cost rises "
+                     "{:.6g} -> {:.6g}, above merge_cost_factor = {:g} x; the data use both",
+                     pair, m.cost_before, m.cost_after, o.merge_cost_factor);
+}
+
+// Near-duplicate poles of a refined set: the closest consecutive pair below the merge ratio loses
+// the pole whose removal raises the projected cost least; the reduced set, refined briefly,
+// replaces the set when its cost is within merge_cost_factor (and not above the start's cost).
+// Repeated while pairs merge; each attempt is recorded.
+void merge_near_duplicates(const Setup& S, const std::vector<const Point*>& pts, PoleSetResult& r, const FitOptions& o,
+                           std::vector<FitSummary::PoleMerge>& merges, std::vector<std::string>& notes) {
+  const double tol = o.merge_pole_ratio > 0 ? o.merge_pole_ratio : kPressedRatio * o.min_pole_ratio;
+  const std::size_t nmin = static_cast<std::size_t>(std::max(1, 2 * static_cast<int>(S.cons.size()) - 1));
+  const double allowance = kMergeRoundoff * data_energy(pts);
+  while (r.poles.size() > nmin) {
+    const std::vector<double> g = r.poles;
+    std::size_t j = 0;
+    double ratio = tol;
+    for (std::size_t i = 1; i < g.size(); ++i)
+      if (g[i] / g[i - 1] < ratio) ratio = g[i] / g[i - 1], j = i;
+    if (j == 0) return;
+    std::vector<double> reduced;
+    double projected = std::numeric_limits<double>::infinity(), kept = 0;
+    for (std::size_t drop : {j - 1, j}) {
+      std::vector<double> c = g;
+      c.erase(c.begin() + static_cast<std::ptrdiff_t>(drop));
+      double cost = 0;
+      for (auto* P : pts) cost += data_cost(S, *P, c);
+      if (std::isfinite(cost) && cost < projected) projected = cost, reduced = std::move(c), kept = g[drop == j ? j - 1 : j];
+    }
+    if (reduced.empty()) return;
+    FitOptions brief = o;
+    brief.max_iterations = std::min(o.max_iterations, kMergeIterations);
+    const PoleSetResult rr = refine(S, pts, reduced, brief, std::max(1, o.threads));
+    FitSummary::PoleMerge m{g[j - 1], g[j], ratio, kept, r.final_cost, rr.final_cost, static_cast<int>(g.size()), false};
+    m.merged = rr.final_cost <= o.merge_cost_factor * r.final_cost + allowance && rr.final_cost <= r.initial_cost + allowance;
+    merges.push_back(m);
+    notes.push_back(merge_note(m, tol, o));
+    if (!m.merged) return;
+    r.poles = rr.poles;
+    r.final_cost = rr.final_cost;
+    r.iterations += rr.iterations;
+  }
+}
 
 }  // namespace
 
@@ -211,9 +276,13 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
   const std::vector<double>& g0 = sets.front();
   const std::size_t np = S.points.size();
   for (const auto& P : S.points) t.initial_max_error = std::max(t.initial_max_error, point_max_error(S, P, g0));
-  const PoleSetResult gr = refine_grid(S, sets, o);
+  PoleSetResult gr = refine_grid(S, sets, o);
   if (o.progress) o.progress(static_cast<std::size_t>(o.max_iterations), static_cast<std::size_t>(o.max_iterations), fmt::format("refining {} poles", n));
   if (o.sharing == PoleSharing::grid) {
+    std::vector<const Point*> pts;
+    for (const auto& P : S.points) pts.push_back(&P);
+    merge_near_duplicates(S, pts, gr, o, t.merges, t.notes);
+    t.n = static_cast<int>(gr.poles.size());
     t.initial_poles = {g0};
     t.final_poles = {gr.poles};
     t.point_poles.assign(np, gr.poles);
@@ -222,9 +291,7 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
     t.iterations = gr.iterations;
     t.termination = gr.termination;
     if (gr.kept_start) t.warnings.push_back("the refinement ended above the initial cost; the initial poles were kept");
-    report_pressed(gr.poles, o, t.notes);
-    std::vector<const Point*> pts;
-    for (const auto& P : S.points) pts.push_back(&P);
+    if (t.merges.empty() || t.merges.back().merged) report_pressed(gr.poles, o, t.notes);  // else the merge note says why
     report_at_bounds(S, pts, gr.poles, t.notes);
     return t;
   }

@@ -203,6 +203,7 @@ struct Trial {
   std::string termination;
   std::vector<std::string> warnings;
   std::vector<std::string> notes;
+  std::vector<FitSummary::PoleMerge> merges;
   double initial_max_error = 0;
 };
 Trial run_order(const Setup& S, int n, const std::vector<double>& start, const FitOptions& o);

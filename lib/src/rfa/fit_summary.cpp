@@ -87,6 +87,12 @@ nlohmann::json FitSummary::json(const Spectra& s) const {
   auto rn = nlohmann::json::array();
   for (const auto& r : rate_noise) rn.push_back({{"entry", r.entry}, {"reference", r.reference}, {"k", r.k}, {"sigma_ratio", r.ratio}});
   j["rate_noise"] = rn;
+  auto merges = nlohmann::json::array();
+  for (const auto& m : pole_merges)
+    merges.push_back({{"poles", {m.pole_a, m.pole_b}}, {"ratio", m.ratio}, {"kept_pole", m.kept_pole},
+                      {"poles_before", m.poles_before}, {"cost_before", m.cost_before}, {"cost_after", m.cost_after},
+                      {"merged", m.merged}});
+  j["pole_merges"] = merges;
   j["notes"] = notes;
   j["warnings"] = warnings;
   j["seconds"] = seconds;

@@ -151,6 +151,79 @@ TEST(RfaFit, ManufacturedRogerRecoveredFromBodeStart) {
   }
 }
 
+// Exact data of two poles fitted with three, two of them a near-duplicate pair: one of the pair
+// is dropped, the fit stays exact on the two true poles, and the merge is reported (note, JSON,
+// pole count used below the requested).
+TEST(RfaFit, NearDuplicatePolesAreMerged) {
+  Spectra s = empty_spectra({0.3}, {0.0}, data_k(), {Load::cl, Load::cm}, {Motion::W0, Motion::W1});
+  const RogerTruth t{{0.04, 0.15}, {{6.0, 1.0, -0.5, -2.0}, {1.0, 3.0, 0.7, 0.2}, {-0.3, 0.5, 1.5, -1.0}, {2.0, -1.0, 0.4, 0.9}}};
+  fill_roger(s, 0, 0, t);
+  FitOptions o;
+  o.pole_list = {0.04, 0.043, 0.15};  // ratio 1.075: below the automatic merge ratio 1.1 x 1.05
+  FitSummary sum;
+  ModelData m = fit(s, o, &sum);
+  SCOPED_TRACE(sum.text(s));
+  ASSERT_EQ(sum.pole_merges.size(), 1u);
+  const auto& pm = sum.pole_merges.front();
+  EXPECT_TRUE(pm.merged);
+  EXPECT_EQ(pm.poles_before, 3);
+  EXPECT_NEAR(pm.ratio, 0.043 / 0.04, 1e-3);
+  EXPECT_EQ(m.n_poles, 2);
+  EXPECT_EQ(sum.n_poles, 2);
+  ASSERT_TRUE(sum.n_poles_requested.has_value());
+  EXPECT_EQ(*sum.n_poles_requested, 3);
+  expect_recovered(m, 0, 0, t);
+  EXPECT_LT(sum.final_max_rel_error, 1e-9);
+  bool noted = false;
+  for (const auto& n : sum.notes) noted = noted || n.find("merged into 0.04: 3 -> 2 poles") != std::string::npos;
+  EXPECT_TRUE(noted);
+  EXPECT_NE(sum.message.find("3 before merging near-duplicates"), std::string::npos) << sum.message;
+  const auto j = sum.json(s);
+  ASSERT_EQ(j.at("pole_merges").size(), 1u);
+  EXPECT_TRUE(j.at("pole_merges")[0].at("merged").get<bool>());
+  EXPECT_EQ(j.at("n_poles").get<int>(), 2);
+  // merging switched off: the three poles stay
+  o.merge_pole_ratio = 1;
+  FitSummary off;
+  EXPECT_EQ(fit(s, o, &off).n_poles, 3);
+  EXPECT_TRUE(off.pole_merges.empty());
+}
+
+// Poles the data need are not merged: a close true pair (ratio 1.1, a merge candidate) is tried
+// and kept, since dropping either pole raises the cost; well-separated poles are not candidates.
+TEST(RfaFit, DistinctPolesAreNotMerged) {
+  Spectra s = empty_spectra({0.3}, {0.0}, data_k(), {Load::cl}, {Motion::W0, Motion::W1});
+  const RogerTruth t{{0.03, 0.033, 0.15}, {{6.0, 1.0, -3.0, 2.5, -2.0}, {1.0, 3.0, 2.0, -1.0, 0.5}}};
+  fill_roger(s, 0, 0, t);
+  FitOptions o;
+  o.pole_list = t.poles;
+  FitSummary sum;
+  ModelData m = fit(s, o, &sum);
+  SCOPED_TRACE(sum.text(s));
+  ASSERT_EQ(sum.pole_merges.size(), 1u);
+  EXPECT_FALSE(sum.pole_merges.front().merged);
+  EXPECT_GT(sum.pole_merges.front().cost_after, o.merge_cost_factor * sum.pole_merges.front().cost_before);
+  EXPECT_EQ(m.n_poles, 3);
+  expect_recovered(m, 0, 0, t);
+  bool noted = false;
+  for (const auto& n : sum.notes) noted = noted || n.find("both kept") != std::string::npos;
+  EXPECT_TRUE(noted);
+  Spectra s2 = empty_spectra({0.3}, {0.0}, data_k(), {Load::cl}, {Motion::W0});
+  const RogerTruth t2{{0.04, 0.15}, {{6.0, 1.0, -0.5, -2.0}}};
+  fill_roger(s2, 0, 0, t2);
+  FitOptions o2;
+  o2.n_poles = 2;
+  FitSummary sum2;
+  ModelData m2 = fit(s2, o2, &sum2);
+  EXPECT_TRUE(sum2.pole_merges.empty());
+  expect_recovered(m2, 0, 0, t2);
+  o2.merge_pole_ratio = 0.5;
+  EXPECT_THROW(fit(s2, o2, nullptr), Error);
+  o2.merge_pole_ratio = 0;
+  o2.merge_cost_factor = 0.9;
+  EXPECT_THROW(fit(s2, o2, nullptr), Error);
+}
+
 TEST(RfaFit, ManufacturedPointSharingAndUncertaintyWeights) {
   // Two grid points with different poles: point sharing recovers each set; uncertainty weights
   // (per-row weights, per-entry factorisations) do not change an exact fit.
