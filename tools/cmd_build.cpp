@@ -5,6 +5,7 @@
 #include "aerorom/ingest.hpp"
 #include "aerorom/model.hpp"
 #include "aerorom/rfa.hpp"
+#include "aerorom/safety.hpp"
 #include "cli.hpp"
 #include "fit_cli.hpp"
 
@@ -31,6 +32,9 @@ const bool registered = aerorom::cli::register_command(
         aerorom::cli::finish_fit_flags(o->flags);
         o->ingest.threads = o->flags.fit.threads;
         o->ingest.validate();
+        aerorom::note_input(o->manifest);
+        aerorom::check_output(o->output);  // before the work, not after it
+        if (!o->spectra_out.empty()) aerorom::check_output(o->spectra_out);
         aerorom::IngestSummary isum;
         aerorom::Spectra s;
         {

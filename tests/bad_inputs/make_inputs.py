@@ -133,6 +133,17 @@ for r in rows:
     c[icl], c[icd] = c[icd], c[icl]
     swapped.append(",".join(c))
 csv_variant("c_swapped.csv", header, swapped)
+with open(os.path.join(DATA, "polar_M0.50.csv")) as f:
+    polar_lines = f.read().splitlines()
+reversed_cl = []
+for line in polar_lines:
+    c = line.split(",")
+    if line.startswith("#") or c[0] == "alpha_deg":
+        reversed_cl.append(line)
+    else:
+        reversed_cl.append(",".join([c[0], str(-float(c[1]))] + c[2:]))
+write("polar_reversed.csv", "\n".join(reversed_cl) + "\n")
+write_manifest("m_polar_reversed.json", manifest([{"file": "polar_reversed.csv", "format": "polar", "mach": 0.5}]))
 with open("c_noline.csv", "wb") as f:  # 3 MB without a line break: refused after 64 KiB
     f.write(b"x" * (3 << 20))
 write_manifest("m_c_noline_csv.json", manifest([pitch_run(path="c_noline.csv")]))
@@ -256,3 +267,17 @@ variant("v_nan_coef.h5", nan_coef)
 variant("v_str_dataset_utf8.h5", lambda f: (lambda names: (f.__delitem__("rom/loads"), f.create_dataset("rom/loads", data=names, dtype=h5py.string_dtype("utf-8"))))
         ([x.decode() if isinstance(x, bytes) else x for x in f["rom/loads"][()]]) if "rom/loads" in f else None)
 write("existing.csv.tmp", "a user file that must survive\n")
+
+
+def huge_coef(f):
+    a = f["rom/coefficients"][()] * 1e20
+    del f["rom/coefficients"]
+    f["rom/coefficients"] = a
+
+
+variant("v_huge_coef.h5", huge_coef)
+# gnuplot injection: a run file name that would end the plot title and run a shell command (the
+# marker would be created one level above the report directory, here)
+PAYLOAD = "p'\nsystem \"cd .. && touch INJECTED\"\n'.csv"
+shutil.copy(PITCH, PAYLOAD)
+write_manifest("m_inject.json", manifest([pitch_run(path=PAYLOAD)]))

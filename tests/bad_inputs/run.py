@@ -88,7 +88,7 @@ def run_case(name, status, fragment, writes, args):
             continue
         if w.endswith((".csv", ".c81", ".dat", ".txt")) and BAD_NUMBER.search(open(p, errors="replace").read()):
             problems.append(f"{w} holds NaN or Inf")
-        os.remove(p)
+        shutil.rmtree(p) if os.path.isdir(p) else os.remove(p)
     after = snapshot()
     for k in sorted(set(before) | set(after)):
         if before.get(k) != after.get(k):

@@ -594,6 +594,23 @@ Polar read_polar_csv(const std::string& path) {
   for (std::size_t i = 0; i < t.cols[need(path, t, "cd", expected)].size(); ++i)
     if (!(t.cols[need(path, t, "cd", expected)][i] > 0))
       throw InputError(path, fmt::format("data row {}, column cd", i + 1), "drag coefficient <= 0; expected cd > 0");
+  // Lift slope: least squares over the attached angles; a negative one means a reversed cl or
+  // alpha sign (a swapped column is caught by the cd checks).
+  constexpr double kAttachedDeg = 6;
+  const auto& al = t.cols[ca];
+  const auto& cl = t.cols[need(path, t, "cl", expected)];
+  double n = 0, sa = 0, sc = 0, saa = 0, sac = 0;
+  for (std::size_t i = 0; i < al.size(); ++i)
+    if (std::abs(al[i]) <= kAttachedDeg) n += 1, sa += al[i], sc += cl[i], saa += al[i] * al[i], sac += al[i] * cl[i];
+  const double var = saa - sa * sa / std::max(n, 1.0);
+  if (n >= 2 && var > 0) {
+    const double slope = (sac - sa * sc / n) / var;
+    if (!(slope > 0))
+      throw InputError(path, "column cl",
+                       fmt::format("lift slope dcl/dalpha = {:.3g} per deg over the attached angles |alpha_deg| <= {:g}; "
+                                   "expected a positive slope (is the sign of cl or of alpha_deg reversed?)",
+                                   slope, kAttachedDeg));
+  }
   Polar p;
   p.file = path;
   p.alpha_deg = std::move(t.cols[ca]);

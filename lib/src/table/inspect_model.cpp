@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <numeric>
 
 #include "aerorom/inspect.hpp"
@@ -164,6 +166,33 @@ void add_stored_data(const ModelData& m, std::string& t, nlohmann::json& j) {
   }
 }
 
+// Roger coefficients are O(1..10) (C0 of cl / W0 is about 2 pi); values beyond kHugeCoefficient
+// come from a motion that hardly moved, a unit error or spectra scaled by a wrong factor.
+void add_magnitude_check(const ModelData& m, std::string& t, nlohmann::json& j) {
+  constexpr double kHugeCoefficient = 1e4;
+  const auto& c = m.coefficients;
+  std::size_t worst = 0;
+  for (std::size_t i = 0; i < c.data.size(); ++i)
+    if (std::abs(c.data[i]) > std::abs(c.data[worst])) worst = i;
+  const double v = c.data.empty() ? 0.0 : std::abs(c.data[worst]);
+  j["max_abs_coefficient"] = v;
+  nlohmann::json warnings = nlohmann::json::array();
+  if (v > kHugeCoefficient && c.shape.size() == 5) {
+    std::size_t r = worst;
+    std::array<std::size_t, 5> at{};
+    for (std::size_t d = 5; d-- > 0;) at[d] = r % c.shape[d], r /= c.shape[d];
+    const std::string w = fmt::format(
+        "coefficient {:.3g} (term {}, {} / {}) at Mach {:g}, alpha {:g} deg is far outside the aerodynamic range "
+        "(|C| < {:g}): the ROM would return nonsense loads; check the runs' motions (one that hardly moves), units "
+        "and the spectra's scaling",
+        c.data[worst], at[2], at[3] < m.loads.size() ? name(m.loads[at[3]]) : "?",
+        at[4] < m.motions.size() ? name(m.motions[at[4]]) : "?", m.mach[at[0]], m.alpha_deg[at[1]], kHugeCoefficient);
+    warnings.push_back(w);
+    t += "WARNING     " + w + "\n";
+  }
+  j["warnings"] = warnings;
+}
+
 }  // namespace
 
 InspectReport inspect_model(const std::string& path) {
@@ -203,6 +232,7 @@ InspectReport inspect_model(const std::string& path) {
   t += fmt::format("loads       {}\nmotions     {}\n", join(names_of(m.loads)), join(names_of(m.motions)));
 
   add_poles(m, t, j);
+  add_magnitude_check(m, t, j);
   add_error_maps(m, t, j);
   add_stored_data(m, t, j);
   r.text = std::move(t);
