@@ -2,6 +2,9 @@
 # libFuzzer build and runs (see fuzz/CMakeLists.txt).
 #   smoke.sh build FUZZ_BUILD_DIR                      configure + build the fuzzers with clang
 #   smoke.sh run FUZZ_BUILD_DIR TARGET SECONDS [WORK]  fuzz TARGET from its committed corpus
+# The mutation seed is AEROROM_FUZZ_SEED (default 1): with a fixed seed every machine tries the same
+# sequence of inputs, a slower one a shorter prefix of it, so a ctest smoke run that passed once
+# passes again. AEROROM_FUZZ_SEED=0 lets libFuzzer pick a new seed (use it for long campaigns).
 # Exit 77 (skipped) with a message when clang++ is not installed. A run writes new corpus inputs
 # and any crash artefact under WORK (default: FUZZ_BUILD_DIR/work_TARGET), never into fuzz/corpus.
 set -euo pipefail
@@ -46,6 +49,7 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 cd "$work"
 set +e
 "$bin" "$work/new" "$corpus" -max_total_time="$seconds" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
+  -seed="${AEROROM_FUZZ_SEED:-1}" \
   -malloc_limit_mb=1024 -artifact_prefix="$work/" -print_final_stats=1 -print_pcs=0 >"$work/log" 2>&1
 rc=$?
 set -e

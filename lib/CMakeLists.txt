@@ -20,12 +20,13 @@
 #                     the CLI, tests and benchmarks link it.
 
 set(AEROROM_CORE_RUNTIME_SOURCES
+  src/core/options.cpp
   src/core/h5.cpp
+  src/core/h5_heap.cpp
   src/core/safety.cpp
   src/core/types.cpp
   src/core/util.cpp)
 set(AEROROM_CORE_SOURCES
-  src/core/options.cpp
   src/core/progress.cpp
   src/core/theory.cpp)
 set(AEROROM_CORE_TESTS

@@ -77,7 +77,9 @@ Handle open_read(const std::string& path) {
     throw InputError(path, "", "not an HDF5 file, or truncated/corrupt (its HDF5 signature or superblock is unreadable)");
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw InputError(path, "", "cannot open as HDF5: the file is truncated or corrupt");
-  return Handle(f);
+  Handle file(f);
+  check_global_heaps(file.id(), path);
+  return file;
 }
 
 Handle create_group(hid_t loc, const std::string& name) {
@@ -338,6 +340,7 @@ std::vector<std::string> read_strings(hid_t loc, const std::string& name, const 
     }
     return out;
   }
+  if (n) check_vlen_references(d.id(), n, name, file);
   std::vector<char*> ptrs(n, nullptr);
   if (n && H5Dread(d.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0) {
     for (auto* p : ptrs)  // strings read before the failure

@@ -3,6 +3,7 @@
 #pragma once
 #include <hdf5.h>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -77,6 +78,13 @@ std::vector<std::string> read_strings(hid_t loc, const std::string& name, const 
 /// Check root `format` attribute "<family>/<major>[.<minor>]": wrong family or unknown major
 /// version is an InputError telling the user what to do.
 void check_format(hid_t file, const std::string& path, const std::string& family, int supported_major);
+
+/// Structural checks of the global heap collections that hold variable-length strings, made
+/// before libhdf5 decodes them (it trusts their stored sizes): every collection in the file
+/// (open_read calls it), and each string reference of a dataset against the object it names.
+/// A malformed heap is an InputError naming the byte offset.
+void check_global_heaps(hid_t file, const std::string& path);
+void check_vlen_references(hid_t dataset, std::uint64_t n, const std::string& name, const std::string& path);
 
 /// Silence HDF5's own error stack printing (we report errors ourselves).
 void quiet_errors();

@@ -3,14 +3,18 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <fstream>
+#include <iterator>
 
 #include "aerorom/error.hpp"
 
 using namespace aerorom;
 
 TEST(H5, RoundTripArraysStringsAndAttributes) {
-  auto path = (std::filesystem::temp_directory_path() / "aerorom_h5_test.h5").string();
+  auto path = (std::filesystem::temp_directory_path() / fmt::format("aerorom_h5_test_{}.h5", ::getpid())).string();
   NdArray<double> a({2, 3});
   for (std::size_t i = 0; i < a.size(); ++i) a.data[i] = 0.5 * static_cast<double>(i) - 1.0;
   NdArray<cplx> c({2});
@@ -35,16 +39,16 @@ TEST(H5, RoundTripArraysStringsAndAttributes) {
 }
 
 TEST(H5, UncommittedFileLeavesNothingBehind) {
-  auto path = (std::filesystem::temp_directory_path() / "aerorom_h5_uncommitted.h5").string();
+  auto path = (std::filesystem::temp_directory_path() / fmt::format("aerorom_h5_uncommitted_{}.h5", ::getpid())).string();
   std::filesystem::remove(path);
   { h5::AtomicFile f(path); }
   EXPECT_FALSE(std::filesystem::exists(path));
   for (auto& e : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
-    EXPECT_EQ(e.path().filename().string().rfind("aerorom_h5_uncommitted.h5.tmp", 0), std::string::npos);
+    EXPECT_EQ(e.path().filename().string().rfind(std::filesystem::path(path).filename().string() + ".tmp", 0), std::string::npos);
 }
 
 TEST(H5, TruncatedFileIsAClearError) {
-  auto path = (std::filesystem::temp_directory_path() / "aerorom_h5_trunc.h5").string();
+  auto path = (std::filesystem::temp_directory_path() / fmt::format("aerorom_h5_trunc_{}.h5", ::getpid())).string();
   {
     h5::AtomicFile f(path);
     h5::write(f.id(), "v", std::vector<double>(1000, 1.0), "1");
@@ -61,7 +65,7 @@ TEST(H5, TruncatedFileIsAClearError) {
 }
 
 TEST(H5, FlippedBitInADatasetIsAChecksumFailure) {
-  auto path = (std::filesystem::temp_directory_path() / "aerorom_h5_flip.h5").string();
+  auto path = (std::filesystem::temp_directory_path() / fmt::format("aerorom_h5_flip_{}.h5", ::getpid())).string();
   std::vector<double> v(64);
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = 1.0 + static_cast<double>(i) / 7.0;
   {
@@ -90,7 +94,7 @@ TEST(H5, FlippedBitInADatasetIsAChecksumFailure) {
 }
 
 TEST(H5, VersionsAreParsedStrictlyAndUtf8AttributesRead) {
-  auto path = (std::filesystem::temp_directory_path() / "aerorom_h5_version.h5").string();
+  auto path = (std::filesystem::temp_directory_path() / fmt::format("aerorom_h5_version_{}.h5", ::getpid())).string();
   {
     h5::AtomicFile f(path);
     h5::write_attr(f.id(), "format", std::string("fam/1garbage"));
@@ -115,5 +119,74 @@ TEST(H5, VersionsAreParsedStrictlyAndUtf8AttributesRead) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no valid version"), std::string::npos) << e.what();
   }
+  std::filesystem::remove(path);
+}
+
+namespace {
+// A file holding one variable-length string list, and the byte offset of its global heap.
+std::string heap_file(const std::string& tag, std::size_t* gcol) {
+  auto path = (std::filesystem::temp_directory_path() / fmt::format("aerorom_h5_heap_{}_{}.h5", tag, ::getpid())).string();
+  {
+    h5::AtomicFile f(path);
+    h5::write(f.id(), "names", std::vector<std::string>{"cl", "cm", "cd"});
+    f.commit();
+  }
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  *gcol = bytes.find("GCOL");
+  return path;
+}
+void patch(const std::string& path, std::size_t at, std::uint64_t value, int n) {
+  std::fstream io(path, std::ios::binary | std::ios::in | std::ios::out);
+  io.seekp(static_cast<std::streamoff>(at));
+  for (int i = 0; i < n; ++i) io.put(static_cast<char>((value >> (8 * i)) & 0xff));
+}
+std::string read_error(const std::string& path) {
+  try {
+    auto f = h5::open_read(path);
+    h5::read_strings(f.id(), "names", path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// Collection layout (8-byte sizes): header "GCOL", version, 3 reserved, size (8); then objects of
+// index (2), refcount (2), reserved (4), size (8), data padded to 8. Object 1 starts at +16.
+TEST(H5, MalformedGlobalHeapIsRefusedBeforeLibhdf5ReadsIt) {
+  std::size_t g = 0;
+  const std::string path = heap_file("ok", &g);
+  ASSERT_NE(g, std::string::npos);
+  {
+    auto f = h5::open_read(path);
+    EXPECT_EQ(h5::read_strings(f.id(), "names", path), (std::vector<std::string>{"cl", "cm", "cd"}));
+  }
+  patch(path, g + 16 + 8, 1u << 20, 8);  // object 1 claims 1 MiB inside a 4 KiB collection
+  EXPECT_NE(read_error(path).find("overruns its collection"), std::string::npos) << read_error(path);
+  std::filesystem::remove(path);
+}
+
+TEST(H5, ZeroSizedFreeSpaceInAGlobalHeapIsAnErrorNotAHang) {
+  std::size_t g = 0;
+  const std::string path = heap_file("free", &g);
+  // three 2-byte strings: objects of 16 + 8 bytes at +16, +40, +64; free space at +88
+  patch(path, g + 88, 0, 2);
+  patch(path, g + 88 + 8, 0, 8);
+  EXPECT_NE(read_error(path).find("impossible size 0"), std::string::npos) << read_error(path);
+  std::filesystem::remove(path);
+}
+
+TEST(H5, StringLongerThanItsHeapObjectIsRefused) {
+  std::size_t g = 0;
+  const std::string path = heap_file("len", &g);
+  std::uint64_t offset = 0;
+  {
+    auto f = h5::open_read(path);
+    h5::Handle d(H5Dopen2(f.id(), "names", H5P_DEFAULT));
+    offset = H5Dget_offset(d.id());
+  }
+  patch(path, offset, 4000, 4);  // the first string's length, 2 on disk
+  EXPECT_NE(read_error(path).find("does not hold"), std::string::npos) << read_error(path);
   std::filesystem::remove(path);
 }
