@@ -1,10 +1,13 @@
 // `aerorom export c81|openfast model.h5 -o FILE`: static polars (and the UA block) for downstream codes.
 #include <cstdio>
 #include <memory>
+#include <string_view>
 
 #include "aerorom/error.hpp"
 #include "aerorom/export.hpp"
 #include "aerorom/model.hpp"
+#include "aerorom/model_table.hpp"
+#include "aerorom/options.hpp"
 #include "aerorom/safety.hpp"
 #include "cli.hpp"
 
@@ -22,30 +25,27 @@ const bool registered = aerorom::cli::register_command(
       sub.add_option("format", o->format, "c81 | openfast")->required()->check(aerorom::cli::one_of({"c81", "openfast"}));
       sub.add_option("model", o->model, "model table (aerorom-model/1 .h5)")->required();
       sub.add_option("-o,--output", o->output, "file to write (.c81 / .dat)")->required();
-      sub.add_option("--mach", o->openfast.mach, "openfast: Mach of the table (PCHIP between grid Machs)");
-      sub.add_option("--delta", o->delta, "control deflection to export at (a node of the static polars' delta axis)")
+      const auto help = [](const auto& table, std::string_view name) {
+        return aerorom::help_text(*aerorom::find_option(table, name));
+      };
+      const auto& of = aerorom::openfast_options_table();
+      const auto& ext = aerorom::polar_extension_options_table();
+      sub.add_option("--mach", o->openfast.mach, "openfast: " + help(of, "mach"));
+      sub.add_option("--delta", o->delta, help(aerorom::c81_options_table(), "delta"))->default_val(0.0);
+      sub.add_option("--name", o->c81.airfoil_name, "c81: " + help(aerorom::c81_options_table(), "airfoil_name"));
+      sub.add_option("--reynolds", o->openfast.reynolds_millions, "openfast: " + help(of, "reynolds_millions"))
           ->default_val(0.0);
-      sub.add_option("--name", o->c81.airfoil_name, "c81: airfoil name (default: the model's airfoil)");
-      sub.add_option("--reynolds", o->openfast.reynolds_millions,
-                     "openfast: Reynolds number in millions (default: the model table's; else estimated, with a warning)")
-          ->default_val(0.0);
-      sub.add_option("--cd-max", o->openfast.cd_max, "flat-plate drag at 90 deg of the polar extension")
-          ->default_val(o->openfast.cd_max);
-      sub.add_option("--margin", o->openfast.margin_deg, "linear continuation of the polars past the data (deg)")
-          ->default_val(o->openfast.margin_deg);
-      sub.add_option("--step", o->openfast.step_deg, "openfast: alpha spacing outside the table's range (deg)")
-          ->default_val(o->openfast.step_deg);
+      sub.add_option("--cd-max", o->openfast.extension.cd_max, help(ext, "cd_max"))
+          ->default_val(o->openfast.extension.cd_max);
+      sub.add_option("--margin", o->openfast.extension.margin_deg, help(ext, "margin_deg"))
+          ->default_val(o->openfast.extension.margin_deg);
+      sub.add_option("--step", o->openfast.step_deg, "openfast: " + help(of, "step_deg"))->default_val(o->openfast.step_deg);
       return [o, &c]() {
         o->c81.delta = o->openfast.delta = o->delta;
-        o->c81.extension = aerorom::PolarExtension{o->openfast.margin_deg, o->openfast.cd_max};
+        o->c81.extension = o->openfast.extension;
         if (o->format == "c81") o->c81.validate();
         else o->openfast.validate();
         using aerorom::Range;
-        aerorom::check_range(o->delta, Range::closed(-90, 90), "command line", "--delta");
-        aerorom::check_range(o->openfast.reynolds_millions, Range::non_negative(1e4), "command line", "--reynolds",
-                             "millions; 0 = from chord, Mach and sea-level air");
-        aerorom::check_range(o->openfast.cd_max, Range{0, 10, true, false}, "command line", "--cd-max");
-        aerorom::check_range(o->openfast.step_deg, Range{0, 90, true, false}, "command line", "--step");
         const aerorom::ModelData m = aerorom::read_model(o->model);
         aerorom::check_output(o->output);
         if (o->format == "openfast" && !m.mach.empty())

@@ -31,8 +31,10 @@ struct C81Options {
   std::string airfoil_name;   // A30 name; empty = the model's airfoil (or case name); cut to 30 bytes
   double delta = 0;           // control deflection to export at; must be a node of the static polars' delta axis
   PolarExtension extension;   // past the data: linear margin, then Viterna / flat plate
-  void validate() const;      // throws InputError
+  void validate() const;      // throws Error naming the field (c81_options_table, polar_extension_options_table)
 };
+/// The options table of C81Options (aerorom/options.hpp), its `extension` excepted.
+const OptionTable<C81Options>& c81_options_table();
 
 /// The Machs and alphas of the C81 tables (Mach 0 column first when the data start above 0).
 struct C81Layout {
@@ -86,11 +88,12 @@ struct OpenFastOptions {
   double mach = -1;             // required: Mach of the exported table (PCHIP-interpolated between grid Machs)
   double delta = 0;             // control deflection to export at (a node of the delta axis)
   double reynolds_millions = 0; // 0 = the model table's (else estimated from chord, Mach and sea-level air, with a warning)
-  double cd_max = 2.0;          // flat-plate drag at 90 deg of the polar extension (2-D plate: ~1.98-2.0)
-  double margin_deg = PolarExtension{}.margin_deg;  // linear continuation past the data, deg
-  double step_deg = 5.0;        // alpha spacing of the extended part outside the data and margin
-  void validate() const;        // throws InputError
+  PolarExtension extension;     // past the data: linear margin, then Viterna / flat plate (cd_max 2: a 2-D plate)
+  double step_deg = 5.0;        // alpha spacing of the extended part outside the data and margin; divides 90
+  void validate() const;        // throws Error naming the field (openfast_options_table, polar_extension_options_table)
 };
+/// The options table of OpenFastOptions (aerorom/options.hpp), its `extension` excepted.
+const OptionTable<OpenFastOptions>& openfast_options_table();
 
 /// Static (alpha_deg, cl, cd, cm) at one Mach over -180..180 deg: the table's own alpha nodes
 /// inside its range, Viterna-Corrigan / flat-plate extrapolation outside (see export.cpp).

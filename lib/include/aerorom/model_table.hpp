@@ -3,6 +3,7 @@
 // (M, alpha, delta), and the fitted transfer matrix Q~(ik). Queries allocate nothing and never
 // return NaN; the out-of-grid policy is chosen at construction.
 #pragma once
+#include "aerorom/options.hpp"
 #include "aerorom/api.h"
 #include <atomic>
 #include <cstdint>
@@ -47,8 +48,10 @@ struct GridFlags {
 struct AEROROM_API PolarExtension {
   double margin_deg = 2.0;  // width of the linear continuation beyond each end of the data, deg; >= 0
   double cd_max = 2.0;      // flat-plate drag at 90 deg; in (0, 5)
-  void validate() const;    // throws Error naming the field
+  void validate() const;    // throws Error naming the field (polar_extension_options_table)
 };
+/// The options table of PolarExtension (aerorom/options.hpp): names, help, ranges.
+AEROROM_API const OptionTable<PolarExtension>& polar_extension_options_table();
 
 class AEROROM_API OutOfGridError : public Error {
  public:

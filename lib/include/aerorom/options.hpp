@@ -94,7 +94,8 @@ void validate_options(const OptionTable<O>& table, const O& o, std::string_view 
 /// "help (default D; range R)" for a command line's help, the default taken from O{}.
 template <class O>
 std::string help_text(const Option<O>& opt) {
-  const OptionValue d = option_value(opt, O{});
+  static const O defaults{};  // a named object: GCC 12 misreads a temporary here as uninitialized
+  const OptionValue d = option_value(opt, defaults);
   std::string s(opt.help);
   s += " (default " + to_string(d);
   if (!opt.choices.empty()) {

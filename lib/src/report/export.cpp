@@ -164,8 +164,18 @@ std::string ExportSummary::json() const {
 }
 
 // ---------------------------------------------------------------------------------------- C81
+const OptionTable<C81Options>& c81_options_table() {
+  static const OptionTable<C81Options> table{
+      {"airfoil_name", "Airfoil name of the C81 header (empty: the model's airfoil); cut to 30 bytes",
+       &C81Options::airfoil_name},
+      {"delta", "Control deflection to export at (a node of the static polars' delta axis)", &C81Options::delta,
+       OptionRange::closed(-90, 90)},
+  };
+  return table;
+}
+
 void C81Options::validate() const {
-  if (!std::isfinite(delta)) throw InputError("options", "delta", "must be a finite number");
+  validate_options(c81_options_table(), *this, "c81 options");
   extension.validate();
 }
 
@@ -236,23 +246,33 @@ ExportSummary export_c81(const ModelData& m, const std::string& path, const C81O
 }
 
 // ----------------------------------------------------------------------------------- OpenFAST
+const OptionTable<OpenFastOptions>& openfast_options_table() {
+  static const OptionTable<OpenFastOptions> table{
+      {"mach", "Mach of the exported table (PCHIP between grid Machs); required", &OpenFastOptions::mach,
+       OptionRange::open(0, 1)},
+      {"delta", "Control deflection to export at (a node of the static polars' delta axis)", &OpenFastOptions::delta,
+       OptionRange::closed(-90, 90)},
+      {"reynolds_millions", "Reynolds number in millions (0: the model table's; else estimated, with a warning)",
+       &OpenFastOptions::reynolds_millions, OptionRange::closed(0, 1e4)},
+      {"step_deg", "Alpha spacing outside the table's range and margin, deg; divides 90", &OpenFastOptions::step_deg,
+       OptionRange{0, 30, true, false}},
+  };
+  return table;
+}
+
 void OpenFastOptions::validate() const {
-  if (!(mach > 0 && mach < 1)) throw InputError("options", "mach", "required, in (0, 1)");
-  if (!std::isfinite(delta)) throw InputError("options", "delta", "must be a finite number");
-  if (!(reynolds_millions >= 0) || !std::isfinite(reynolds_millions))
-    throw InputError("options", "reynolds_millions", "must be >= 0 (millions; 0 = the table's own)");
-  if (!(cd_max > 0 && cd_max < 5)) throw InputError("options", "cd_max", "must be in (0, 5)");
-  if (!(margin_deg >= 0 && margin_deg <= 30)) throw InputError("options", "margin_deg", "must be in [0, 30] deg");
-  if (!(step_deg > 0 && step_deg <= 30) || std::abs(std::remainder(90.0, step_deg)) > 1e-9)
-    throw InputError("options", "step_deg", "must divide 90 deg (e.g. 1, 2.5, 5, 10)");
+  validate_options(openfast_options_table(), *this, "openfast options");
+  if (std::abs(std::remainder(90.0, step_deg)) > 1e-9)
+    throw InputError("openfast options", "step_deg", fmt::format("= {:g} must divide 90 deg (e.g. 1, 2.5, 5, 10)", step_deg));
+  extension.validate();
 }
 
 PolarTable full_range_polar(const ModelData& m, const OpenFastOptions& o) {
   o.validate();
   check_statics(m.statics);
   check_delta(m.statics, o.delta);
-  const ModelTable t = polar_table(m, PolarExtension{o.margin_deg, o.cd_max});
-  const Static1D p = polar_on(t, o.mach, o.delta, full_alpha_grid(m.statics.alpha_deg, o.margin_deg, o.step_deg));
+  const ModelTable t = polar_table(m, o.extension);
+  const Static1D p = polar_on(t, o.mach, o.delta, full_alpha_grid(m.statics.alpha_deg, o.extension.margin_deg, o.step_deg));
   PolarTable r{p.alpha, p.cl, p.cd, p.cm};
   r.n_data = m.statics.alpha_deg.size();
   r.n_linear = p.n_linear;
@@ -405,7 +425,7 @@ bool critical_angle(const PolarTable& t, double a0, double cna, int dir, double&
 
 void ua_from_polar(const ModelData& m, const OpenFastOptions& o, UaParameters& u) {
   auto src = [&](const char* n, std::string s) { u.sources.emplace_back(n, std::move(s)); };
-  const ModelTable tab = polar_table(m, PolarExtension{o.margin_deg, o.cd_max});
+  const ModelTable tab = polar_table(m, o.extension);
   const Static1D p = polar_on(tab, o.mach, o.delta, m.statics.alpha_deg);
   const auto nA = p.alpha.size();
   const double beta = std::sqrt(1 - o.mach * o.mach);
@@ -442,7 +462,7 @@ void ua_from_polar(const ModelData& m, const OpenFastOptions& o, UaParameters& u
     } else if (a > ahi || a < alo) {
       u.warnings.push_back(fmt::format("{} = {:.4g} deg lies beyond the steady data ({:g}..{:g} deg): it and {} come from "
                                        "the polar extension (linear margin {:g} deg, then Viterna)",
-                                       an, a, alo, ahi, cnn, o.margin_deg));
+                                       an, a, alo, ahi, cnn, o.extension.margin_deg));
     }
     (dir > 0 ? u.alpha1 : u.alpha2) = a;
     (dir > 0 ? u.Cn1 : u.Cn2) = c;
@@ -561,7 +581,7 @@ OpenFastFile openfast_file(const ModelData& m, const OpenFastOptions& o) {
                    utf8_prefix(m.airfoil.empty() ? m.case_name : m.airfoil, 60), utf8_prefix(m.case_name, 60), o.mach,
                    o.delta, AEROROM_VERSION);
   s += fmt::format("! Data {:g}..{:g} deg; beyond: linear for {:g} deg, then Viterna-Corrigan to +-90 deg, flat plate "
-                   "(cd_max {:g}) past it.\n", m.statics.alpha_deg.front(), m.statics.alpha_deg.back(), o.margin_deg, o.cd_max);
+                   "(cd_max {:g}) past it.\n", m.statics.alpha_deg.front(), m.statics.alpha_deg.back(), o.extension.margin_deg, o.extension.cd_max);
   s += "! b1, b2 for AeroDyn's BL models (decay beta^2 b per semichord); C_nalpha = beta x the table's slope.\n";
   s += "! ------------------------------------------------------------------------------\n";
   kv("DEFAULT", "InterpOrd", "Interpolation order to use for quasi-steady table lookup {1=linear; 3=cubic spline; \"default\"} [default=1]");

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "aerorom/error.hpp"
 #include "aerorom/export.hpp"
+#include "aerorom/options.hpp"
 
 namespace aerorom {
 namespace {
@@ -209,8 +211,8 @@ TEST(ReportExport, OpenFastUaFromFitAndStatics) {
   EXPECT_NEAR(u.k0, 0.002 * 0.5 / (2 * kPi * kPi / 180 / beta), 1e-12);
   // Linear data: the separation function stays 1 over the data and the margin; it reaches 0.7 on
   // the Viterna part past it, and the export says so.
-  EXPECT_GT(u.alpha1, 10.0 + o.margin_deg);
-  EXPECT_LT(u.alpha2, -4.0 - o.margin_deg);
+  EXPECT_GT(u.alpha1, 10.0 + o.extension.margin_deg);
+  EXPECT_LT(u.alpha2, -4.0 - o.extension.margin_deg);
   EXPECT_GT(u.Cn1, 0);
   EXPECT_LT(u.Cn2, 0);
   ASSERT_EQ(u.warnings.size(), 2u);
@@ -319,10 +321,10 @@ TEST(ReportExport, OpenFastFullRangeIsContinuousAndBounded) {
   for (std::size_t i = 0; i < t.alpha_deg.size(); ++i) {
     const double a = t.alpha_deg[i];
     EXPECT_GT(t.cd[i], 0.0);
-    EXPECT_LE(t.cd[i], o.cd_max + kExact);
+    EXPECT_LE(t.cd[i], o.extension.cd_max + kExact);
     if (std::abs(a) == 90) {
       EXPECT_NEAR(t.cl[i], 0.0, kExact);
-      EXPECT_NEAR(t.cd[i], o.cd_max, kExact);
+      EXPECT_NEAR(t.cd[i], o.extension.cd_max, kExact);
     }
     if (std::abs(a) == 180) {
       EXPECT_NEAR(t.cl[i], 0.0, kExact);
@@ -383,4 +385,38 @@ TEST(ReportExport, OpenFastOptionsValidated) {
 }
 
 }  // namespace
+}  // namespace aerorom
+
+// The options tables drive validation: each bad field is named, with its valid range.
+namespace aerorom {
+TEST(ExportOptions, TablesValidateEveryFieldByName) {
+  const auto message = [](const auto& o) {
+    try {
+      o.validate();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  OpenFastOptions o;
+  EXPECT_NE(message(o).find("mach = -1; expected (0, 1)"), std::string::npos) << message(o);  // required
+  o.mach = 0.4;
+  EXPECT_EQ(message(o), "");
+  for (auto [field, set] : std::vector<std::pair<std::string, std::function<void(OpenFastOptions&)>>>{
+           {"delta", [](OpenFastOptions& x) { x.delta = std::nan(""); }},
+           {"reynolds_millions", [](OpenFastOptions& x) { x.reynolds_millions = 2e4; }},
+           {"step_deg", [](OpenFastOptions& x) { x.step_deg = 7; }},
+           {"cd_max", [](OpenFastOptions& x) { x.extension.cd_max = 5; }},
+           {"margin_deg", [](OpenFastOptions& x) { x.extension.margin_deg = -1; }}}) {
+    OpenFastOptions bad = o;
+    set(bad);
+    EXPECT_NE(message(bad).find(field), std::string::npos) << field << ": " << message(bad);
+  }
+  C81Options c;
+  EXPECT_EQ(message(c), "");
+  c.delta = 91;
+  EXPECT_NE(message(c).find("delta = 91; expected [-90, 90]"), std::string::npos) << message(c);
+  EXPECT_EQ(help_text(*find_option(polar_extension_options_table(), "cd_max")),
+            "Flat-plate drag at 90 deg of the polar extension (default 2; (0, 5))");
+}
 }  // namespace aerorom

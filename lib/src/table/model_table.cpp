@@ -59,11 +59,16 @@ double wrap_deg(double a) {
 
 }  // namespace
 
-void PolarExtension::validate() const {
-  if (!(margin_deg >= 0 && margin_deg <= 30))
-    throw Error(fmt::format("PolarExtension margin_deg = {}: must be in [0, 30] deg", margin_deg));
-  if (!(cd_max > 0 && cd_max < 5)) throw Error(fmt::format("PolarExtension cd_max = {}: must be in (0, 5)", cd_max));
+const OptionTable<PolarExtension>& polar_extension_options_table() {
+  static const OptionTable<PolarExtension> table{
+      {"margin_deg", "Linear continuation of the static polars past the data, deg", &PolarExtension::margin_deg,
+       OptionRange::closed(0, 30)},
+      {"cd_max", "Flat-plate drag at 90 deg of the polar extension", &PolarExtension::cd_max, OptionRange::open(0, 5)},
+  };
+  return table;
 }
+
+void PolarExtension::validate() const { validate_options(polar_extension_options_table(), *this, "polar extension"); }
 
 void ModelTable::set_polar_extension(const PolarExtension& e) {
   e.validate();
