@@ -49,7 +49,7 @@ using OptionTable = std::vector<Option<O>>;
 std::string to_string(const OptionValue& v);
 /// Text of a range: "any", ">= 0", "> 1", "(0, 1)", "[2, 10]".
 std::string to_string(const OptionRange& r);
-/// Throws Error "<where>: <name> = <value>; expected <range | one of choices>" when v is invalid.
+/// Throws InputError "<where>: <name> = <value>; expected <range | one of choices>" when v is invalid.
 void check_option_value(std::string_view where, std::string_view name, const OptionValue& v, const OptionRange& r,
                         const std::vector<std::string_view>& choices);
 
@@ -85,7 +85,7 @@ std::vector<std::pair<std::string_view, OptionValue>> option_values(const Option
 }
 
 /// Checks every option of `o` against its range or choices; the first bad one throws an Error
-/// that starts with `where` (e.g. "ingest options") and names the field.
+/// (InputError) that starts with `where` (e.g. "ingest options") and names the field.
 template <class O>
 void validate_options(const OptionTable<O>& table, const O& o, std::string_view where) {
   for (const auto& opt : table) check_option_value(where, opt.name, option_value(opt, o), opt.range, opt.choices);

@@ -32,7 +32,7 @@ std::string to_string(const OptionRange& r) {
 void check_option_value(std::string_view where, std::string_view name, const OptionValue& v, const OptionRange& r,
                         const std::vector<std::string_view>& choices) {
   auto fail = [&](const std::string& expected) {
-    throw Error(fmt::format("{}: {} = {}; expected {}", where, name, to_string(v), expected));
+    throw InputError("", std::string(where), fmt::format("{} = {}; expected {}", name, to_string(v), expected));
   };
   if (const auto* s = std::get_if<std::string>(&v)) {
     if (choices.empty()) return;
