@@ -53,6 +53,7 @@ done
 eval "$(grep -E '^(MACH|P_INF|T_INF|PRECURSOR_TRANSITS|SETTLE_TRANSITS|CYCLES|STEPS|N_OUTER|PITCH_DEG|PLUNGE_EFF_DEG)=' "$RC")"
 eval "$(sed -n '/^derive() {/,/^}/p' "$RC")"
 eval "$(sed -n '/^write_params() {/,/^}/p' "$RC")"
+eval "$(sed -n '/^new_case() {/,/^}/p' "$RC")"
 declare -F derive >/dev/null && declare -F write_params >/dev/null &&
   [[ -n "${MACH:-}" && -n "${STEPS:-}" && -n "${N_OUTER:-}" && -n "${SETTLE_TRANSITS:-}" ]] ||
   { echo "mesh_study.sh: could not read the set-up from $RC" >&2; exit 1; }
@@ -217,10 +218,7 @@ run_steady() {  # level (subshell: derived variables stay local)
   [[ -f "$d/SETTLED" ]] && return 0
   eval "$(derive "$ALPHA" steady 0 1 1)"
   if [[ ! -f "$d/PHASE1" ]]; then
-    rm -rf "$d"; mkdir -p "$d"
-    cp -r "$TEMPLATE/system" "$TEMPLATE/constant" "$d/"
-    cp -r "$SCR/$lev/mesh/constant/polyMesh" "$d/constant/"
-    cp -r "$TEMPLATE/0.orig" "$d/0"
+    new_case "$d" "$SCR/$lev/mesh/constant/polyMesh"
     write_params "$d" Euler "$END" 1e-6 yes 10 2.3e-4 adjustable "$END" 4
     log "start $lev steady phase 1 (alpha $ALPHA, to $END s = $PRECURSOR_TRANSITS transits)"
     t0=$(date +%s)
@@ -241,13 +239,8 @@ run_pitch() {  # level
   local lev="$1" d="$SCR/$1/pitch" pre="$SCR/$1/steady" latest f t0 coef
   [[ -f "$d/DONE" ]] && return 0
   eval "$(derive "$ALPHA" pitch "$K" "$STEPS" "$CYCLES")"
-  rm -rf "$d"; mkdir -p "$d/0"
-  cp -r "$TEMPLATE/system" "$TEMPLATE/constant" "$d/"
-  cp -r "$SCR/$lev/mesh/constant/polyMesh" "$d/constant/"
+  new_case "$d" "$SCR/$lev/mesh/constant/polyMesh" "$pre"
   latest=$(latest_time "$pre")
-  for f in U p T nuTilda nut alphat phi; do
-    [[ -f "$pre/$latest/$f" ]] && cp "$pre/$latest/$f" "$d/0/"
-  done
   echo "initial state: $pre/$latest" > "$d/INITIAL_STATE"
   write_params "$d" backward "$END" "$DT" no 1000 1 timeStep "$STEPS" "$N_OUTER"
   {  # as run_conditions.sh for a pitch run

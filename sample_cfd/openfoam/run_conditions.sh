@@ -178,6 +178,19 @@ make_mesh() {  # once, shared by all runs
 }
 
 latest_time() { ls -1 "$1" | grep -E '^[0-9.e+-]+$' | sort -g | tail -1; }
+new_case() {  # dir polyMesh-dir [precursor-case]: the template on that mesh; 0/ from the template's
+              # 0.orig, or with a precursor from the fields of its latest time
+  local d="$1" pre="${3:-}" latest f
+  rm -rf "$d"; mkdir -p "$d"
+  cp -r "$TEMPLATE/system" "$TEMPLATE/constant" "$d/"
+  cp -r "$2" "$d/constant/"
+  if [[ -z "$pre" ]]; then cp -r "$TEMPLATE/0.orig" "$d/0"; return 0; fi
+  latest=$(latest_time "$pre")
+  mkdir -p "$d/0"
+  for f in U p T nuTilda nut alphat phi; do
+    if [[ -f "$pre/$latest/$f" ]]; then cp "$pre/$latest/$f" "$d/0/"; fi
+  done
+}
 
 run_one() (  # condition line (subshell: derived variables stay local)
   local name alpha motion k steps cycles d t0 t1 pre latest coef nsteps cells f first
@@ -189,10 +202,7 @@ run_one() (  # condition line (subshell: derived variables stay local)
   if [[ "$motion" == steady ]]; then
     # phase 1 (marker PHASE1; DONE from older versions of this script) is kept when present
     if [[ ! -f "$d/PHASE1" && ! -f "$d/DONE" ]]; then
-      rm -rf "$d"; mkdir -p "$d"
-      cp -r "$TEMPLATE/system" "$TEMPLATE/constant" "$d/"
-      cp -r "$SCR/mesh/constant/polyMesh" "$d/constant/"
-      cp -r "$TEMPLATE/0.orig" "$d/0"
+      new_case "$d" "$SCR/mesh/constant/polyMesh"
       # impulsive start: dt grows from 1e-6 s (at most x1.2 per step) to the Courant / dt cap
       write_params "$d" Euler "$END" 1e-6 yes 10 2.3e-4 adjustable "$END" 4
       log "start $name phase 1 (alpha $alpha, to $END s = $PRECURSOR_TRANSITS transits)"
@@ -214,15 +224,9 @@ run_one() (  # condition line (subshell: derived variables stay local)
     done > "$coef"
     nsteps=$(( $(grep -c '^Time = ' "$d/log.rhoPimpleFoam") + $(grep -c '^Time = ' "$d/log.rhoPimpleFoam.2") ))
   else
-    rm -rf "$d"; mkdir -p "$d"
-    cp -r "$TEMPLATE/system" "$TEMPLATE/constant" "$d/"
-    cp -r "$SCR/mesh/constant/polyMesh" "$d/constant/"
     pre="$SCR/$(name_of "$alpha" steady)"
+    new_case "$d" "$SCR/mesh/constant/polyMesh" "$pre"
     latest=$(latest_time "$pre")
-    mkdir -p "$d/0"
-    for f in U p T nuTilda nut alphat phi; do
-      [[ -f "$pre/$latest/$f" ]] && cp "$pre/$latest/$f" "$d/0/"
-    done
     echo "initial state: $pre/$latest" > "$d/INITIAL_STATE"
     write_params "$d" backward "$END" "$DT" no 1000 1 timeStep "$steps" "$N_OUTER"
     {
