@@ -2,7 +2,7 @@
 """Generate the SYNTHETIC NACA 0012 + 1.5 %c microflap sample dataset (sample_cfd/README.md).
 
     /usr/bin/python3 scripts/gen_sample_cfd.py                 # sample_cfd/naca0012_microflap
-    /usr/bin/python3 scripts/gen_sample_cfd.py --rotor         # sample_cfd/naca0012_rotor (rotor range)
+    /usr/bin/python3 scripts/gen_sample_cfd.py --rotor         # sample_cfd/naca0012_rotor (rotor range, plain flap)
     /usr/bin/python3 scripts/gen_sample_cfd.py --seed-grid [OUT_DIR]   # benchmark grid (not committed)
     /usr/bin/python3 scripts/gen_sample_cfd.py --run-xfoil     # refresh sample_cfd/xfoil/ (needs xfoil, gcc)
 
@@ -346,6 +346,63 @@ class Point:
         return g * (theodorsen_scalar(k) * np.exp(-1j * k * MF_DELAY_S) + 1j * k * MF_KAPPA[name])
 
 
+# Plain trailing-edge flap (sample_cfd/naca0012_rotor/plainflap.json): 20 %c, hinge at 0.8 c as the
+# reference's conventional flap; thin-airfoil (Theodorsen) flap functions of e = 2 x_h - 1.
+FLAP_XC = 0.8
+
+
+def theodorsen_flap_t(e):
+    """Theodorsen's T1, T4, T7, T8, T10, T11 for a hinge at e semichords aft of mid-chord."""
+    r, ac = math.sqrt(1 - e * e), math.acos(e)
+    return {1: -r * (2 + e * e) / 3 + e * ac, 4: -ac + e * r,
+            7: -(1 / 8 + e * e) * ac + e * r * (7 + 2 * e * e) / 8, 8: -r * (2 * e * e + 1) / 3 + e * ac,
+            10: r + ac, 11: ac * (1 - 2 * e) + r * (2 - e)}
+
+
+class PlainFlapPoint(Point):
+    """Static polar and plain-flap model at one (Mach, alpha); deflections delta in deg (TE down +).
+
+    Static: the flap shifts the section's angle by tau delta, tau = T10 / pi (the thin-airfoil flap
+    effectiveness, 0.55 for a 20 %c flap), so F(alpha, delta) = F_0(alpha + tau delta) for cl and
+    cd, and cm adds the flap's own -(T4 + T10) / 2 delta (rad) about c/4. Dynamics, generalized flap
+    motions D0 = U delta and D1 = b deltadot (Theodorsen's flap terms, circulatory slope replaced by
+    the local polar slope a_F as for pitch): Q_F,D0 = a_F C(k) tau + n_F,D0 and
+    Q_F,D1 = a_F C(k) T11 / (2 pi) + n_F,D1(k), with the non-circulatory n_cl,D1 = -T4 - ik T1,
+    n_cm,D0 = -(T4 + T10) / 2, n_cm,D1 = (-T1 + T8 + (e + 1/2) T4 - T11 / 2) / 2
+    + ik (T7 + (e + 1/2) T1) / 2 (moment about c/4, M = 2 rho U^2 b^2 cm); none for cd."""
+
+    def __init__(self, polar, mach, alpha_deg):
+        super().__init__(polar, mach, alpha_deg)
+        self.polar = {name: (polar[0], y) for name, y in zip(LOADS, polar[1:4])}
+        self.e = 2 * FLAP_XC - 1
+        self.t = theodorsen_flap_t(self.e)
+        self.tau = self.t[10] / math.pi
+
+    def static(self, name, delta):
+        alpha, y = self.polar[name]
+        v = float(np.interp(self.alpha + self.tau * delta, alpha, y))
+        if name == "cm":
+            v -= (self.t[4] + self.t[10]) / 2 * math.radians(delta)
+        return v
+
+    def flap_angle(self, motion):
+        """Equivalent angle (rad) per unit D0/U or D1/U: the circulatory part's input."""
+        return self.tau if motion == "D0" else self.t[11] / (2 * math.pi)
+
+    def q_flap(self, name, k):
+        """(Q_D0, Q_D1) at reduced frequency k (per rad of D0/U, D1/U)."""
+        c = theodorsen_scalar(k)
+        a = self.slope[name] * 180 / math.pi
+        t, e, ik = self.t, self.e, 1j * k
+        q0, q1 = a * c * self.tau, a * c * self.flap_angle("D1")
+        if name == "cl":
+            q1 += -t[4] - ik * t[1]
+        elif name == "cm":
+            q0 += -(t[4] + t[10]) / 2
+            q1 += (-t[1] + t[8] + (e + 0.5) * t[4] - t[11] / 2) / 2 + ik * (t[7] + (e + 0.5) * t[1]) / 2
+        return q0, q1
+
+
 def oscillatory_run(pt, k, motion, rng, cycles=CYCLES, steps=STEPS):
     mach, a0 = pt.mach, pt.alpha
     U = mach * SOUND_MPS
@@ -366,12 +423,24 @@ def oscillatory_run(pt, k, motion, rng, cycles=CYCLES, steps=STEPS):
         yh = Y * np.exp(1j * (phi - math.pi / 2))
         plunge = Y * np.sin(w * t + phi)
         w0, w1 = -2j * k * yh, 0.0             # hdot (down) = -ydot
+    elif motion in ("D0", "D1"):               # generalized flap motion, flap_deg = A sin(wt + phi):
+        # D0: A = 1 deg; D1: D1/U = k A = 1 deg / (T11 / 2 pi), so the circulatory equivalent angle
+        # T11 / (2 pi) D1/U is the 1 deg of the other motions (D1 alone is a weak input)
+        scale = 1.0 if motion == "D0" else 1 / (k * pt.flap_angle("D1"))
+        dh = amp * scale * np.exp(1j * (phi - math.pi / 2))   # rad
+        delta = PITCH_AMP_DEG * scale * np.sin(w * t + phi)
     else:                                      # delta = d/2 (1 - cos(wt + phi)): 0 .. 1.5 %c
         dh = -MF_FULL / 2 * np.exp(1j * phi)
         delta = MF_FULL / 2 * (1 - np.cos(w * t + phi))
     loads = {}
     for name in LOADS:
-        if motion == "microflap":
+        if motion in ("D0", "D1"):             # a generalized flap motion: D0 = U delta or D1 = b deltadot alone
+            mean = pt.static(name, 0.0)
+            d = dh if motion == "D0" else 1j * k * dh      # D0/U or D1/U
+            fh = pt.q_flap(name, k)[0 if motion == "D0" else 1] * d
+            lag = np.degrees(np.real(Ck * pt.flap_angle(motion) * d * e1))
+            nonlin = 0.5 * pt.curv[name] * lag ** 2
+        elif motion == "microflap":
             mean = pt.static(name, MF_FULL / 2)
             fh = pt.q_microflap(name, k) * dh
             lag = np.real(Ck * np.exp(-1j * k * MF_DELAY_S) * (dh / MF_FULL) * e1)
@@ -454,10 +523,12 @@ class Layout:
     The defaults are those of sample_cfd/naca0012_microflap."""
 
     def __init__(self, seed=SEED, cycles=CYCLES, steps=STEPS, steady_samples=STEADY_SAMPLES,
-                 decimals=DECIMALS, control=True, polars=None):
+                 decimals=DECIMALS, control=True, polars=None, point=None, control_column="microflap_c"):
         self.seed, self.cycles, self.steps, self.steady_samples = seed, cycles, steps, steady_samples
-        self.decimals, self.control = decimals, control   # control: microflap_c column and runs
+        self.decimals, self.control = decimals, control   # control: a control-surface column and runs
         self.polars = polars or load_polars
+        self.point = point or Point                       # the aerodynamic model of one (M, alpha)
+        self.control_column = control_column              # microflap_c or flap_deg
 
 
 def steady_entry(m, a, d, folder="runs"):
@@ -546,13 +617,14 @@ def _write_runs(out_dir, layout, runs, todo):
     polars = layout.polars(sorted({runs[i]["mach"] for i in todo}))
     points = {}
     size = 0
-    header = HEADER if layout.control else HEADER.replace("microflap_c,", "")
+    header = (HEADER.replace("microflap_c", layout.control_column) if layout.control
+              else HEADER.replace("microflap_c,", ""))
     decimals = layout.decimals if layout.control else layout.decimals[:3] + layout.decimals[4:]
     for i in todo:
         r = runs[i]
         key = (r["mach"], r["alpha_deg"])
         if key not in points:
-            points[key] = Point(polars[r["mach"]], *key)
+            points[key] = layout.point(polars[r["mach"]], *key)
         pt = points[key]
         rng = np.random.default_rng(np.random.SeedSequence([layout.seed, i]))
         if r["motion"] == "steady":
@@ -568,27 +640,36 @@ def _write_runs(out_dir, layout, runs, todo):
 
 # ---------------------------------------------------------------- rotor dataset
 # sample_cfd/naca0012_rotor: the range an embedded rotor's stations see (M 0.05-0.85, alpha
-# -10..20 deg at mu 0.15-0.3), same model on the extended polars (rotor_polars), two manifests:
-# airfoil.json (no control surface: steady, pitch, plunge) and microflap.json (the same runs with a
-# microflap_c column, steady deployments, microflap runs). Coarser sampling and shorter numbers
-# than the main sample keep it small (sample_cfd/README.md gives the sizes and build times).
+# -10..20 deg at mu 0.15-0.3), same model on the extended polars (rotor_polars), three manifests:
+# airfoil.json (no control surface: steady, pitch, plunge), microflap.json (the same runs with a
+# microflap_c column, steady deployments, microflap runs) and plainflap.json (a coarse plain-flap
+# grid, PlainFlapPoint). Coarser sampling and shorter numbers than the main sample keep it small
+# (sample_cfd/README.md gives the sizes and build times).
 ROTOR = dict(mach=[0.05, 0.2, 0.35, 0.5, 0.65, 0.75, 0.85], alpha=[-10, -5, 0, 5, 10, 15, 20],
              k=[0.02, 0.05, 0.1, 0.2, 0.3], steady_alpha=list(range(-10, 21)))
 ROTOR_DELTAS = (0.0, MF_FULL / 2, MF_FULL)   # static deployments of microflap.json
 ROTOR_LAYOUT = dict(cycles=4, steps=44, steady_samples=48,
                     decimals=(7, 5, 6, 7, 5, 5, 5))   # time_s, alpha, plunge, microflap, cl, cm, cd
-ROTOR_SEED = {"airfoil": 20261216, "microflap": 20261217}
+ROTOR_SEED = {"airfoil": 20261216, "microflap": 20261217, "plainflap": 20261218}
+# plainflap.json: a COARSE plain-flap table for the flap's stations only (about 0.7-0.8 R of the
+# example rotor: M 0.35-0.62, alpha about -2..10 deg at mu 0.15), steady deflections beyond the
+# +-4 deg limits, generalized flap motions D0 and D1 as separate runs (1 deg), as the reference's.
+PLAIN_FLAP = dict(mach=[0.3, 0.5, 0.7], alpha=[-4, 0, 4, 8], k=[0.03, 0.08, 0.15, 0.25],
+                  steady_alpha=list(range(-8, 13, 2)))
+PLAIN_FLAP_DELTAS = (-6.0, 0.0, 6.0)       # static deflections, deg
+PLAIN_FLAP_MOTIONS = ("pitch", "plunge", "D0", "D1")
 
 
-def rotor_runs(control, grid=ROTOR):
+def rotor_runs(control, grid=ROTOR, folder=None, motions=None, deltas=None):
     """Per Mach: the steady runs (every deployment of ROTOR_DELTAS with a control surface), then
     the oscillatory runs by alpha, k and motion."""
-    folder = "microflap" if control else "airfoil"
-    motions = MOTIONS if control else MOTIONS[:2]
+    folder = folder or ("microflap" if control else "airfoil")
+    motions = motions or (MOTIONS if control else MOTIONS[:2])
+    deltas = deltas or (ROTOR_DELTAS if control else (0.0,))
     runs = []
     for m in grid["mach"]:
         for a in grid["steady_alpha"]:
-            for d in (ROTOR_DELTAS if control else (0.0,)):
+            for d in deltas:
                 runs.append(steady_entry(m, a, d, folder))
         for a in grid["alpha"]:
             for k in grid["k"]:
@@ -610,6 +691,15 @@ def generate_rotor(out_dir, only=None, jobs=1):
         layout = Layout(seed=ROTOR_SEED[kind], control=control, polars=rotor_polars, **ROTOR_LAYOUT)
         n, total = write_dataset(out_dir, f"{kind}.json", fields, runs, layout, only, jobs)
         print(f"gen_sample_cfd: {kind}.json: {n} of {len(runs)} runs, {total / 1e6:.2f} MB -> {out_dir}")
+    runs = rotor_runs(True, PLAIN_FLAP, "plainflap", PLAIN_FLAP_MOTIONS, PLAIN_FLAP_DELTAS)
+    fields = sample_fields("naca0012-rotor-plainflap")
+    fields["description"] = ("SYNTHETIC (not CFD): scripts/gen_sample_cfd.py --rotor, model in sample_cfd/README.md; "
+                             "20 %c plain flap, coarse grid for the flap's stations")
+    fields["control_surface"] = {"type": "plain_flap", "x_c": FLAP_XC}
+    layout = Layout(seed=ROTOR_SEED["plainflap"], polars=rotor_polars, point=PlainFlapPoint,
+                    control_column="flap_deg", **ROTOR_LAYOUT)
+    n, total = write_dataset(out_dir, "plainflap.json", fields, runs, layout, only, jobs)
+    print(f"gen_sample_cfd: plainflap.json: {n} of {len(runs)} runs, {total / 1e6:.2f} MB -> {out_dir}")
     print(f"gen_sample_cfd: rotor dataset ({time.time() - t0:.1f} s)")
 
 
