@@ -35,7 +35,7 @@ cfg=$out/bo105.json
 grep -q "sweep 3/3: 4/rev, phi_c 180.0 deg" "$out/run.err"   # progress per point on stderr
 grep -q "hhc: update 2" "$out/run.err"
 "$CLI" rotor "$cfg" -o "$out/sat" --json --quiet --no-plots --hhc --harmonics 4 --max-updates 1 \
-  --microflap-height 0.0004 --saturation truncate > "$out/sat.json" 2> "$out/sat.err"
+  --microflap-height 0.0004 --saturation truncate --input-weight 0.001 > "$out/sat.json" 2> "$out/sat.err"
 test ! -s "$out/sat.err"  # --quiet: nothing on stderr
 "$CLI" rotor "$out/bo105_dual.json" -o "$out/dual" --json --quiet --no-plots --hhc --harmonics 4 --max-updates 1 \
   > "$out/dual.json"
@@ -77,7 +77,9 @@ assert [(i["n"], i["surface"]) for i in h["inputs"]] == [(4, "microflap")]
 for i in h["inputs"]:
     assert abs(math.hypot(i["cos"], i["sin"]) - i["amplitude"]) < 1e-15
     assert abs(math.degrees(math.atan2(i["sin"], i["cos"])) - i["phase_deg"]) < 1e-9
+assert h["input_weight_requested"] == -1 and h["input_weight"] == 0   # automatic: 2 inputs, R = 0
 lim = h["limits"][0]
+assert lim["kind"] == "microflap"
 assert lim["offset"] == 0.0075 and lim["authority"] == 0.0075 and lim["peak"] <= lim["authority"] + 1e-15
 hcsv = list(csv.DictReader(open(out / "run" / "hhc.csv")))
 assert [int(r["update"]) for r in hcsv] == [0, 1, 2]
@@ -100,6 +102,7 @@ assert "Closed-loop HHC" in html and "Open-loop phase sweep" in html
 # Saturation: a 0.04 % c microflap cannot take the commands; clipped and said so, never exceeded.
 s = json.loads((out / "sat.json").read_text())["hhc"]
 assert s["saturated"] and s["saturation_events"] and s["status"] == "warning"
+assert s["input_weight_requested"] == 0.001 and s["input_weight"] == 0.001   # --input-weight overrides
 assert s["limits"][0]["authority"] == 0.0002 and s["limits"][0]["peak"] <= 0.0002 + 1e-15
 for e in s["saturation_events"]:
     assert e["commanded"] <= e["requested"] and e["commanded"] <= 0.0002 + 1e-15
@@ -109,6 +112,7 @@ assert not (out / "sat" / "report").exists()  # --no-plots
 d = json.loads((out / "dual.json").read_text())["hhc"]
 assert [(i["surface"], i["n"]) for i in d["inputs"]] == [("microflap_inboard", 4), ("microflap_outboard", 4)]
 assert d["evaluations"] == 1 + 4 + 1 and d["J_controlled"] < d["J_baseline"]
+assert d["input_weight_requested"] == -1 and d["input_weight"] == 0   # 4 inputs: automatic R = 0
 for l in d["limits"]:
     assert l["peak"] <= l["authority"] + 1e-15
 cols = next(csv.reader(open(out / "dual" / "hhc_deflection.csv")))

@@ -74,7 +74,7 @@ assert 1 <= h["updates"] <= 3 and len(h["J"]) == h["updates"] + 1 and h["evaluat
 assert h["J_controlled"] < 0.5 * h["J_baseline"], (h["J_baseline"], h["J_controlled"])
 assert all(b <= a * (1 + 1e-9) for a, b in zip(h["J"], h["J"][1:])), h["J"]
 l = h["limits"][0]
-assert l["surface"] == "plain_flap" and l["offset"] == 0 and abs(l["authority"] - lim4) < 1e-15, l
+assert l["surface"] == "plain_flap" and l["kind"] == "plain_flap" and l["offset"] == 0 and abs(l["authority"] - lim4) < 1e-15, l
 assert l["peak"] <= lim4 + 1e-15
 defl = [float(r["delta_s1"]) for r in csv.DictReader(open(out / "run" / "hhc_deflection.csv"))]
 assert len(defl) == 361 and max(abs(d) for d in defl) <= lim4 + 1e-15

@@ -298,22 +298,33 @@ struct RotorHhcOptions {
   double perturbation = 0.1;                   // FD step / amplitude limit, in (0, 1]
   int reidentify_every = 0;                    // fresh T every this many updates (0: once), in [0, 100]
   // R = input_weight (J_u / a_s^2) I: a command of surface s at its amplitude limit a_s costs
-  // input_weight of the undeflected J_u. In [0, 1e6]; negative = automatic: 1e-4 when u has more
-  // entries than the 12 outputs (D = T'QT alone is singular then), else 0.
+  // input_weight of the undeflected J_u. In [0, 1e6]; negative = automatic (hhc_input_weight):
+  // kAutoInputWeight when u has more entries than the 12 outputs (D = T'QT alone is singular
+  // then), else 0.
   double input_weight = -1;
   ControlLimits limits;
   std::function<void(const std::string&)> log;  // one line per plant evaluation and update; may be empty
   void validate() const;                       // throws Error naming the field
 };
 
+/// The automatic input weight: used when u has more entries than the 12 outputs.
+inline constexpr double kAutoInputWeight = 1e-4;
+/// The input weight a loop with `n_inputs` entries in u uses: `requested` when >= 0, else
+/// automatic (kAutoInputWeight for more than 12 inputs, else 0).
+double hhc_input_weight(double requested, int n_inputs);
+/// R's diagonal for input weight `weight`: weight * J_u / a_s^2 for both inputs of every harmonic
+/// of surface s (a_s its amplitude limit); empty when weight is 0 (R = 0).
+Eigen::VectorXd hhc_input_weights(const rotor::HhcInputs& in, double weight, double J_u);
+
 struct RotorHhcSummary {
   rotor::HhcSummary loop;           // J per update, u, z, T, clippings, evaluations
   rotor::HhcInputs inputs;          // layout and limits of u
   std::vector<std::string> surfaces;  // names
-  std::vector<std::string> kinds;     // per surface: "microflap" (chord fraction) or "plain_flap" (rad)
+  std::vector<ControlSurfaceType> kinds;  // per surface: microflap (chord fraction) or plain_flap (rad)
   double J_undeflected = 0;         // the solution the loop started from (surfaces as configured)
   std::vector<RotorVibration> updates;  // per loop.J entry (0: u = 0, surfaces at their offsets)
-  double input_weight = 0;          // the input weight used (see RotorHhcOptions::input_weight)
+  double input_weight_requested = -1;  // RotorHhcOptions::input_weight as given (negative: automatic)
+  double input_weight = 0;          // the input weight used (hhc_input_weight of the request)
   int untrimmed = 0;                // plant evaluations whose trim did not converge
   double seconds = 0;
   double force_unit_N = 0, moment_unit_Nm = 0;

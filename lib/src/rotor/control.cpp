@@ -164,6 +164,22 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg, const std::map<std::string
   return s;
 }
 
+double hhc_input_weight(double requested, int n_inputs) {
+  if (requested >= 0) return requested;
+  return n_inputs > 12 ? kAutoInputWeight : 0.0;  // 12 outputs: the cos and sin of the six hub loads
+}
+
+Eigen::VectorXd hhc_input_weights(const rotor::HhcInputs& in, double weight, double J_u) {
+  if (!(weight > 0)) return {};
+  Eigen::VectorXd r(in.size());
+  for (int sf = 0; sf < static_cast<int>(in.surfaces.size()); ++sf)
+    for (int h = 0; h < static_cast<int>(in.harmonics.size()); ++h) {
+      const double a = in.surfaces[static_cast<std::size_t>(sf)].amplitude_limit();
+      r[in.index(sf, h, 0)] = r[in.index(sf, h, 1)] = weight * J_u / (a * a);
+    }
+  return r;
+}
+
 void RotorHhcOptions::validate() const {
   check_harmonics(harmonics, "rotor HHC");
   check(relaxation, 0, 1, true, "rotor HHC", "relaxation");
@@ -206,7 +222,7 @@ RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, st
   s.inputs.surfaces = control_limits(cfg, tables, ho.limits);
   for (const auto& sf : cfg.surfaces) {
     s.surfaces.push_back(sf.name);
-    s.kinds.emplace_back(name(tables.at(sf.table)->data().control_surface));
+    s.kinds.push_back(tables.at(sf.table)->data().control_surface);
   }
   s.J_undeflected = baseline.J;
   s.force_unit_N = baseline.force_unit_N;
@@ -224,16 +240,9 @@ RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, st
   Eigen::VectorXd q(12);  // Eq. 6.29 on the cosine and sine components
   for (int i = 0; i < 12; ++i) q[i] = i < 6 ? 1.0 : 10.0;
   opt.Q = q;
-  s.input_weight = ho.input_weight >= 0 ? ho.input_weight : opt.inputs.size() > 12 ? 1e-4 : 0.0;
-  if (s.input_weight > 0) {
-    Eigen::VectorXd r(opt.inputs.size());
-    for (int sf = 0; sf < static_cast<int>(s.inputs.surfaces.size()); ++sf)
-      for (int h = 0; h < static_cast<int>(s.inputs.harmonics.size()); ++h) {
-        const double a = s.inputs.surfaces[static_cast<std::size_t>(sf)].amplitude_limit();
-        r[s.inputs.index(sf, h, 0)] = r[s.inputs.index(sf, h, 1)] = s.input_weight * baseline.J / (a * a);
-      }
-    opt.R = r;
-  }
+  s.input_weight_requested = ho.input_weight;
+  s.input_weight = hhc_input_weight(ho.input_weight, opt.inputs.size());
+  opt.R = hhc_input_weights(s.inputs, s.input_weight, baseline.J);
   RotorSolver solver(cfg, tables, quiet(o));
   const std::vector<ControlSurface> undeflected = solver.deflections();
   RotorWarmStart current = start;  // the current point (u = 0, then each update): start of the next solves

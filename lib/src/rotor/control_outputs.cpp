@@ -92,6 +92,7 @@ std::string RotorHhcSummary::json() const {
   nlohmann::json lim = nlohmann::json::array();
   for (std::size_t i = 0; i < surfaces.size(); ++i)
     lim.push_back({{"surface", surfaces[i]},
+                   {"kind", std::string(name(kinds[i]))},
                    {"offset", inputs.surfaces[i].offset},
                    {"authority", inputs.surfaces[i].authority},
                    {"peak", rotor::hhc_peak(inputs, u, static_cast<int>(i))}});
@@ -103,6 +104,7 @@ std::string RotorHhcSummary::json() const {
           {"reduction_pct", loop.reduction_pct()},
           {"J_undeflected", J_undeflected},
           {"input_weight", input_weight},
+          {"input_weight_requested", input_weight_requested},
           {"J", loop.J},
           {"updates", loop.updates},
           {"converged", loop.converged},

@@ -64,7 +64,7 @@ void hhc_plots(const RotorHhcSummary& s, const fs::path& out, report::PlotScript
     d += std::to_string(k);
     for (std::size_t sf = 0; sf < s.surfaces.size(); ++sf) {
       const double v = rotor::hhc_deflection(s.inputs, u, static_cast<int>(sf), k * std::numbers::pi / 180);
-      d += fmt::format(" {}", num(s.kinds[sf] == "microflap" ? 100 * v : v * 180 / std::numbers::pi));
+      d += fmt::format(" {}", num(s.kinds[sf] == ControlSurfaceType::microflap ? 100 * v : v * 180 / std::numbers::pi));
     }
     d += "\n";
   }
@@ -72,10 +72,10 @@ void hhc_plots(const RotorHhcSummary& s, const fs::path& out, report::PlotScript
   std::string plot;
   for (std::size_t sf = 0; sf < s.surfaces.size(); ++sf)
     plot += fmt::format("{}'data/deflection.dat' using 1:{} with lines lw 2 title {}", sf ? ", " : "", sf + 2,
-                        gnuplot_label(s.surfaces[sf] + (s.kinds[sf] == "microflap" ? " (% c)" : " (deg)")));
+                        gnuplot_label(s.surfaces[sf] + (s.kinds[sf] == ControlSurfaceType::microflap ? " (% c)" : " (deg)")));
   for (std::size_t sf = 0; sf < s.surfaces.size(); ++sf) {  // the device range of each surface
     const auto& l = s.inputs.surfaces[sf];
-    const double unit = s.kinds[sf] == "microflap" ? 100 : 180 / std::numbers::pi;
+    const double unit = s.kinds[sf] == ControlSurfaceType::microflap ? 100 : 180 / std::numbers::pi;
     for (double v : {l.offset - l.authority, l.offset + l.authority})
       plot += fmt::format(", {} with lines dt 2 lc rgb 'black' {}", num(v * unit), v == l.offset - l.authority && sf == 0
                                                                                    ? "title 'range'" : "notitle");

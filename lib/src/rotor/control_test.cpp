@@ -63,5 +63,36 @@ TEST(ControlOptions, HhcFieldsNamed) {
   EXPECT_NE(hhc([](auto& o) { o.limits.plain_flap_limit_deg = 30; }).find("plain_flap_limit_deg"), std::string::npos);
 }
 
+// The automatic input weight (RotorHhcOptions::input_weight < 0): kAutoInputWeight when u has more
+// entries than the 12 outputs, as on the dual microflap with the 2..5/rev inputs (16), else 0; an
+// explicit weight (the CLI's --input-weight) overrides it, including 0.
+TEST(ControlInputWeight, AutomaticRuleAndOverride) {
+  using rotor::SurfaceLimits;
+  rotor::HhcInputs dual;
+  dual.harmonics = {2, 3, 4, 5};
+  dual.surfaces = {SurfaceLimits::microflap(0.015), SurfaceLimits::microflap(0.015)};
+  ASSERT_EQ(dual.size(), 16);
+  const double automatic = RotorHhcOptions{}.input_weight;
+  ASSERT_LT(automatic, 0);  // the default is the automatic choice
+  EXPECT_EQ(kAutoInputWeight, 1e-4);  // the documented value (README rotor section)
+  EXPECT_EQ(hhc_input_weight(automatic, dual.size()), 1e-4);
+  EXPECT_EQ(hhc_input_weight(automatic, 14), 1e-4);
+  EXPECT_EQ(hhc_input_weight(automatic, 13), 1e-4);
+  EXPECT_EQ(hhc_input_weight(automatic, 12), 0.0);  // as many inputs as outputs: R = 0
+  EXPECT_EQ(hhc_input_weight(automatic, 8), 0.0);   // the single microflap, 2..5/rev
+  EXPECT_EQ(hhc_input_weight(0.0, 16), 0.0);
+  EXPECT_EQ(hhc_input_weight(2.5e-3, 16), 2.5e-3);
+  EXPECT_EQ(hhc_input_weight(2.5e-3, 8), 2.5e-3);
+  // R per input: weight * J_u / a_s^2, a_s the amplitude limit of the input's surface.
+  rotor::HhcInputs mixed;
+  mixed.harmonics = {3, 5};
+  mixed.surfaces = {SurfaceLimits::microflap(0.015), SurfaceLimits::symmetric(0.07)};
+  const Eigen::VectorXd r = hhc_input_weights(mixed, 1e-4, 2e-7);
+  ASSERT_EQ(r.size(), 8);
+  for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(r[i], 1e-4 * 2e-7 / (0.0075 * 0.0075)) << i;
+  for (int i = 4; i < 8; ++i) EXPECT_DOUBLE_EQ(r[i], 1e-4 * 2e-7 / (0.07 * 0.07)) << i;
+  EXPECT_EQ(hhc_input_weights(mixed, 0.0, 2e-7).size(), 0);  // R = 0
+}
+
 }  // namespace
 }  // namespace aerorom
