@@ -37,5 +37,5 @@ int main(int argc, char** argv) {
   std::printf("%s\n", h.loop.message.c_str());
   std::printf("baseline %.2f s wall; baseline + closed loop: %.2f s wall, %.2f s CPU, %d plant evaluations (%.2f s CPU each)\n",
               base_wall, wall, cpu, h.loop.evaluations, cpu / (h.loop.evaluations + 1));
-  return base.converged && h.untrimmed == 0 ? 0 : 1;
+  return base.vibration.converged && h.untrimmed == 0 ? 0 : 1;
 }

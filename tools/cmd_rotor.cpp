@@ -99,6 +99,7 @@ const bool registered = aerorom::cli::register_command(
           };
         aerorom::RotorSolver solver(cfg, tables, o->r);
         const auto s = solver.solve();
+        const aerorom::RotorVibration& v = s.vibration;
         const aerorom::RotorWarmStart base = solver.warm_start();
         aerorom::write_rotor_outputs(s, o->output, !o->no_plots);
         auto line = [](const std::string& t) { std::fprintf(stderr, "\rrotor: %s\n", t.c_str()); };
@@ -114,19 +115,19 @@ const bool registered = aerorom::cli::register_command(
           auto j = nlohmann::json::parse(s.json());
           if (sweep) j["sweep"] = nlohmann::json::parse(sweep->json());
           if (hhc) j["hhc"] = nlohmann::json::parse(hhc->json());
-          j["status"] = s.converged ? "ok" : "error";
+          j["status"] = s.vibration.converged ? "ok" : "error";
           j["output_dir"] = o->output;
           aerorom::cli::print_json(j);
         } else if (talk) {
           std::printf("rotor: %s at mu %.3g: %s in %d iterations (max residual %.2e C_W), periodicity %.1e, "
                       "%d/rev vertical shear %.3e (%.1f N), J %.3e -> %s\n",
-                      o->trim.c_str(), o->r.mu, s.converged ? "trimmed" : "NOT trimmed", s.trim_iterations,
-                      s.residual_max, s.periodicity, cfg.blades, s.hub_4p[2].amplitude(),
-                      s.hub_4p[2].amplitude() * s.force_unit_N, s.J, o->output.c_str());
+                      o->trim.c_str(), o->r.mu, v.converged ? "trimmed" : "NOT trimmed", v.trim_iterations,
+                      v.residual_max, v.periodicity, cfg.blades, v.hub[2].amplitude(),
+                      v.hub[2].amplitude() * s.force_unit_N, v.J, o->output.c_str());
           if (sweep) std::printf("rotor: %s\n", sweep->message.c_str());
           if (hhc) std::printf("rotor: %s\n", hhc->loop.message.c_str());
         }
-        return s.converged ? 0 : 1;
+        return v.converged ? 0 : 1;
       };
     });
 }  // namespace

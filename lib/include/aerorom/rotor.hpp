@@ -204,17 +204,26 @@ struct TrimState {
   double lambda_i = 0;  // mean induced inflow ratio
 };
 
+/// The N_b/rev hub loads of one re-trimmed periodic solution (non-dimensional), with its trim and
+/// convergence: what RotorSolver::vibration returns and RotorSolution::vibration holds.
+struct RotorVibration {
+  std::array<Harmonic, 6> hub{};  // FHX, FHY, FHZ, MHX, MHY, MHZ
+  double J = 0;                   // vibration_objective(hub)
+  bool converged = false;         // trim to trim_tolerance and periodic to periodicity
+  double residual_max = 0, periodicity = 0;  // max |trim residual| / C_W; last revolution-to-revolution change
+  int trim_iterations = 0, revolutions = 0, jacobians = 0;
+  TrimState trim;
+  /// {FHX cos, FHX sin, FHY cos, FHY sin, ..., MHZ cos, MHZ sin} (12 values).
+  Eigen::VectorXd vector() const;
+};
+
 /// A trimmed periodic solution and its time histories (last revolution, steps_per_rev samples).
 struct RotorSolution {
   RotorConfig config;
   RotorOptions options;
   BladeModes modes;
-  TrimState trim;
+  RotorVibration vibration;               // trim, convergence, N_b/rev hub loads and J
   std::vector<double> residual;           // trim residuals / C_W
-  double residual_max = 0;
-  int trim_iterations = 0, revolutions = 0, jacobians = 0;
-  bool converged = false;
-  double periodicity = 0;                 // last revolution-to-revolution change
   double CT = 0, CH = 0, CY = 0, CQ = 0, rho = 0;
   std::vector<double> psi;                 // rad
   std::vector<std::vector<double>> q;      // [sample][mode] modal coordinates (3 flap, 2 lag, 2 torsion)
@@ -223,8 +232,6 @@ struct RotorSolution {
   std::vector<std::vector<double>> cl, cm, alpha_eff_deg, mach, lift;  // [sample][station]; lift / (M_b Omega^2)
   std::vector<long> out_of_grid;           // samples per station with a clamped schedule (last revolution)
   std::vector<Loads6> root, hub;           // root loads of blade 1, hub loads (non-dimensional)
-  std::array<Harmonic, 6> hub_4p{};        // N_b/rev components (non-dimensional)
-  double J = 0;
   double force_unit_N = 0, moment_unit_Nm = 0;  // M_b Omega^2 R, M_b Omega^2 R^2
   std::string json() const;  // compact JSON text: the summary (modes, trim, periodicity, hub_4p, J, out_of_grid)
 };
@@ -241,18 +248,6 @@ struct RotorWarmStart {
   TrimState trim;
   Eigen::MatrixXd jacobian;       // trim Jacobian (residuals / C_W per unknown); empty = finite differences
   std::vector<double> blade;      // state of the coupled blade at psi = 0 (modal and aerodynamic states)
-};
-
-/// The N_b/rev hub loads of one re-trimmed periodic solution (non-dimensional, as RotorSolution).
-struct RotorVibration {
-  std::array<Harmonic, 6> hub{};  // FHX, FHY, FHZ, MHX, MHY, MHZ
-  double J = 0;                   // vibration_objective(hub)
-  bool converged = false;         // trim to trim_tolerance and periodic to periodicity
-  double residual_max = 0, periodicity = 0;
-  int trim_iterations = 0, revolutions = 0, jacobians = 0;
-  TrimState trim;
-  /// {FHX cos, FHX sin, FHY cos, FHY sin, ..., MHZ cos, MHZ sin} (12 values).
-  Eigen::VectorXd vector() const;
 };
 
 /// One operating point of a rotor kept between solutions (modes, blade model, last periodic

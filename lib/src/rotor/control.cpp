@@ -40,19 +40,6 @@ RotorOptions quiet(RotorOptions o) {
   return o;
 }
 
-RotorVibration vibration(const RotorSolution& s) {
-  RotorVibration v;
-  v.hub = s.hub_4p;
-  v.J = s.J;
-  v.converged = s.converged;
-  v.residual_max = s.residual_max;
-  v.periodicity = s.periodicity;
-  v.trim_iterations = s.trim_iterations;
-  v.revolutions = s.revolutions;
-  v.jacobians = s.jacobians;
-  v.trim = s.trim;
-  return v;
-}
 }  // namespace
 
 void ControlLimits::validate() const {
@@ -107,7 +94,7 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg, const std::map<std::string
   PhaseSweepSummary s;
   s.amplitude = sw.amplitude;
   s.phase_step_deg = sw.phase_step_deg;
-  s.baseline = vibration(baseline);
+  s.baseline = baseline.vibration;
   s.force_unit_N = baseline.force_unit_N;
   s.moment_unit_Nm = baseline.moment_unit_Nm;
   s.blades = cfg.blades;
@@ -224,7 +211,7 @@ RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, st
     s.surfaces.push_back(sf.name);
     s.kinds.push_back(tables.at(sf.table)->data().control_surface);
   }
-  s.J_undeflected = baseline.J;
+  s.J_undeflected = baseline.vibration.J;
   s.force_unit_N = baseline.force_unit_N;
   s.moment_unit_Nm = baseline.moment_unit_Nm;
   s.blades = cfg.blades;
@@ -242,7 +229,7 @@ RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, st
   opt.Q = q;
   s.input_weight_requested = ho.input_weight;
   s.input_weight = hhc_input_weight(ho.input_weight, opt.inputs.size());
-  opt.R = hhc_input_weights(s.inputs, s.input_weight, baseline.J);
+  opt.R = hhc_input_weights(s.inputs, s.input_weight, baseline.vibration.J);
   RotorSolver solver(cfg, tables, quiet(o));
   const std::vector<ControlSurface> undeflected = solver.deflections();
   RotorWarmStart current = start;  // the current point (u = 0, then each update): start of the next solves

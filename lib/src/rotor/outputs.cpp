@@ -15,7 +15,7 @@ namespace {
 constexpr double kDeg = 180 / std::numbers::pi;
 
 std::string trim_csv(const RotorSolution& s) {
-  const auto& t = s.trim;
+  const auto& t = s.vibration.trim;
   std::string o = "quantity,value,unit\n";
   auto row = [&](const char* q, double v, const char* u) { o += fmt::format("{},{:.10g},{}\n", q, v, u); };
   row("mu", s.options.mu, "1");
@@ -30,11 +30,11 @@ std::string trim_csv(const RotorSolution& s) {
   row("CH", s.CH, "1");
   row("CY", s.CY, "1");
   row("CQ", s.CQ, "1");
-  row("residual_max_over_CW", s.residual_max, "1");
-  row("periodicity", s.periodicity, "1");
-  row("iterations", s.trim_iterations, "1");
-  row("revolutions", s.revolutions, "1");
-  row("J", s.J, "1");
+  row("residual_max_over_CW", s.vibration.residual_max, "1");
+  row("periodicity", s.vibration.periodicity, "1");
+  row("iterations", s.vibration.trim_iterations, "1");
+  row("revolutions", s.vibration.revolutions, "1");
+  row("J", s.vibration.J, "1");
   return o;
 }
 
@@ -75,10 +75,11 @@ std::string hub_csv(const RotorSolution& s) {
 std::string hub4_csv(const RotorSolution& s) {
   static const char* names[6] = {"FHX", "FHY", "FHZ", "MHX", "MHY", "MHZ"};
   std::string o = "load,cos,sin,amplitude,amplitude_SI,unit_SI\n";
+  const auto& h = s.vibration.hub;
   for (std::size_t i = 0; i < 6; ++i) {
     const double u = i < 3 ? s.force_unit_N : s.moment_unit_Nm;
-    o += fmt::format("{}{},{:.8e},{:.8e},{:.8e},{:.6g},{}\n", names[i], s.config.blades, s.hub_4p[i].c, s.hub_4p[i].s,
-                     s.hub_4p[i].amplitude(), s.hub_4p[i].amplitude() * u, i < 3 ? "N" : "N m");
+    o += fmt::format("{}{},{:.8e},{:.8e},{:.8e},{:.6g},{}\n", names[i], s.config.blades, h[i].c, h[i].s,
+                     h[i].amplitude(), h[i].amplitude() * u, i < 3 ? "N" : "N m");
   }
   return o;
 }

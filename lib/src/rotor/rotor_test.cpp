@@ -40,23 +40,23 @@ TEST(RotorSolve, HoverWindTunnelTrimMatchesBladeElementTheory) {
   o.trim = TrimMode::windtunnel;
   o.inflow = InflowModel::uniform;
   const RotorSolution s = solve_rotor(c, tables, o);
-  ASSERT_TRUE(s.converged);
-  EXPECT_LE(s.residual_max, 1e-6);
-  EXPECT_LT(s.periodicity, 1e-6);
+  ASSERT_TRUE(s.vibration.converged);
+  EXPECT_LE(s.vibration.residual_max, 1e-6);
+  EXPECT_LT(s.vibration.periodicity, 1e-6);
   EXPECT_NEAR(s.CT, c.CW, 1e-6 * c.CW);
-  EXPECT_NEAR(s.trim.lambda_i, std::sqrt(c.CW / 2), 1e-6);
+  EXPECT_NEAR(s.vibration.trim.lambda_i, std::sqrt(c.CW / 2), 1e-6);
   // C_T = (sigma a / 2) [theta0 (1 - x0^3) / 3 + theta_tw (1 - x0^4) / 4 - lambda (1 - x0^2) / 2],
   // up to the inflow-angle factor UT / |U| of the lift (about 1 %).
-  const double x0 = c.root_cutout, tw = c.twist_deg * std::numbers::pi / 180, lam = s.trim.lambda_i;
+  const double x0 = c.root_cutout, tw = c.twist_deg * std::numbers::pi / 180, lam = s.vibration.trim.lambda_i;
   const double sigma = c.blades * c.chord / std::numbers::pi, a = 2 * std::numbers::pi;
   const double theta0 = (2 * c.CW / (sigma * a) - tw * (1 - std::pow(x0, 4)) / 4 + lam * (1 - x0 * x0) / 2) * 3 /
                         (1 - std::pow(x0, 3));
-  EXPECT_NEAR(s.trim.theta0, theta0, 0.015 * theta0);
+  EXPECT_NEAR(s.vibration.trim.theta0, theta0, 0.015 * theta0);
   // Axisymmetric: cyclic pitch zero to the trim tolerance (moments within 1e-6 C_W), hence no
   // vibratory hub loads and no tip motion beyond that.
-  EXPECT_NEAR(s.trim.theta1c, 0, 1e-6);
-  EXPECT_NEAR(s.trim.theta1s, 0, 1e-6);
-  for (const auto& h : s.hub_4p) EXPECT_LT(h.amplitude(), 1e-8);
+  EXPECT_NEAR(s.vibration.trim.theta1c, 0, 1e-6);
+  EXPECT_NEAR(s.vibration.trim.theta1s, 0, 1e-6);
+  for (const auto& h : s.vibration.hub) EXPECT_LT(h.amplitude(), 1e-8);
   double wmin = 1e9, wmax = -1e9;
   for (double w : s.tip_w) wmin = std::min(wmin, w), wmax = std::max(wmax, w);
   EXPECT_LT(wmax - wmin, 1e-6);
@@ -117,12 +117,12 @@ TEST(RotorSolverApi, WarmStartedRetrimWithSurfaceInputsMatchesAColdSolve) {
   RotorConfig c1 = c;
   c1.surfaces[0].cos_n[2] = 0.004;
   const RotorSolution cold = solve_rotor(c1, tables, o);
-  ASSERT_TRUE(cold.converged);
+  ASSERT_TRUE(cold.vibration.converged);
   for (std::size_t i = 0; i < 6; ++i) {
-    EXPECT_NEAR(v1.hub[i].c, cold.hub_4p[i].c, 1e-6 * c.CW) << i;
-    EXPECT_NEAR(v1.hub[i].s, cold.hub_4p[i].s, 1e-6 * c.CW) << i;
+    EXPECT_NEAR(v1.hub[i].c, cold.vibration.hub[i].c, 1e-6 * c.CW) << i;
+    EXPECT_NEAR(v1.hub[i].s, cold.vibration.hub[i].s, 1e-6 * c.CW) << i;
   }
-  EXPECT_NEAR(v1.trim.theta0, cold.trim.theta0, 1e-6);
+  EXPECT_NEAR(v1.trim.theta0, cold.vibration.trim.theta0, 1e-6);
   // A wrong surface count or value is refused and changes nothing.
   EXPECT_THROW(solver.set_deflections({}), Error);
   d[0].cos_n[2] = 2;

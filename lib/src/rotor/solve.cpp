@@ -80,6 +80,21 @@ struct RotorSolver::Impl {
     return p;
   }
 
+  // The N_b/rev hub loads of the last solution (hub loads `hub`), its trim and convergence.
+  RotorVibration vibration_of(const std::vector<Loads6>& hub) const {
+    RotorVibration v;
+    v.hub = harmonics(hub, cfg.blades);
+    v.J = vibration_objective(v.hub);
+    v.converged = trim.converged;
+    v.residual_max = trim.residual.cwiseAbs().maxCoeff();
+    v.periodicity = trim.periodicity;
+    v.trim_iterations = trim.iterations;
+    v.revolutions = trim.revolutions;
+    v.jacobians = trim.jacobians;
+    v.trim = last;
+    return v;
+  }
+
   // Trim from `start` (see RotorSolver::vibration); on failure the kept state is restored.
   void run(const RotorWarmStart* start) {
     const rotor::State y0 = trim.state();
@@ -150,17 +165,7 @@ Eigen::VectorXd RotorVibration::vector() const {
 RotorVibration RotorSolver::vibration(const RotorWarmStart* start) {
   Impl& m = *impl_;
   m.run(start);
-  RotorVibration v;
-  v.hub = harmonics(hub_loads(m.trim.record().root, m.cfg.blades), m.cfg.blades);
-  v.J = vibration_objective(v.hub);
-  v.converged = m.trim.converged;
-  v.residual_max = m.trim.residual.cwiseAbs().maxCoeff();
-  v.periodicity = m.trim.periodicity;
-  v.trim_iterations = m.trim.iterations;
-  v.revolutions = m.trim.revolutions;
-  v.jacobians = m.trim.jacobians;
-  v.trim = m.last;
-  return v;
+  return m.vibration_of(hub_loads(m.trim.record().root, m.cfg.blades));
 }
 
 RotorSolution RotorSolver::solve(const RotorWarmStart* start) {
@@ -172,14 +177,7 @@ RotorSolution RotorSolver::solve(const RotorWarmStart* start) {
   s.config = m.cfg;
   s.options = m.o;
   s.modes = m.modes;
-  s.trim = m.last;
-  s.converged = trim.converged;
-  s.trim_iterations = trim.iterations;
-  s.revolutions = trim.revolutions;
-  s.jacobians = trim.jacobians;
-  s.periodicity = trim.periodicity;
   s.residual.assign(trim.residual.data(), trim.residual.data() + trim.residual.size());
-  s.residual_max = trim.residual.cwiseAbs().maxCoeff();
   s.rho = blade.rho();
   s.CT = trim.loads.CT;
   s.CH = trim.loads.CH;
@@ -217,8 +215,7 @@ RotorSolution RotorSolver::solve(const RotorWarmStart* start) {
   }
   s.root = rec.root;
   s.hub = hub_loads(rec.root, cfg.blades);
-  s.hub_4p = harmonics(s.hub, cfg.blades);
-  s.J = vibration_objective(s.hub_4p);
+  s.vibration = m.vibration_of(s.hub);
   return s;
 }
 
@@ -234,6 +231,9 @@ RotorSolution solve_rotor(const RotorConfig& cfg, const std::map<std::string, st
 
 std::string RotorSolution::json() const {
   constexpr double deg = 180 / std::numbers::pi;
+  const RotorVibration& v = vibration;
+  const TrimState& trim = v.trim;
+  const auto& hub_4p = v.hub;
   nlohmann::json j;
   j["modes"] = {{"flap", modes.flap}, {"lag", modes.lag}, {"torsion", modes.torsion}, {"units", "/rev"}};
   j["trim"] = {{"mode", options.trim == TrimMode::propulsive ? "propulsive" : "windtunnel"},
@@ -246,15 +246,15 @@ std::string RotorSolution::json() const {
                {"phi_roll_deg", trim.phi_roll * deg},
                {"lambda_i", trim.lambda_i},
                {"residual", residual},
-               {"residual_max_over_CW", residual_max},
-               {"iterations", trim_iterations},
-               {"jacobians", jacobians},
-               {"converged", converged},
+               {"residual_max_over_CW", v.residual_max},
+               {"iterations", v.trim_iterations},
+               {"jacobians", v.jacobians},
+               {"converged", v.converged},
                {"CT", CT},
                {"CH", CH},
                {"CY", CY},
                {"CQ", CQ}};
-  j["periodicity"] = {{"change", periodicity}, {"required", options.periodicity}, {"revolutions", revolutions},
+  j["periodicity"] = {{"change", v.periodicity}, {"required", options.periodicity}, {"revolutions", v.revolutions},
                       {"steps_per_rev", options.steps_per_rev}};
   static const char* names[6] = {"FHX", "FHY", "FHZ", "MHX", "MHY", "MHZ"};
   nlohmann::json h = nlohmann::json::object();
@@ -268,7 +268,7 @@ std::string RotorSolution::json() const {
   j["hub_4p"] = h;
   j["hub_4p_reference"] = {{"force", "M_b Omega^2 R"}, {"moment", "M_b Omega^2 R^2"},
                            {"force_N", force_unit_N}, {"moment_Nm", moment_unit_Nm}};
-  j["J"] = J;
+  j["J"] = v.J;
   j["J_weights"] = {1, 1, 1, 10, 10, 10};
   nlohmann::json og = nlohmann::json::array();
   long total = 0;
