@@ -33,9 +33,11 @@ int main(int argc, char** argv) {
   const auto h = aerorom::rotor_hhc(cfg, tables, o, aerorom::RotorHhcOptions{}, base, solver.warm_start());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;  // the machine is shared: CPU time too
-  std::printf("%s at mu %.2f: %zu surface(s), %d inputs\n", cfg.name.c_str(), o.mu, cfg.surfaces.size(), h.inputs.size());
+  std::printf("%s at mu %.2f: %zu surface(s), %d inputs\n", cfg.name.c_str(), o.mu, cfg.surfaces.size(),
+              h.inputs.size());
   std::printf("%s\n", h.loop.message.c_str());
-  std::printf("baseline %.2f s wall; baseline + closed loop: %.2f s wall, %.2f s CPU, %d plant evaluations (%.2f s CPU each)\n",
-              base_wall, wall, cpu, h.loop.evaluations, cpu / (h.loop.evaluations + 1));
+  std::printf(
+      "baseline %.2f s wall; baseline + closed loop: %.2f s wall, %.2f s CPU, %d plant evaluations (%.2f s CPU each)\n",
+      base_wall, wall, cpu, h.loop.evaluations, cpu / (h.loop.evaluations + 1));
   return base.vibration.converged && h.untrimmed == 0 ? 0 : 1;
 }

@@ -60,7 +60,8 @@ std::string generate(const fs::path& dir, int nM, int nA) {
           const bool steady = ik == 0, pitch = mo == 0;
           const double k = 0.02 * ik, w = steady ? 1.0 : k * U / b, T = 2 * std::numbers::pi / w;
           const std::string f = steady ? fmt::format("runs/M{:.3f}_a{:.2f}_steady.csv", M, a0)
-                                       : fmt::format("runs/M{:.3f}_a{:.2f}_k{:.2f}_{}.csv", M, a0, k, pitch ? "pitch" : "plunge");
+                                       : fmt::format("runs/M{:.3f}_a{:.2f}_k{:.2f}_{}.csv", M, a0, k,
+                                                     pitch ? "pitch" : "plunge");
           buf = "time_s,alpha_deg,plunge_c,cl,cm,cd\n";
           const int n = steady ? 400 : 1600;
           const std::complex<double> C = 1.0 - 0.5 * std::complex<double>(0, k) / (std::complex<double>(0, k) + 0.15);
@@ -69,15 +70,17 @@ std::string generate(const fs::path& dir, int nM, int nA) {
             const double alpha = a0 + (!steady && pitch ? std::sin(w * t) : 0.0);
             const double plunge = !steady && !pitch ? U * A / w * std::cos(w * t) / chord : 0.0;
             const double cl0 = 2 * std::numbers::pi * a0 * A;
-            const double dyn = steady ? 0.0 : std::real(2 * std::numbers::pi * C * A * std::exp(std::complex<double>(0, w * t - std::numbers::pi / 2)));
+            const double dyn = steady ? 0.0
+                                      : std::real(2 * std::numbers::pi * C * A *
+                                                  std::exp(std::complex<double>(0, w * t - std::numbers::pi / 2)));
             const double tr = steady ? 0.0 : 0.01 * std::exp(-t / (0.4 * T));
             fmt::format_to(std::back_inserter(buf), "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", t, alpha, plunge,
                            cl0 + dyn + tr + noise(g), -0.01 * dyn + noise(g), 0.008 + 0.01 * cl0 * cl0 + noise(g));
           }
           std::ofstream(dir / f) << buf;
           add(steady ? fmt::format(R"({{"file": "{}", "mach": {}, "alpha_deg": {}, "motion": "steady"}})", f, M, a0)
-                     : fmt::format(R"({{"file": "{}", "mach": {}, "alpha_deg": {}, "k": {}, "motion": "{}"}})", f, M, a0,
-                                   k, pitch ? "pitch" : "plunge"));
+                     : fmt::format(R"({{"file": "{}", "mach": {}, "alpha_deg": {}, "k": {}, "motion": "{}"}})", f, M,
+                                   a0, k, pitch ? "pitch" : "plunge"));
         }
       }
     }
@@ -102,7 +105,8 @@ int main(int argc, char** argv) {
   if (manifest.empty()) {
     manifest = "sample_cfd/seed_grid/case.json";
     if (!fs::exists(manifest)) {
-      std::fprintf(stderr, "%s not found (make it with scripts/gen_sample_cfd.py --seed-grid); generating a synthetic grid\n",
+      std::fprintf(stderr,
+                   "%s not found (make it with scripts/gen_sample_cfd.py --seed-grid); generating a synthetic grid\n",
                    manifest.c_str());
       manifest = generate("/tmp/aerorom_bench_ingest", 8, 6);
     }
@@ -110,7 +114,9 @@ int main(int argc, char** argv) {
   const fs::path dir = fs::path(manifest).parent_path();
   // Every data file of the case, for `cat`.
   const auto list = fs::temp_directory_path() / "aerorom_bench_ingest_files.txt";
-  std::system(fmt::format("find '{}' -type f \\( -name '*.csv' -o -name '*.dat' \\) -print0 > '{}'", dir.string(), list.string()).c_str());
+  std::system(fmt::format("find '{}' -type f \\( -name '*.csv' -o -name '*.dat' \\) -print0 > '{}'", dir.string(),
+                          list.string())
+                  .c_str());
   const std::string cat = fmt::format("xargs -0 -a '{}' cat > /dev/null", list.string());
   std::system(cat.c_str());  // warm the page cache: every tool below reads from memory
   auto t0 = Clock::now();
@@ -142,9 +148,11 @@ int main(int argc, char** argv) {
               sum.grid_points, nt, load_average().c_str());
   std::printf("%-10s %8s %9s %9s %8s %10s %10s\n", "", "wall s", "MB/s", "CPU s", "of sys", "MB/CPU-s", "idle MB/s");
   std::printf("%-10s %8.3f %9.0f %9.3f %8.3f %10.0f %10s\n", "cat", t_cat, mb / t_cat, c_cat, s_cat, mb / c_cat, "");
-  std::printf("%-10s %8.3f %9.0f %9.3f %8.3f %10.0f %10.0f   %.0f runs/s wall, %.0f runs/s idle (target >= 300 MB/s on 2 cores)\n",
-              "ingest", t_ing, mb / t_ing, c_ing, s_ing, mb / c_ing, mb * nt / c_ing, static_cast<double>(sum.runs) / t_ing,
-              static_cast<double>(sum.runs) * nt / c_ing);
+  std::printf(
+      "%-10s %8.3f %9.0f %9.3f %8.3f %10.0f %10.0f   %.0f runs/s wall, %.0f runs/s idle (target >= 300 MB/s on 2 "
+      "cores)\n",
+      "ingest", t_ing, mb / t_ing, c_ing, s_ing, mb / c_ing, mb * nt / c_ing, static_cast<double>(sum.runs) / t_ing,
+      static_cast<double>(sum.runs) * nt / c_ing);
   if (numpy) {
     const auto out = fs::temp_directory_path() / "aerorom_bench_numpy.json";
     const char* src = std::getenv("AEROROM_SOURCE_DIR");
@@ -152,15 +160,17 @@ int main(int argc, char** argv) {
     t0 = Clock::now();
     c0 = cpu(RUSAGE_CHILDREN);
     s0 = cpu(RUSAGE_CHILDREN, true);
-    const int rc = std::system(fmt::format("/usr/bin/python3 '{}' '{}' > '{}'", script, manifest, out.string()).c_str());
+    const int rc = std::system(
+        fmt::format("/usr/bin/python3 '{}' '{}' > '{}'", script, manifest, out.string()).c_str());
     const double t_np = since(t0), c_np = cpu(RUSAGE_CHILDREN) - c0, s_np = cpu(RUSAGE_CHILDREN, true) - s0;
     if (rc != 0) {
       std::printf("numpy       failed (exit %d; run from the source dir or set AEROROM_SOURCE_DIR)\n", rc);
     } else {
       // numpy runs on one core: its idle wall time is its CPU time.
-      std::printf("%-10s %8.3f %9.0f %9.3f %8.3f %10.0f %10.0f   ingest faster by %.1fx wall, %.1fx per CPU-s, %.1fx idle "
-                  "(target >= 3x)\n",
-                  "numpy", t_np, mb / t_np, c_np, s_np, mb / c_np, mb / c_np, t_np / t_ing, c_np / c_ing, c_np / (c_ing / nt));
+      std::printf(
+          "%-10s %8.3f %9.0f %9.3f %8.3f %10.0f %10.0f   ingest faster by %.1fx wall, %.1fx per CPU-s, %.1fx idle "
+          "(target >= 3x)\n",
+          "numpy", t_np, mb / t_np, c_np, s_np, mb / c_np, mb / c_np, t_np / t_ing, c_np / c_ing, c_np / (c_ing / nt));
     }
   }
   return 0;

@@ -43,7 +43,9 @@ inline ModelData bench_model() {
     for (std::size_t j = 0; j < nA; ++j)
       for (std::size_t d = 0; d < 4; ++d)
         for (std::size_t l = 0; l < 3; ++l)
-          s.values(i, j, d, l) = std::tanh(0.1 * s.alpha_deg[j]) * (1 + 0.1 * l) / std::sqrt(1 - s.mach[i] * s.mach[i]) + 5 * s.delta[d];
+          s.values(i, j, d, l) = std::tanh(0.1 * s.alpha_deg[j]) * (1 + 0.1 * l) /
+                                     std::sqrt(1 - s.mach[i] * s.mach[i]) +
+                                 5 * s.delta[d];
   m.max_rel_error = NdArray<double>({nM, nA, 3, 3});
   m.rms_rel_error = NdArray<double>({nM, nA, 3, 3});
   return m;

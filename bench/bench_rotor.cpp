@@ -32,7 +32,9 @@ int main(int argc, char** argv) {
       repeat = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--log") {
       o.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-      o.per_revolution = [](int rev, double change) { std::fprintf(stderr, "  revolution %d, change %.3e\n", rev, change); };
+      o.per_revolution = [](int rev, double change) {
+        std::fprintf(stderr, "  revolution %d, change %.3e\n", rev, change);
+      };
     } else if (const auto eq = a.find('='); eq != std::string::npos) {
       overrides[a.substr(0, eq)] = a.substr(eq + 1);
     } else {
@@ -55,13 +57,16 @@ int main(int argc, char** argv) {
   std::sort(wall.begin(), wall.end());
   std::sort(cpu.begin(), cpu.end());
   const std::size_t med = wall.size() / 2;
-  const double station_steps = static_cast<double>(s.vibration.revolutions) * o.steps_per_rev * static_cast<double>(s.stations.size());
-  std::printf("mu %.2f: trimmed %s in %d iterations (residual %.2e C_W), %d revolutions (all threads) x %d steps x %zu stations\n",
-              o.mu, s.vibration.converged ? "yes" : "NO", s.vibration.trim_iterations, s.vibration.residual_max, s.vibration.revolutions, o.steps_per_rev,
-              s.stations.size());
+  const double station_steps = static_cast<double>(s.vibration.revolutions) * o.steps_per_rev *
+                               static_cast<double>(s.stations.size());
+  std::printf(
+      "mu %.2f: trimmed %s in %d iterations (residual %.2e C_W), %d revolutions (all threads) x %d steps x %zu "
+      "stations\n",
+      o.mu, s.vibration.converged ? "yes" : "NO", s.vibration.trim_iterations, s.vibration.residual_max,
+      s.vibration.revolutions, o.steps_per_rev, s.stations.size());
   std::printf("trimmed periodic solution (%d runs): wall min %.3f s, median %.3f s; CPU min %.3f s, median %.3f s\n",
               repeat, wall.front(), wall[med], cpu.front(), cpu[med]);
-  std::printf("per revolution: %.2f ms CPU; per station-step (4 RK4 stages): %.0f ns CPU\n", 1e3 * cpu.front() / s.vibration.revolutions,
-              1e9 * cpu.front() / station_steps);
+  std::printf("per revolution: %.2f ms CPU; per station-step (4 RK4 stages): %.0f ns CPU\n",
+              1e3 * cpu.front() / s.vibration.revolutions, 1e9 * cpu.front() / station_steps);
   return s.vibration.converged ? 0 : 1;
 }

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     for (long j = 0; j < n; ++j) {
       const double t = static_cast<double>(j + offset) * dt * 50;  // 100 steps per 20 Hz cycle
       const double c = std::cos(w * t), s = std::sin(w * t);
-      in.U = 340.3 * (0.5 + 0.15 * s);               // Mach 0.35..0.65 (rotor-like 1/rev)
+      in.U = 340.3 * (0.5 + 0.15 * s);                  // Mach 0.35..0.65 (rotor-like 1/rev)
       in.alpha = (4 + 5 * c) * std::numbers::pi / 180;  // -1..9 deg, crosses alpha cells
       in.alphadot = -5 * std::numbers::pi / 180 * w * s;
       in.hdot = 0.5 * s;

@@ -72,9 +72,11 @@ void read_call(Reader& r, bool raw, double& dt, aerorom_inputs& in) {
 
 std::string describe(int op, double dt, const aerorom_inputs& in, const aerorom_loads& l) {
   char b[512];
-  std::snprintf(b, sizeof b, "call %d dt %.17g U %.17g alpha %.17g alphadot %.17g hdot %.17g delta %.17g deltadot %.17g"
-                " -> cl %g cm %g cd %g chm %g oog %d", op & 3, dt, in.U, in.alpha, in.alphadot, in.hdot, in.delta,
-                in.deltadot, l.cl, l.cm, l.cd, l.chm, l.out_of_grid);
+  std::snprintf(b, sizeof b,
+                "call %d dt %.17g U %.17g alpha %.17g alphadot %.17g hdot %.17g delta %.17g deltadot %.17g"
+                " -> cl %g cm %g cd %g chm %g oog %d",
+                op & 3, dt, in.U, in.alpha, in.alphadot, in.hdot, in.delta, in.deltadot, l.cl, l.cm, l.cd, l.chm,
+                l.out_of_grid);
   return b;
 }
 

@@ -25,7 +25,8 @@ void exercise(const ModelData& d) {
   std::vector<double> c(t->coefficient_count()), p(t->n_poles()), s(t->static_count());
   std::vector<cplx> q(t->n_loads() * t->n_motions());
   const double M0 = d.mach.front(), M1 = d.mach.back(), A0 = d.alpha_deg.front(), A1 = d.alpha_deg.back();
-  for (const auto& [M, a] : std::array<std::array<double, 2>, 4>{{{M0, A0}, {0.5 * (M0 + M1), 0.5 * (A0 + A1)}, {M1, A1}, {M1 + 0.1, A0 - 30}}}) {
+  for (const auto& [M, a] : std::array<std::array<double, 2>, 4>{
+           {{M0, A0}, {0.5 * (M0 + M1), 0.5 * (A0 + A1)}, {M1, A1}, {M1 + 0.1, A0 - 30}}}) {
     t->coefficients(M, a, c);
     t->poles(M, a, p);
     if (t->static_count()) t->static_loads(M, a, 0.0, s);

@@ -10,7 +10,8 @@
 #include "aerorom/aerorom.h"
 
 static int check(int status, const char* what) {
-  if (status != AEROROM_OK) fprintf(stderr, "consumer: %s failed (status %d): %s\n", what, status, aerorom_last_error());
+  if (status != AEROROM_OK)
+    fprintf(stderr, "consumer: %s failed (status %d): %s\n", what, status, aerorom_last_error());
   return status;
 }
 

@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
     double cl_min = 1e9, cl_max = -1e9;
     for (int j = 1; j <= 600; ++j) {
       const double t = j * dt;
-      const aerorom::SectionInputs in{U, (4 + 2 * std::sin(omega * t)) * d2r, 2 * d2r * omega * std::cos(omega * t), 0, 0, 0};
+      const aerorom::SectionInputs in{
+          U, (4 + 2 * std::sin(omega * t)) * d2r, 2 * d2r * omega * std::cos(omega * t), 0, 0, 0};
       rom.step(dt, in, L);
       if (j > 400) cl_min = std::min(cl_min, L[aerorom::Load::cl]), cl_max = std::max(cl_max, L[aerorom::Load::cl]);
     }

@@ -22,11 +22,11 @@ extern "C" {
 
 enum aerorom_status {
   AEROROM_OK = 0,
-  AEROROM_E_IO = 1,       /* file missing, unreadable, corrupt, or not a model table */
-  AEROROM_E_INPUT = 2,    /* bad argument or input value (NaN, U <= 0, dt <= 0, null pointer) */
-  AEROROM_E_RANGE = 3,    /* query outside the model grid with the 'error' out-of-grid policy */
-  AEROROM_E_NUMERIC = 4,  /* numerical failure */
-  AEROROM_E_INTERNAL = 5  /* anything else (a bug: please report) */
+  AEROROM_E_IO = 1,      /* file missing, unreadable, corrupt, or not a model table */
+  AEROROM_E_INPUT = 2,   /* bad argument or input value (NaN, U <= 0, dt <= 0, null pointer) */
+  AEROROM_E_RANGE = 3,   /* query outside the model grid with the 'error' out-of-grid policy */
+  AEROROM_E_NUMERIC = 4, /* numerical failure */
+  AEROROM_E_INTERNAL = 5 /* anything else (a bug: please report) */
 };
 
 /* out_of_grid bits of aerorom_loads (which schedule axis was clamped; POST_STALL: the static

@@ -101,10 +101,10 @@ enum class HhcSaturation {
 /// Harmonic h (0-based position in `harmonics`) of surface s as commanded: its term of the
 /// deflection is c cos(n psi) + s sin(n psi) = amplitude cos(n psi - phase).
 struct HarmonicCommand {
-  int n = 0;                       // per rev
-  double c = 0, s = 0;             // cosine and sine components
-  double amplitude = 0;            // sqrt(c^2 + s^2)
-  double phase_deg = 0;            // atan2(s, c), in (-180, 180]
+  int n = 0;             // per rev
+  double c = 0, s = 0;   // cosine and sine components
+  double amplitude = 0;  // sqrt(c^2 + s^2)
+  double phase_deg = 0;  // atan2(s, c), in (-180, 180]
 };
 HarmonicCommand hhc_harmonic(const HhcInputs& in, const Eigen::VectorXd& u, int s, int h);
 
@@ -121,34 +121,33 @@ struct ClipEvent {
   // constrained one's.
   enum class Kind { harmonic_amplitude, total_deflection, optimized };
   Kind kind = Kind::harmonic_amplitude;
-  int update = 0;     // update number (0: a finite-difference perturbation)
+  int update = 0;  // update number (0: a finite-difference perturbation)
   int surface = 0;
-  int harmonic = 0;   // per rev (harmonic_amplitude only; 0 for total_deflection)
-  std::vector<int> inputs;  // indices in u that were reduced
-  double requested = 0;     // amplitude of the pair / peak of the harmonic sum asked for
-  double commanded = 0;     // after the limit (the limit itself)
+  int harmonic = 0;              // per rev (harmonic_amplitude only; 0 for total_deflection)
+  std::vector<int> inputs;       // indices in u that were reduced
+  double requested = 0;          // amplitude of the pair / peak of the harmonic sum asked for
+  double commanded = 0;          // after the limit (the limit itself)
   std::string describe() const;  // one sentence
 };
 
 /// Limit a command: each harmonic pair to its amplitude (scaled radially, phase kept), then each
 /// surface's harmonic sum to its authority (all its harmonics scaled by one factor, Eq. 8.2).
 /// Returns the commanded u; appends the clippings (tagged `update`) to `clips` when given.
-Eigen::VectorXd apply_limits(const HhcInputs& in, const Eigen::VectorXd& u, int update,
-                             std::vector<ClipEvent>* clips);
+Eigen::VectorXd apply_limits(const HhcInputs& in, const Eigen::VectorXd& u, int update, std::vector<ClipEvent>* clips);
 
 /// State after one update (also passed to on_update).
 struct HhcUpdate {
-  int update = 0;           // 1-based
-  double J = 0;             // objective after the update
-  Eigen::VectorXd u, z;     // command sent (after the limits) and the plant's response
-  int clips = 0;            // clippings of this update's command
+  int update = 0;        // 1-based
+  double J = 0;          // objective after the update
+  Eigen::VectorXd u, z;  // command sent (after the limits) and the plant's response
+  int clips = 0;         // clippings of this update's command
   bool reidentified = false;
 };
 
 struct HhcOptions {
-  HhcInputs inputs;                   // layout and limits of u (see above)
-  HhcLaw law = HhcLaw::classical;     // Eq. 6.12, or relaxed (Eqs. 6.13-6.15)
-  double relaxation = 0.5;            // relaxed law's factor a, in (0, 1]
+  HhcInputs inputs;                                    // layout and limits of u (see above)
+  HhcLaw law = HhcLaw::classical;                      // Eq. 6.12, or relaxed (Eqs. 6.13-6.15)
+  double relaxation = 0.5;                             // relaxed law's factor a, in (0, 1]
   HhcSaturation saturation = HhcSaturation::truncate;  // see HhcSaturation
   // Output weights: empty = identity; else a symmetric positive semidefinite matrix of z's size,
   // or a vector of z's size (the diagonal; the reference weights all six hub loads by 1).
@@ -156,7 +155,7 @@ struct HhcOptions {
   // Input weights: empty = 0; else a symmetric positive semidefinite matrix of u's size, or a
   // vector of u's size (the diagonal).
   Eigen::MatrixXd R;
-  int max_updates = 10;               // stop after this many updates (>= 1)
+  int max_updates = 10;  // stop after this many updates (>= 1)
   // Stop when |J_k - J_{k-1}| <= j_tolerance * J_0 (relative to the baseline J). Default 1e-3.
   double j_tolerance = 1e-3;
   // Finite-difference step of input i: perturbation * amplitude limit of its surface, or
@@ -165,23 +164,23 @@ struct HhcOptions {
   // Re-identify T about the current point every this many updates (0 = identify once, at the start).
   int reidentify_every = 0;
   std::function<void(const HhcUpdate&)> on_update;  // progress; may be empty
-  void validate() const;  // throws Error naming the field
+  void validate() const;                            // throws Error naming the field
 };
 
 struct HhcSummary {
   Status status = Status::ok;  // warning: a command was clipped or the loop did not converge
   std::string message;
   HhcLaw law = HhcLaw::classical;
-  std::vector<double> J;                // J[0] baseline, J[k] after update k
-  std::vector<Eigen::VectorXd> u, z;    // u[k], z[k] likewise (u[0] the starting inputs)
-  Eigen::MatrixXd T;                    // transfer matrix last used (dz/du)
-  Eigen::VectorXd steps;                // finite-difference step used per input (signed)
-  std::vector<ClipEvent> clips;         // every clipping, in order
+  std::vector<double> J;                                  // J[0] baseline, J[k] after update k
+  std::vector<Eigen::VectorXd> u, z;                      // u[k], z[k] likewise (u[0] the starting inputs)
+  Eigen::MatrixXd T;                                      // transfer matrix last used (dz/du)
+  Eigen::VectorXd steps;                                  // finite-difference step used per input (signed)
+  std::vector<ClipEvent> clips;                           // every clipping, in order
   int updates = 0, identifications = 0, evaluations = 0;  // plant evaluations in all
-  bool converged = false;               // J change below the tolerance (else max_updates reached)
+  bool converged = false;                                 // J change below the tolerance (else max_updates reached)
   double J_baseline() const { return J.empty() ? 0.0 : J.front(); }
   double J_final() const { return J.empty() ? 0.0 : J.back(); }
-  double reduction_pct() const;         // 100 (1 - J_final / J_baseline); 0 when J_baseline is 0
+  double reduction_pct() const;  // 100 (1 - J_final / J_baseline); 0 when J_baseline is 0
   bool saturated() const { return !clips.empty(); }
 };
 
@@ -225,31 +224,31 @@ namespace aerorom {
 /// a microflap deploys one way, delta in [0, microflap_height] (the HHC split: offset and
 /// authority microflap_height / 2); a plain flap moves +- plain_flap_limit_deg.
 struct ControlLimits {
-  double microflap_height = 0.015;   // delta_max / chord, in (0, 0.05]
-  double plain_flap_limit_deg = 4;   // deg, in (0, 20]
-  void validate() const;             // throws Error naming the field
+  double microflap_height = 0.015;  // delta_max / chord, in (0, 0.05]
+  double plain_flap_limit_deg = 4;  // deg, in (0, 20]
+  void validate() const;            // throws Error naming the field
 };
 
 /// The limits of every surface of `cfg` (in its deflection unit: chord fraction or rad), from the
 /// kind of its table ("microflap" or "plain_flap"; Error for a table without a control surface).
-std::vector<rotor::SurfaceLimits> control_limits(
-    const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
-    const ControlLimits& limits);
+std::vector<rotor::SurfaceLimits> control_limits(const RotorConfig& cfg,
+                                                 const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+                                                 const ControlLimits& limits);
 
 /// Open-loop phase sweep (reference Eq. 7.1): every surface deflects
 /// delta = A [1 - cos(n psi + phi_c)] for one harmonic n at a time and phi_c = 0, step, .. < 360.
 struct PhaseSweepOptions {
   std::vector<int> harmonics = {2, 3, 4, 5};  // n, per rev, each in [2, 5], distinct
-  double amplitude = 0.0075;    // A in the surfaces' unit (chord fraction / rad); 2 A within each surface's range
-  double phase_step_deg = 30;   // phi_c step, deg, in [1, 180]
-  ControlLimits limits;         // the range 2 A is checked against
+  double amplitude = 0.0075;   // A in the surfaces' unit (chord fraction / rad); 2 A within each surface's range
+  double phase_step_deg = 30;  // phi_c step, deg, in [1, 180]
+  ControlLimits limits;        // the range 2 A is checked against
   std::function<void(const std::string&)> log;  // one line per point; may be empty
-  void validate() const;        // throws Error naming the field
+  void validate() const;                        // throws Error naming the field
 };
 
 struct PhaseSweepPoint {
-  int n = 0;               // per rev
-  double phase_deg = 0;    // phi_c
+  int n = 0;             // per rev
+  double phase_deg = 0;  // phi_c
   RotorVibration v;
   double reduction_pct = 0;  // 100 (1 - F_HZ4 / F_HZ4 of the baseline)
 };
@@ -258,14 +257,14 @@ struct PhaseSweepSummary {
   Status status = Status::ok;  // warning: a point did not trim
   std::string message;
   double amplitude = 0, phase_step_deg = 0;
-  RotorVibration baseline;       // surfaces as configured (no sweep deflection)
-  RotorVibration offset;         // every surface held at the constant A (the sweep's mean deflection)
+  RotorVibration baseline;              // surfaces as configured (no sweep deflection)
+  RotorVibration offset;                // every surface held at the constant A (the sweep's mean deflection)
   std::vector<PhaseSweepPoint> points;  // harmonic-major, phase ascending
   struct Best {
     int n = 0;
     double phase_deg = 0, FHZ4 = 0, reduction_pct = 0;
   };
-  std::vector<Best> best;      // per harmonic: the phase of the smallest F_HZ4
+  std::vector<Best> best;  // per harmonic: the phase of the smallest F_HZ4
   int solves = 0, untrimmed = 0;
   double seconds = 0;
   double force_unit_N = 0, moment_unit_Nm = 0;
@@ -289,14 +288,14 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg,
 /// 2..5/rev harmonics of every surface (Eq. 6.27) within its limits; each plant evaluation a
 /// re-trimmed periodic solution (RotorSolver) warm-started from a nearby solution.
 struct RotorHhcOptions {
-  std::vector<int> harmonics = {2, 3, 4, 5};   // per rev, each in [2, 5], distinct
-  rotor::HhcLaw law = rotor::HhcLaw::classical;  // Eq. 6.12, or relaxed (Eqs. 6.13-6.15)
-  double relaxation = 0.5;                     // relaxed law's factor, in (0, 1]
+  std::vector<int> harmonics = {2, 3, 4, 5};                         // per rev, each in [2, 5], distinct
+  rotor::HhcLaw law = rotor::HhcLaw::classical;                      // Eq. 6.12, or relaxed (Eqs. 6.13-6.15)
+  double relaxation = 0.5;                                           // relaxed law's factor, in (0, 1]
   rotor::HhcSaturation saturation = rotor::HhcSaturation::optimize;  // constrained update (Chapter VIII)
-  int max_updates = 6;                         // in [1, 100]
-  double j_tolerance = 1e-2;                   // stop when |J_k - J_k-1| <= this J_0, in (0, 0.5]
-  double perturbation = 0.1;                   // FD step / amplitude limit, in (0, 1]
-  int reidentify_every = 0;                    // fresh T every this many updates (0: once), in [0, 100]
+  int max_updates = 6;                                               // in [1, 100]
+  double j_tolerance = 1e-2;                                         // stop when |J_k - J_k-1| <= this J_0, in (0, 0.5]
+  double perturbation = 0.1;                                         // FD step / amplitude limit, in (0, 1]
+  int reidentify_every = 0;  // fresh T every this many updates (0: once), in [0, 100]
   // R = input_weight (J_u / a_s^2) I: a command of surface s at its amplitude limit a_s costs
   // input_weight of the undeflected J_u. In [0, 1e6]; negative = automatic (hhc_input_weight):
   // kAutoInputWeight when u has more entries than the 12 outputs (D = T'QT alone is singular
@@ -304,7 +303,7 @@ struct RotorHhcOptions {
   double input_weight = -1;
   ControlLimits limits;
   std::function<void(const std::string&)> log;  // one line per plant evaluation and update; may be empty
-  void validate() const;                       // throws Error naming the field
+  void validate() const;                        // throws Error naming the field
 };
 
 /// The automatic input weight: used when u has more entries than the 12 outputs.
@@ -317,15 +316,15 @@ double hhc_input_weight(double requested, int n_inputs);
 Eigen::VectorXd hhc_input_weights(const rotor::HhcInputs& in, double weight, double J_u);
 
 struct RotorHhcSummary {
-  rotor::HhcSummary loop;           // J per update, u, z, T, clippings, evaluations
-  rotor::HhcInputs inputs;          // layout and limits of u
-  std::vector<std::string> surfaces;  // names
+  rotor::HhcSummary loop;                 // J per update, u, z, T, clippings, evaluations
+  rotor::HhcInputs inputs;                // layout and limits of u
+  std::vector<std::string> surfaces;      // names
   std::vector<ControlSurfaceType> kinds;  // per surface: microflap (chord fraction) or plain_flap (rad)
-  double J_undeflected = 0;         // the solution the loop started from (surfaces as configured)
-  std::vector<RotorVibration> updates;  // per loop.J entry (0: u = 0, surfaces at their offsets)
-  double input_weight_requested = -1;  // RotorHhcOptions::input_weight as given (negative: automatic)
-  double input_weight = 0;          // the input weight used (hhc_input_weight of the request)
-  int untrimmed = 0;                // plant evaluations whose trim did not converge
+  double J_undeflected = 0;               // the solution the loop started from (surfaces as configured)
+  std::vector<RotorVibration> updates;    // per loop.J entry (0: u = 0, surfaces at their offsets)
+  double input_weight_requested = -1;     // RotorHhcOptions::input_weight as given (negative: automatic)
+  double input_weight = 0;                // the input weight used (hhc_input_weight of the request)
+  int untrimmed = 0;                      // plant evaluations whose trim did not converge
   double seconds = 0;
   double force_unit_N = 0, moment_unit_Nm = 0;
   int blades = 4;
@@ -335,9 +334,9 @@ struct RotorHhcSummary {
 /// The loop about `baseline` (a solution of cfg with `o`) from its warm start `start`: the u = 0
 /// point from `start`, every finite-difference perturbation from the point it perturbs, every
 /// update from the previous update.
-RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
-                          const RotorOptions& o, const RotorHhcOptions& hhc, const RotorSolution& baseline,
-                          const RotorWarmStart& start);
+RotorHhcSummary rotor_hhc(const RotorConfig& cfg,
+                          const std::map<std::string, std::shared_ptr<const ModelTable>>& tables, const RotorOptions& o,
+                          const RotorHhcOptions& hhc, const RotorSolution& baseline, const RotorWarmStart& start);
 
 /// sweep.csv (atomic) into `dir`.
 void write_sweep_csv(const PhaseSweepSummary& s, const std::string& dir);

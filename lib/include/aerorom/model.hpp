@@ -30,10 +30,10 @@ struct ModelData {
   NdArray<double> poles;         // [mach][alpha][pole] (grid sharing: identical at every point)
   NdArray<double> coefficients;  // [mach][alpha][term = 0..n_poles+1][load][motion]
   StaticPolars statics;
-  NdArray<double> max_rel_error; // [mach][alpha][load][motion]  max |Q~-Q| / max_k |Q| over data k
-  NdArray<double> rms_rel_error; // [mach][alpha][load][motion]
+  NdArray<double> max_rel_error;                  // [mach][alpha][load][motion]  max |Q~-Q| / max_k |Q| over data k
+  NdArray<double> rms_rel_error;                  // [mach][alpha][load][motion]
   std::map<std::string, std::string> provenance;  // software, created, source hash, fit options...
-  std::optional<Spectra> spectra;  // the data it was fitted to (stored in the file by default)
+  std::optional<Spectra> spectra;                 // the data it was fitted to (stored in the file by default)
 };
 
 /// Write / read an `aerorom-model/1` HDF5 file. The reader checks the layout and refuses an

@@ -110,7 +110,10 @@ class AEROROM_API ModelTable {
     std::atomic<std::uint64_t> v{0};
     Counter() = default;
     Counter(const Counter& o) : v(o.v.load()) {}
-    Counter& operator=(const Counter& o) { v = o.v.load(); return *this; }
+    Counter& operator=(const Counter& o) {
+      v = o.v.load();
+      return *this;
+    }
   };
   mutable Counter n_linear_, n_post_stall_;
   void static_pchip(double mach, double alpha_deg, double delta, double* out) const;
@@ -132,9 +135,9 @@ struct FrequencyResponse {
   bool clamped = false;       // grid.any()
 };
 AEROROM_API FrequencyResponse frequency_response(const ModelTable& table, double mach, double alpha_deg,
-                                     std::span<const double> k);
+                                                 std::span<const double> k);
 /// The same for model data in memory, with the clamp policy.
 AEROROM_API FrequencyResponse frequency_response(const ModelData& m, double mach, double alpha_deg,
-                                     std::span<const double> k);
+                                                 std::span<const double> k);
 
 }  // namespace aerorom

@@ -38,8 +38,8 @@ struct Option {
   std::string_view name;  // the field's name: the key in messages and JSON
   std::string_view help;  // one line, without the default or the range (help_text adds them)
   Member member;
-  OptionRange range{};                       // numbers
-  std::vector<std::string_view> choices{};   // strings: the valid values (empty: any)
+  OptionRange range{};                      // numbers
+  std::vector<std::string_view> choices{};  // strings: the valid values (empty: any)
 };
 
 template <class O>

@@ -49,12 +49,12 @@
 namespace aerorom {
 
 /// Bits of SectionLoads::out_of_grid (which schedule axis was clamped).
-inline constexpr unsigned kOutOfGridMach = 1u;        // coefficient schedule, Mach
-inline constexpr unsigned kOutOfGridAlpha = 2u;       // coefficient schedule, alpha
-inline constexpr unsigned kOutOfGridPolarMach = 4u;   // static polar, Mach
-inline constexpr unsigned kOutOfGridPolarAlpha = 8u;  // static polar, effective alpha W0/U
-inline constexpr unsigned kOutOfGridPolarDelta = 16u; // static polar, delta D0/U
-inline constexpr unsigned kPolarPostStall = 32u;      // static polar past the linear margin: post-stall extension
+inline constexpr unsigned kOutOfGridMach = 1u;         // coefficient schedule, Mach
+inline constexpr unsigned kOutOfGridAlpha = 2u;        // coefficient schedule, alpha
+inline constexpr unsigned kOutOfGridPolarMach = 4u;    // static polar, Mach
+inline constexpr unsigned kOutOfGridPolarAlpha = 8u;   // static polar, effective alpha W0/U
+inline constexpr unsigned kOutOfGridPolarDelta = 16u;  // static polar, delta D0/U
+inline constexpr unsigned kPolarPostStall = 32u;       // static polar past the linear margin: post-stall extension
 
 enum class StaticForm { nonlinear, linear };
 
@@ -127,8 +127,7 @@ class AEROROM_API SectionRom {
   void derivatives(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc,
                    std::span<double> xdot);
   /// Loads for states x at the inputs (U f = C0 h + C1 (b/U) hdot + sum_n C_{n+1} x_n). Allocation-free.
-  void loads(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc,
-             SectionLoads& out);
+  void loads(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc, SectionLoads& out);
   /// derivatives() and loads() at one schedule look-up (same results as both calls). Allocation-free.
   void derivatives_and_loads(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc,
                              std::span<double> xdot, SectionLoads& out);
@@ -145,22 +144,22 @@ class AEROROM_API SectionRom {
   Options opt_;
   double b_ = 0, a_ = 0;
   std::size_t nL_ = 0, nH_ = 0, nP_ = 0, nC_ = 0;  // loads, motions, poles, coefficient count
-  double delta_scale_ = 1;         // polar delta per unit D0/U (plain flap: 180/pi, deg axis)
-  std::vector<std::size_t> static_index_;  // model load l -> index in the statics' load list
-  bool poles_scheduled_ = false;   // per-point poles (PCHIP); grid sharing: grid_poles_
+  double delta_scale_ = 1;                         // polar delta per unit D0/U (plain flap: 180/pi, deg axis)
+  std::vector<std::size_t> static_index_;          // model load l -> index in the statics' load list
+  bool poles_scheduled_ = false;                   // per-point poles (PCHIP); grid sharing: grid_poles_
   std::vector<double> grid_poles_;
   bool started_ = false;
-  std::vector<int> motion_kind_;   // Motion enum value of each model motion
-  std::vector<int> load_kind_;     // Load enum value of each model load
-  int iW0_ = -1, iD0_ = -1;        // model motion index of W0 / D0 (-1 absent)
-  std::vector<double> x_;          // lag states
-  std::vector<double> x_next_;     // lag states being computed by step() (swapped in on success)
+  std::vector<int> motion_kind_;  // Motion enum value of each model motion
+  std::vector<int> load_kind_;    // Load enum value of each model load
+  int iW0_ = -1, iD0_ = -1;       // model motion index of W0 / D0 (-1 absent)
+  std::vector<double> x_;         // lag states
+  std::vector<double> x_next_;    // lag states being computed by step() (swapped in on success)
   // coefficient vectors: [term][load][motion] (ModelTable layout) followed by [pole]
   std::vector<double> coef_prev_, coef_, coef_tmp_;
   std::vector<double> h_prev_, h_, dh_, hdot_, fs_;
   std::vector<double> decay_, phi_;
   double U_prev_ = 0, alpha_prev_ = 0, hdot_prev_ = 0;  // inputs of the previous step
-  double ds_prev_ = -1;            // reduced-time step of decay_ / phi_ (-1: none yet)
+  double ds_prev_ = -1;                                 // reduced-time step of decay_ / phi_ (-1: none yet)
   unsigned flags_prev_ = 0;
   // last static-polar query (constant conditions skip the lookup)
   bool fs_valid_ = false;
@@ -187,8 +186,8 @@ struct EvalSummary {
   std::size_t samples = 0;
   std::size_t out_of_grid_samples = 0;  // samples where the schedule clamped
   std::vector<Load> loads;
-  std::vector<double> min, max;         // per load, over the record
-  std::string json() const;  // compact JSON text
+  std::vector<double> min, max;  // per load, over the record
+  std::string json() const;      // compact JSON text
 };
 
 /// Read the motion, step a SectionRom through it (rates by second-order differences of the

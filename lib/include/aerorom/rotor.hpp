@@ -30,11 +30,11 @@ struct BladeStructure {
   double GJ = 0.0014668;    // torsional stiffness (GJ / I_m = 3.667)
   double I_MB2 = 0;         // sectional mass moments of inertia (flap / lag axes); I_m = I_MB2 + I_MB3
   double I_MB3 = 0.0004;
-  double offset = 0;        // hinge offset e / R
-  int basis = 20;           // cantilever (bending) / sine (torsion) basis modes per direction, in [9, 30]
+  double offset = 0;  // hinge offset e / R
+  int basis = 20;     // cantilever (bending) / sine (torsion) basis modes per direction, in [9, 30]
   int flap_modes = 3, lag_modes = 2, torsion_modes = 2;  // retained rotating modes
-  double damping_ratio = 0.01;  // structural damping ratio of every retained mode
-  void validate() const;    // throws Error naming the bad field
+  double damping_ratio = 0.01;                           // structural damping ratio of every retained mode
+  void validate() const;                                 // throws Error naming the bad field
 };
 
 /// Rotating natural modes (frequencies in /rev; shapes mass-normalised, int m S_i S_j = delta_ij,
@@ -95,13 +95,13 @@ double vibration_objective(const std::array<Harmonic, 6>& h, const std::array<do
 // beta'' + nu^2 beta = gamma [theta (1/8 + mu s/3 + mu^2 s^2/4) - (lambda + mu beta c)(1/6 + mu s/4)
 //                            - beta' (1/8 + mu s/6)],  s = sin psi, c = cos psi.
 struct RigidFlapCase {
-  double lock = 8;            // Lock number gamma
-  double nu = 1;              // rotating flap frequency, /rev
-  double mu = 0.3;            // advance ratio
-  double theta = 0.13962634;  // blade pitch, rad (8 deg)
-  double lambda = 0.02;       // inflow ratio
-  int steps_per_rev = 720;    // RK4 azimuth steps per revolution, in [36, 7200]
-  double periodicity = 1e-10; // stop when the revolution-to-revolution change of (beta, beta') is below this
+  double lock = 8;             // Lock number gamma
+  double nu = 1;               // rotating flap frequency, /rev
+  double mu = 0.3;             // advance ratio
+  double theta = 0.13962634;   // blade pitch, rad (8 deg)
+  double lambda = 0.02;        // inflow ratio
+  int steps_per_rev = 720;     // RK4 azimuth steps per revolution, in [36, 7200]
+  double periodicity = 1e-10;  // stop when the revolution-to-revolution change of (beta, beta') is below this
   int max_revolutions = 400;
   void validate() const;
 };
@@ -143,22 +143,23 @@ struct RotorConfig {
   double radius_m = 4.91, rpm = 425, blade_mass_kg = 27.35;
   // Main rotor (non-dimensional)
   int blades = 4;
-  double chord = 0.05498;       // c / R
+  double chord = 0.05498;  // c / R
   double precone_deg = 2.5;
-  double twist_deg = -8;        // linear, theta_tw x (zero at the axis)
-  double lock = 5.5;            // Lock number: sets the air density with lift_slope
+  double twist_deg = -8;                  // linear, theta_tw x (zero at the axis)
+  double lock = 5.5;                      // Lock number: sets the air density with lift_slope
   double lift_slope = 6.283185307179586;  // per rad, for the Lock number only
-  double solidity = 0.07;       // checked against Nb c / (pi R) within 1 %
-  double root_cutout = 0.2;     // no aerodynamic loads inboard of this (/ R)
-  double max_segment = 0.2;     // aerodynamic segments are split to at most this width (/ R)
-  int gauss_points = 3;         // Gauss points per segment, in [1, 8]
+  double solidity = 0.07;                 // checked against Nb c / (pi R) within 1 %
+  double root_cutout = 0.2;               // no aerodynamic loads inboard of this (/ R)
+  double max_segment = 0.2;               // aerodynamic segments are split to at most this width (/ R)
+  int gauss_points = 3;                   // Gauss points per segment, in [1, 8]
   BladeStructure structure;
   // Helicopter (propulsive trim), Appendix C
   double CW = 0.005;
-  double f_cdf = 0.031;         // fuselage f C_df / R^2 (drag area over R^2, not over pi R^2)
+  double f_cdf = 0.031;                               // fuselage f C_df / R^2 (drag area over R^2, not over pi R^2)
   double X_FA = 0, Z_FA = 0.3, X_FC = 0, Z_FC = 0.3;  // drag centre / CG below and ahead of the hub (/ R)
-  double X_t = 1.20, Z_t = 0;   // tail-rotor hub aft of / below the main hub (/ R)
-  double tail_radius = 0.19, tail_solidity = 0.12, tail_tip_speed = 1.0;  // tail R_t / R, sigma_t, Omega_t R_t / (Omega R)
+  double X_t = 1.20, Z_t = 0;                         // tail-rotor hub aft of / below the main hub (/ R)
+  double tail_radius = 0.19, tail_solidity = 0.12,
+         tail_tip_speed = 1.0;  // tail R_t / R, sigma_t, Omega_t R_t / (Omega R)
   // Tables and control surfaces
   std::map<std::string, TableSource> tables;
   std::string airfoil_table = "airfoil";  // key of `tables` for stations without a surface
@@ -174,23 +175,24 @@ enum class InflowModel { uniform, drees };
 
 /// Solver settings of one operating point.
 struct RotorOptions {
-  double mu = 0.15;                       // advance ratio, in [0, 0.5]
+  double mu = 0.15;  // advance ratio, in [0, 0.5]
   TrimMode trim = TrimMode::propulsive;
   InflowModel inflow = InflowModel::drees;
-  double shaft_angle_deg = 0;             // wind-tunnel trim: given shaft angle (forward tilt +)
-  double CT = 0;                          // wind-tunnel trim: target C_T (0 = the config's C_W)
-  int steps_per_rev = 360;                // RK4 steps per revolution, in [360, 720], multiple of Nb
-  double periodicity = 1e-6;              // required revolution-to-revolution change of the blade states
-  int max_revolutions = 400;              // per periodic solve
-  double trim_tolerance = 1e-6;           // max |residual| / C_W
+  double shaft_angle_deg = 0;    // wind-tunnel trim: given shaft angle (forward tilt +)
+  double CT = 0;                 // wind-tunnel trim: target C_T (0 = the config's C_W)
+  int steps_per_rev = 360;       // RK4 steps per revolution, in [360, 720], multiple of Nb
+  double periodicity = 1e-6;     // required revolution-to-revolution change of the blade states
+  int max_revolutions = 400;     // per periodic solve
+  double trim_tolerance = 1e-6;  // max |residual| / C_W
   int max_trim_iterations = 40;
-  double relaxation = 1.0;                // Newton / Broyden step factor, in (0, 1]
-  int jacobian_refresh = 8;               // Broyden iterations before a fresh finite-difference Jacobian
-  int threads = 0;                        // finite-difference Jacobian columns run at once (0 = hardware concurrency), in [0, 64]
-  ProgressFn progress;                    // (iteration, max, label) per trim iteration; may be empty
+  double relaxation = 1.0;   // Newton / Broyden step factor, in (0, 1]
+  int jacobian_refresh = 8;  // Broyden iterations before a fresh finite-difference Jacobian
+  int threads = 0;           // finite-difference Jacobian columns run at once (0 = hardware concurrency), in [0, 64]
+  ProgressFn progress;       // (iteration, max, label) per trim iteration; may be empty
   std::function<void(const std::string&)> log;  // one line per trim iteration; may be empty
-  std::function<void(int, double)> per_revolution;  // (revolution, change) of the periodic solves of the trim iterations
-                                                    // (not of the Jacobian columns; calling thread only); may be empty
+  std::function<void(int, double)>
+      per_revolution;  // (revolution, change) of the periodic solves of the trim iterations
+                       // (not of the Jacobian columns; calling thread only); may be empty
   void validate(int blades) const;
 };
 
@@ -207,9 +209,9 @@ struct TrimState {
 /// The N_b/rev hub loads of one re-trimmed periodic solution (non-dimensional), with its trim and
 /// convergence: what RotorSolver::vibration returns and RotorSolution::vibration holds.
 struct RotorVibration {
-  std::array<Harmonic, 6> hub{};  // FHX, FHY, FHZ, MHX, MHY, MHZ
-  double J = 0;                   // vibration_objective(hub)
-  bool converged = false;         // trim to trim_tolerance and periodic to periodicity
+  std::array<Harmonic, 6> hub{};             // FHX, FHY, FHZ, MHX, MHY, MHZ
+  double J = 0;                              // vibration_objective(hub)
+  bool converged = false;                    // trim to trim_tolerance and periodic to periodicity
   double residual_max = 0, periodicity = 0;  // max |trim residual| / C_W; last revolution-to-revolution change
   int trim_iterations = 0, revolutions = 0, jacobians = 0;
   TrimState trim;
@@ -222,16 +224,16 @@ struct RotorSolution {
   RotorConfig config;
   RotorOptions options;
   BladeModes modes;
-  RotorVibration vibration;               // trim, convergence, N_b/rev hub loads and J
-  std::vector<double> residual;           // trim residuals / C_W
+  RotorVibration vibration;      // trim, convergence, N_b/rev hub loads and J
+  std::vector<double> residual;  // trim residuals / C_W
   double CT = 0, CH = 0, CY = 0, CQ = 0, rho = 0;
-  std::vector<double> psi;                 // rad
-  std::vector<std::vector<double>> q;      // [sample][mode] modal coordinates (3 flap, 2 lag, 2 torsion)
+  std::vector<double> psi;                    // rad
+  std::vector<std::vector<double>> q;         // [sample][mode] modal coordinates (3 flap, 2 lag, 2 torsion)
   std::vector<double> tip_w, tip_v, tip_phi;  // tip flap (/R), lag (/R), elastic twist (rad)
-  std::vector<double> stations;            // x / R
+  std::vector<double> stations;               // x / R
   std::vector<std::vector<double>> cl, cm, alpha_eff_deg, mach, lift;  // [sample][station]; lift / (M_b Omega^2)
-  std::vector<long> out_of_grid;           // samples per station with a clamped schedule (last revolution)
-  std::vector<Loads6> root, hub;           // root loads of blade 1, hub loads (non-dimensional)
+  std::vector<long> out_of_grid;                // samples per station with a clamped schedule (last revolution)
+  std::vector<Loads6> root, hub;                // root loads of blade 1, hub loads (non-dimensional)
   double force_unit_N = 0, moment_unit_Nm = 0;  // M_b Omega^2 R, M_b Omega^2 R^2
   std::string json() const;  // compact JSON text: the summary (modes, trim, periodicity, hub_4p, J, out_of_grid)
 };
@@ -244,10 +246,10 @@ RotorSolution solve_rotor(const RotorConfig& cfg,
 /// What a re-trim starts from: an earlier solution's trim, its trim Jacobian and its periodic
 /// blade state. Taken from RotorSolver::warm_start(); a default-constructed one is a cold start.
 struct RotorWarmStart {
-  bool valid = false;             // false: the default start (initial trim estimate, blade at rest)
+  bool valid = false;  // false: the default start (initial trim estimate, blade at rest)
   TrimState trim;
-  Eigen::MatrixXd jacobian;       // trim Jacobian (residuals / C_W per unknown); empty = finite differences
-  std::vector<double> blade;      // state of the coupled blade at psi = 0 (modal and aerodynamic states)
+  Eigen::MatrixXd jacobian;   // trim Jacobian (residuals / C_W per unknown); empty = finite differences
+  std::vector<double> blade;  // state of the coupled blade at psi = 0 (modal and aerodynamic states)
 };
 
 /// One operating point of a rotor kept between solutions (modes, blade model, last periodic

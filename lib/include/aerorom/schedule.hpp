@@ -31,7 +31,9 @@ AEROROM_API double pchip_eval(std::span<const double> x, std::span<const double>
 
 /// Hermite basis weights at a located position: value = w0*y[i] + w1*y[i+1] + w2*d[i] + w3*d[i+1].
 /// (R3.26 with s = q - x_k, h = h_k.)
-struct HermiteWeights { double w[4]; };
+struct HermiteWeights {
+  double w[4];
+};
 AEROROM_API HermiteWeights hermite_weights(const AxisPos& p);
 
 /// Tensor-product PCHIP over a 1-, 2- or 3-d grid whose nodes each hold `width` values

@@ -14,13 +14,13 @@ namespace aerorom {
 /// Samples of one run. Motion columns are always filled (from the file for our CSV, from the
 /// run's analytic description for foreign formats). Loads: cl, cm (about c/4, nose up +), cd, chm.
 struct TimeHistory {
-  std::string file;                 // for messages
+  std::string file;  // for messages
   std::vector<double> time_s;
-  std::vector<double> alpha_deg;    // pitch angle
-  std::vector<double> plunge_c;     // pitch-axis displacement, up +, fraction of chord
-  std::vector<double> delta;        // flap deg or microflap fraction of c (zeros when none)
-  std::vector<double> mach;         // per sample (constant = run mach when not recorded)
-  std::vector<Load> loads;          // which load columns are present
+  std::vector<double> alpha_deg;          // pitch angle
+  std::vector<double> plunge_c;           // pitch-axis displacement, up +, fraction of chord
+  std::vector<double> delta;              // flap deg or microflap fraction of c (zeros when none)
+  std::vector<double> mach;               // per sample (constant = run mach when not recorded)
+  std::vector<Load> loads;                // which load columns are present
   std::vector<std::vector<double>> load;  // load[i] = samples of loads[i]
   // Reference values from a foreign file's header (OpenFOAM forceCoeffs), checked by read_run:
   // lRef (must be the chord), magUInf (must be mach * speed of sound), CofR x (moment reference,
@@ -37,10 +37,15 @@ TimeHistory read_run(const CaseRun& run, const Case& c);
 /// Individual readers (exposed for tests and for `eval`): our CSV, OpenFOAM ESI coefficient.dat,
 /// OpenFOAM Foundation forceCoeffs.dat, SU2 history.csv, polar CSV (alpha_deg, cl, cm, cd).
 TimeHistory read_csv_history(const std::string& path, ControlSurfaceType control_surface);
-TimeHistory read_openfoam(const std::string& path);      // detects ESI vs Foundation header
+TimeHistory read_openfoam(const std::string& path);  // detects ESI vs Foundation header
 // SU2: time from the "Cur_Time" column, else Time_Iter * time_step_s (InputError when neither).
 TimeHistory read_su2_history(const std::string& path, std::optional<double> time_step_s = std::nullopt);
-struct Polar { std::string file; std::vector<double> alpha_deg; std::vector<Load> loads; std::vector<std::vector<double>> load; };
+struct Polar {
+  std::string file;
+  std::vector<double> alpha_deg;
+  std::vector<Load> loads;
+  std::vector<std::vector<double>> load;
+};
 Polar read_polar_csv(const std::string& path);
 
 /// Generalized motions (design §3), as velocities, per sample:
@@ -49,8 +54,8 @@ Polar read_polar_csv(const std::string& path);
 /// Pitch about x_a (fraction of c) is converted to the quarter chord. Rates by second-order
 /// central differences on the (possibly non-uniform) time grid, one-sided second order at the ends.
 struct GeneralizedMotions {
-  std::vector<double> U;          // m/s per sample
-  std::vector<Motion> motions;    // which are present (W0, W1 always; D0/D1 per control surface)
+  std::vector<double> U;               // m/s per sample
+  std::vector<Motion> motions;         // which are present (W0, W1 always; D0/D1 per control surface)
   std::vector<std::vector<double>> h;  // h[i] = samples of motions[i]
 };
 GeneralizedMotions generalized_motions(const TimeHistory& th, const Case& c, double pitch_axis_c);

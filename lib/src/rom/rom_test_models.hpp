@@ -80,7 +80,8 @@ inline ModelData synthetic_model(std::vector<double> poles = {0.05, 0.2, 0.6}) {
 }
 
 /// Q~(ik) of the Roger model at one grid point: Q[l][h].
-inline std::vector<std::vector<std::complex<double>>> roger_q(const ModelData& m, std::size_t iM, std::size_t iA, double k) {
+inline std::vector<std::vector<std::complex<double>>> roger_q(const ModelData& m, std::size_t iM, std::size_t iA,
+                                                              double k) {
   const std::size_t nL = m.loads.size(), nH = m.motions.size(), nP = static_cast<std::size_t>(m.n_poles);
   std::vector<std::vector<std::complex<double>>> q(nL, std::vector<std::complex<double>>(nH));
   const std::complex<double> ik(0, k);

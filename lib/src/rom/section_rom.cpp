@@ -21,9 +21,11 @@ constexpr double kSmallZ = 1e-8;
 
 void SectionRom::Options::validate() const {
   if (!(semichord_m >= 0) || !std::isfinite(semichord_m))
-    throw Error(fmt::format("SectionRom option semichord_m = {}: must be >= 0 (0 = from the model's chord)", semichord_m));
+    throw Error(
+        fmt::format("SectionRom option semichord_m = {}: must be >= 0 (0 = from the model's chord)", semichord_m));
   if (!(speed_of_sound_mps >= 0) || !std::isfinite(speed_of_sound_mps))
-    throw Error(fmt::format("SectionRom option speed_of_sound_mps = {}: must be >= 0 (0 = from the model)", speed_of_sound_mps));
+    throw Error(fmt::format("SectionRom option speed_of_sound_mps = {}: must be >= 0 (0 = from the model)",
+                            speed_of_sound_mps));
 }
 
 SectionRom::SectionRom(std::shared_ptr<const ModelTable> model) : SectionRom(std::move(model), Options{}) {}
@@ -35,8 +37,7 @@ SectionRom::SectionRom(std::shared_ptr<const ModelTable> model, Options options)
   const auto& d = model_->data();
   b_ = opt_.semichord_m > 0 ? opt_.semichord_m : 0.5 * d.chord_m;
   a_ = opt_.speed_of_sound_mps > 0 ? opt_.speed_of_sound_mps : d.speed_of_sound_mps;
-  if (!(b_ > 0) || !std::isfinite(b_))
-    throw Error("SectionRom: the model has no chord_m; set Options::semichord_m");
+  if (!(b_ > 0) || !std::isfinite(b_)) throw Error("SectionRom: the model has no chord_m; set Options::semichord_m");
   if (!(a_ > 0) || !std::isfinite(a_))
     throw Error("SectionRom: the model has no speed_of_sound_mps; set Options::speed_of_sound_mps");
   nL_ = model_->n_loads();
@@ -89,8 +90,8 @@ SectionRom::SectionRom(std::shared_ptr<const ModelTable> model, Options options)
 void SectionRom::check_inputs(const SectionInputs& in) const {
   if (!std::isfinite(in.U) || !(in.U > 0))
     throw InputError("", "SectionRom inputs: U", fmt::format("freestream speed {} m/s must be finite and > 0", in.U));
-  if (!std::isfinite(in.alpha) || !std::isfinite(in.alphadot) || !std::isfinite(in.hdot) ||
-      !std::isfinite(in.delta) || !std::isfinite(in.deltadot))
+  if (!std::isfinite(in.alpha) || !std::isfinite(in.alphadot) || !std::isfinite(in.hdot) || !std::isfinite(in.delta) ||
+      !std::isfinite(in.deltadot))
     throw InputError("", "SectionRom inputs", "alpha, alphadot, hdot, delta and deltadot must be finite");
   constexpr double kMaxMach = 10, kMaxAngle = 1e3, kMaxRate = 1e6;  // angles rad (delta: rad or h/c), rates 1/s
   check_range(in.U, Range::positive(kMaxMach * a_), "", "SectionRom inputs: U", "at most Mach 10");
@@ -107,8 +108,10 @@ namespace {
 void require_finite(std::span<const double> v, const char* what) {
   for (double x : v)
     if (!std::isfinite(x))
-      throw NumericError(fmt::format("SectionRom: the {} overflowed (non-finite) at these inputs; the inputs or the "
-                                     "model's coefficients are out of any physical range", what));
+      throw NumericError(
+          fmt::format("SectionRom: the {} overflowed (non-finite) at these inputs; the inputs or the "
+                      "model's coefficients are out of any physical range",
+                      what));
 }
 }  // namespace
 
@@ -143,10 +146,10 @@ unsigned SectionRom::schedule(const SectionInputs& in, std::span<double> coef) {
   const unsigned f = (g.mach ? kOutOfGridMach : 0u) | (g.alpha ? kOutOfGridAlpha : 0u);
   if (f != 0 && opt_.out_of_grid == OutOfGrid::error) {
     const auto& d = model_->data();
-    throw OutOfGridError(fmt::format("ROM schedule query Mach {:.6g}, alpha {:.6g} deg is outside the model grid "
-                                     "(Mach {:g}..{:g}, alpha {:g}..{:g} deg; out-of-grid policy 'error')",
-                                     mach, alpha_deg, d.mach.front(), d.mach.back(), d.alpha_deg.front(),
-                                     d.alpha_deg.back()));
+    throw OutOfGridError(
+        fmt::format("ROM schedule query Mach {:.6g}, alpha {:.6g} deg is outside the model grid "
+                    "(Mach {:g}..{:g}, alpha {:g}..{:g} deg; out-of-grid policy 'error')",
+                    mach, alpha_deg, d.mach.front(), d.mach.back(), d.alpha_deg.front(), d.alpha_deg.back()));
   }
   return f;
 }
@@ -172,9 +175,10 @@ void SectionRom::output(std::span<const double> x, const SectionInputs& in, std:
     }
     const unsigned fs_flags = fs_flags_;
     if (fs_flags != 0 && opt_.out_of_grid == OutOfGrid::error)
-      throw OutOfGridError(fmt::format("static polar query Mach {:.6g}, alpha {:.6g} deg, delta {:.6g} is outside "
-                                       "the polar grid (out-of-grid policy 'error')",
-                                       mach, alpha_eff * kRadToDeg, delta));
+      throw OutOfGridError(
+          fmt::format("static polar query Mach {:.6g}, alpha {:.6g} deg, delta {:.6g} is outside "
+                      "the polar grid (out-of-grid policy 'error')",
+                      mach, alpha_eff * kRadToDeg, delta));
     flags |= fs_flags;
   }
   const double inv_U = 1.0 / in.U, bU = b_ / in.U;
@@ -306,8 +310,7 @@ void SectionRom::derivatives(std::span<const double> x, const SectionInputs& in,
 void SectionRom::loads(std::span<const double> x, const SectionInputs& in, const SectionAccelerations& acc,
                        SectionLoads& out) {
   check_inputs(in);
-  if (x.size() < n_states())
-    throw Error(fmt::format("SectionRom::loads: state span must hold {} values", n_states()));
+  if (x.size() < n_states()) throw Error(fmt::format("SectionRom::loads: state span must hold {} values", n_states()));
   const unsigned flags = schedule(in, coef_tmp_);
   motions(in, h_);
   motion_rates(in, acc, hdot_);

@@ -43,16 +43,16 @@ cd fundamental(const std::vector<double>& t, const std::vector<double>& f, doubl
 }
 
 struct Harmonic {
-  double k;            // reduced frequency
-  double amp_alpha;    // pitch amplitude, rad (sin)
-  double amp_plunge;   // downward c/4 velocity amplitude / U (cos: W0 contribution U * amp_plunge)
-  double amp_delta;    // microflap amplitude, fraction of c (sin)
+  double k;           // reduced frequency
+  double amp_alpha;   // pitch amplitude, rad (sin)
+  double amp_plunge;  // downward c/4 velocity amplitude / U (cos: W0 contribution U * amp_plunge)
+  double amp_delta;   // microflap amplitude, fraction of c (sin)
 };
 
 // Drive a section with alpha0 + sum of harmonics (rates analytic, accelerations given) and return
 // the time and load samples.
-void drive(SectionRom& rom, double U, double alpha0, double delta0, const std::vector<Harmonic>& hs,
-           double dt, std::size_t n_steps, std::vector<double>& t, std::vector<std::array<double, 4>>& f) {
+void drive(SectionRom& rom, double U, double alpha0, double delta0, const std::vector<Harmonic>& hs, double dt,
+           std::size_t n_steps, std::vector<double>& t, std::vector<std::array<double, 4>>& f) {
   const double b = rom.semichord();
   auto inputs = [&](double time, SectionInputs& in, SectionAccelerations& acc) {
     in = {};
@@ -127,13 +127,13 @@ void check_linearisation(StaticForm form, std::size_t iM, std::size_t iA, Harmon
 }
 
 TEST(RomSection, LinearisationMatchesRogerQNonlinearForm) {
-  check_linearisation(StaticForm::nonlinear, 0, 2, {0.05, 1e-4, 0.0, 0.0});   // pitch, M 0.3, alpha 4
-  check_linearisation(StaticForm::nonlinear, 1, 2, {0.3, 1e-4, 5e-5, 0.0});   // pitch + plunge, M 0.5, alpha 4
-  check_linearisation(StaticForm::nonlinear, 1, 1, {0.12, 0.0, 0.0, 1e-5});   // microflap, M 0.5, alpha 0
+  check_linearisation(StaticForm::nonlinear, 0, 2, {0.05, 1e-4, 0.0, 0.0});  // pitch, M 0.3, alpha 4
+  check_linearisation(StaticForm::nonlinear, 1, 2, {0.3, 1e-4, 5e-5, 0.0});  // pitch + plunge, M 0.5, alpha 4
+  check_linearisation(StaticForm::nonlinear, 1, 1, {0.12, 0.0, 0.0, 1e-5});  // microflap, M 0.5, alpha 0
 }
 
 TEST(RomSection, LinearisationMatchesRogerQLinearForm) {
-  check_linearisation(StaticForm::linear, 0, 1, {0.1, 1e-4, 3e-5, 1e-5});     // M 0.3, alpha 0
+  check_linearisation(StaticForm::linear, 0, 1, {0.1, 1e-4, 3e-5, 1e-5});  // M 0.3, alpha 0
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -143,8 +143,11 @@ constexpr double kSteadyTol = 1e-12;  // absolute (values are O(1))
 
 TEST(RomSection, SteadyInputsReturnStaticPolarsExactly) {
   auto model = std::make_shared<const ModelTable>(romtest::synthetic_model());
-  struct Point { double M, alpha_deg, hdot_over_U, delta; };
-  for (const Point p : {Point{0.3, 4.0, 0.0, 0.0}, Point{0.4137, 2.71, 0.013, 0.0071}, Point{0.5, -3.3, -0.02, 0.019}}) {
+  struct Point {
+    double M, alpha_deg, hdot_over_U, delta;
+  };
+  for (const Point p :
+       {Point{0.3, 4.0, 0.0, 0.0}, Point{0.4137, 2.71, 0.013, 0.0071}, Point{0.5, -3.3, -0.02, 0.019}}) {
     {
       SectionRom rom(model);
       SectionInputs in;
@@ -179,7 +182,8 @@ TEST(RomSection, SteadyNonlinearPolarExactAtPolarNodes) {
     for (std::size_t j = 0; j < s.values.shape[1]; ++j)
       for (std::size_t d = 0; d < s.values.shape[2]; ++d)
         for (std::size_t l = 0; l < s.values.shape[3]; ++l)
-          s.values(i, j, d, l) = std::tanh(0.2 * s.alpha_deg[j] + static_cast<double>(l)) * (1 + s.mach[i]) + 3 * s.delta[d];
+          s.values(i, j, d, l) = std::tanh(0.2 * s.alpha_deg[j] + static_cast<double>(l)) * (1 + s.mach[i]) +
+                                 3 * s.delta[d];
   auto model = std::make_shared<const ModelTable>(md);
   SectionRom rom(model);
   for (std::size_t i = 0; i < 2; ++i)
@@ -274,8 +278,10 @@ TEST(RomSection, TheodorsenMultiHarmonicPitch) {
     SectionRom rom(model, o);
     const double U = 0.3 * 340.0, b = rom.semichord(), alpha0 = 2 * kPi / 180;
     // harmonics at k not used in the fit (odd multiples of 0.01), pitch about c/4
-    const std::vector<Harmonic> hs{{0.03, 1.0 * kPi / 180, 0, 0}, {0.07, 0.6 * kPi / 180, 0, 0},
-                                   {0.13, 0.4 * kPi / 180, 0, 0}, {0.25, 0.2 * kPi / 180, 0, 0}};
+    const std::vector<Harmonic> hs{{0.03, 1.0 * kPi / 180, 0, 0},
+                                   {0.07, 0.6 * kPi / 180, 0, 0},
+                                   {0.13, 0.4 * kPi / 180, 0, 0},
+                                   {0.25, 0.2 * kPi / 180, 0, 0}};
     const double ds = 0.02;  // reduced-time step (semichords)
     const double dt = ds * b / U;
     const std::size_t settle = static_cast<std::size_t>(800 / ds), window = static_cast<std::size_t>(400 / ds);
@@ -314,7 +320,7 @@ constexpr double kDiscretisationTol = 1e-12;  // relative to max |x|: roundoff o
 TEST(RomSection, ExactDiscretisationOfStepResponse) {
   const ModelData md = romtest::synthetic_model({0.07, 0.9});
   const double U = 0.4 * 340, b = 0.5 * md.chord_m;
-  const double dt = 4e-3;  // lam dt = 0.07 .. 0.9 * U/b dt ~ 0.15 .. 2: far from forward-Euler territory
+  const double dt = 4e-3;          // lam dt = 0.07 .. 0.9 * U/b dt ~ 0.15 .. 2: far from forward-Euler territory
   const double alpha_rate = 0.05;  // rad/s during the ramp
   const int n_ramp = 25, n_total = 80;
   const double T = n_ramp * dt;
@@ -470,7 +476,8 @@ TEST(RomSection, ScheduledSlowPoleKeepsStaticMeanInPitch) {
           for (std::size_t h = 0; h < 3; ++h) {
             double& c = md.coefficients(i, j, t, l, h);
             if (t == 0 && (h == 0 || h == 2)) continue;  // polar slopes (replaced by the nonlinear form)
-            c = std::sin(1.0 + 2.0 * static_cast<double>(t) + 0.9 * static_cast<double>(l) + 1.7 * static_cast<double>(h));
+            c = std::sin(1.0 + 2.0 * static_cast<double>(t) + 0.9 * static_cast<double>(l) +
+                         1.7 * static_cast<double>(h));
             // slow pole, W0 and W1 columns: linear in alpha through the grid (PCHIP reproduces it)
             if (t == 2 && h == 0) c += dC_W0 * da;
             if (t == 2 && h == 1) c += dC_W1 * da;
@@ -494,7 +501,7 @@ TEST(RomSection, ScheduledSlowPoleKeepsStaticMeanInPitch) {
   const cd Ci(0, -A);
   const double expected = 0.5 * ((Ci * dC_W0 * std::conj(G * h_W0)).real() + (Ci * dC_W1 * std::conj(G * h_W1)).real());
   const double old_form = -dC_W1 * k * k * A * A / (2 * kGammaSlow);  // input-scheduled form, see above
-  EXPECT_GT(std::abs(old_form), 10 * kMeanOffsetTol);  // the case does separate the two forms
+  EXPECT_GT(std::abs(old_form), 10 * kMeanOffsetTol);                 // the case does separate the two forms
   EXPECT_LT(std::abs(mean - f_static), kMeanOffsetTol) << "mean " << mean << " static " << f_static;
   EXPECT_NEAR(mean - f_static, expected, kRectificationTol);
 }
@@ -533,8 +540,8 @@ TEST(RomSection, OutOfGridClampsAndFlagsOrThrows) {
   auto model = std::make_shared<const ModelTable>(romtest::synthetic_model());
   SectionRom rom(model);
   SectionInputs in;
-  in.U = 0.8 * 340;                 // Mach 0.8 > 0.5
-  in.alpha = 20 * kPi / 180;        // beyond alpha 8 (coefficients) and 9 (polar)
+  in.U = 0.8 * 340;           // Mach 0.8 > 0.5
+  in.alpha = 20 * kPi / 180;  // beyond alpha 8 (coefficients) and 9 (polar)
   rom.reset(in);
   SectionLoads out;
   rom.step(1e-3, in, out);

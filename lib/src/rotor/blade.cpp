@@ -108,7 +108,8 @@ BladeModel::BladeModel(const RotorConfig& cfg, const BladeModes& modes,
   A_vw_ = Eigen::MatrixXd::Zero(nv_, nw_);
   G_.assign(static_cast<std::size_t>(nv_), Eigen::MatrixXd::Zero(nw_, nw_));
   Eigen::VectorXd inv_b4(static_cast<Eigen::Index>(modes.betas.size()));
-  for (std::size_t j = 0; j < modes.betas.size(); ++j) inv_b4[static_cast<Eigen::Index>(j)] = 1 / std::pow(modes.betas[j], 4);
+  for (std::size_t j = 0; j < modes.betas.size(); ++j)
+    inv_b4[static_cast<Eigen::Index>(j)] = 1 / std::pow(modes.betas[j], 4);
   for (std::size_t i = 0; i < gx_.size(); ++i) {
     const double x = gx_[i], w = gw_[i];
     gW_.push_back(modes.flap_shape(x, 0));
@@ -117,13 +118,15 @@ BladeModel::BladeModel(const RotorConfig& cfg, const BladeModes& modes,
     gPhi_.push_back(modes.torsion_shape(x, 0));
     // C_k(x) = int_x^1 V_k = -(sum_j a_jk phi_j'''(x) / beta_j^4) (free tip: phi'''(1) = 0)
     Eigen::VectorXd d3(static_cast<Eigen::Index>(modes.betas.size()));
-    for (std::size_t j = 0; j < modes.betas.size(); ++j) d3[static_cast<Eigen::Index>(j)] = CantileverMode(modes.betas[j]).eval(x, 3);
+    for (std::size_t j = 0; j < modes.betas.size(); ++j)
+      d3[static_cast<Eigen::Index>(j)] = CantileverMode(modes.betas[j]).eval(x, 3);
     const Eigen::VectorXd C = -(modes.lag_coef.transpose() * d3.cwiseProduct(inv_b4));
     precone_w_ -= w * beta_p_ * x * gW_.back();
     int_phi_ += w * gPhi_.back();
     int_xphi_ += w * x * gPhi_.back();
     A_vw_ += w * gV_.back() * gW_.back().transpose();
-    for (int kk = 0; kk < nv_; ++kk) G_[static_cast<std::size_t>(kk)] += w * C[kk] * gWp_.back() * gWp_.back().transpose();
+    for (int kk = 0; kk < nv_; ++kk)
+      G_[static_cast<std::size_t>(kk)] += w * C[kk] * gWp_.back() * gWp_.back().transpose();
   }
   Q_.resize(n);
   delta_.assign(cfg.surfaces.size(), 0.0);

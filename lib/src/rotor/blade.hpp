@@ -15,7 +15,7 @@ struct Station {
   double x = 0, w = 0;  // position / R, quadrature weight
   int surface = -1;     // index into RotorConfig::surfaces, -1 = airfoil table
   std::unique_ptr<SectionRom> rom;
-  std::size_t offset = 0;  // first aero state in y
+  std::size_t offset = 0;         // first aero state in y
   Eigen::VectorXd W, Wp, V, Phi;  // shape values at x
 };
 
@@ -56,11 +56,11 @@ class BladeModel {
   std::size_t n_states_ = 0;
   std::vector<Station> st_;
   double rho_ = 0, omega_r_ = 0, omega_ = 0, beta_p_ = 0, twist_ = 0, semichord_ = 0, zeta_ = 0;
-  Eigen::VectorXd omega2_, damp_;     // per mode
-  Eigen::VectorXd precone_w_;          // -beta_p int x W
-  Eigen::VectorXd int_phi_, int_xphi_; // int Phi, int x Phi
-  Eigen::MatrixXd A_vw_;               // int V_k W_j
-  std::vector<Eigen::MatrixXd> G_;     // G_[k](i, j) = int W_i' W_j' C_k, C_k(s) = int_s^1 V_k
+  Eigen::VectorXd omega2_, damp_;       // per mode
+  Eigen::VectorXd precone_w_;           // -beta_p int x W
+  Eigen::VectorXd int_phi_, int_xphi_;  // int Phi, int x Phi
+  Eigen::MatrixXd A_vw_;                // int V_k W_j
+  std::vector<Eigen::MatrixXd> G_;      // G_[k](i, j) = int W_i' W_j' C_k, C_k(s) = int_s^1 V_k
   // structural grid for the root loads
   std::vector<double> gx_, gw_;
   std::vector<Eigen::VectorXd> gW_, gWp_, gV_, gPhi_;

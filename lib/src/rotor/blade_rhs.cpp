@@ -81,8 +81,9 @@ void BladeModel::rhs(const State& y, State& dy, double psi, Record* rec) {
     const auto& sf = cfg_.surfaces[k];
     delta_[k] = sf.deflection(psi);
     double dd = 0;
-    for (int h = 0; h < 4; ++h) dd += (h + 2) * (-sf.cos_n[static_cast<std::size_t>(h)] * std::sin((h + 2) * psi) +
-                                                 sf.sin_n[static_cast<std::size_t>(h)] * std::cos((h + 2) * psi));
+    for (int h = 0; h < 4; ++h)
+      dd += (h + 2) * (-sf.cos_n[static_cast<std::size_t>(h)] * std::sin((h + 2) * psi) +
+                       sf.sin_n[static_cast<std::size_t>(h)] * std::cos((h + 2) * psi));
     deltadot_[k] = dd;
   }
   for (std::size_t i = 0; i < st_.size(); ++i) station_loads(st_[i], y, dy, az, Q_, rec, i);
@@ -98,7 +99,8 @@ void BladeModel::rhs(const State& y, State& dy, double psi, Record* rec) {
   const double c = az.c, sn = az.s;
   const double cyc = t_.theta1c * c + t_.theta1s * sn;
   const auto& S = cfg_.structure;
-  Q_.tail(nf_) -= (S.I_MB3 - S.I_MB2) * ((t_.theta0 + cyc) * int_phi_ + twist_ * int_xphi_) - (S.I_MB2 + S.I_MB3) * cyc * int_phi_;
+  Q_.tail(nf_) -= (S.I_MB3 - S.I_MB2) * ((t_.theta0 + cyc) * int_phi_ + twist_ * int_xphi_) -
+                  (S.I_MB2 + S.I_MB3) * cyc * int_phi_;
   for (Eigen::Index k = 0; k < n; ++k) {
     dy[static_cast<std::size_t>(k)] = qd[k];
     dy[static_cast<std::size_t>(n + k)] = Q_[k] - damp_[k] * qd[k] - omega2_[k] * q[k];
@@ -128,7 +130,8 @@ Loads6 BladeModel::root_loads(const State& y, double psi, const Record& rec) con
   for (std::size_t i = 0; i < gx_.size(); ++i) {
     const double x = gx_[i], w = gw_[i];
     const double wv = gW_[i].dot(q.head(nw_)), wa = gW_[i].dot(qdd.head(nw_));
-    const double v = gV_[i].dot(q.segment(nw_, nv_)), vd = gV_[i].dot(qd.segment(nw_, nv_)), va = gV_[i].dot(qdd.segment(nw_, nv_));
+    const double v = gV_[i].dot(q.segment(nw_, nv_)), vd = gV_[i].dot(qd.segment(nw_, nv_)),
+                 va = gV_[i].dot(qdd.segment(nw_, nv_));
     const double g = (beta_p_ + gWp_[i].dot(q.head(nw_))) * gWp_[i].dot(qd.head(nw_));  // Coriolis integrand
     const double ph = gPhi_[i].dot(q.tail(nf_)), pha = gPhi_[i].dot(qdd.tail(nf_));
     const double th = t_.theta0 + twist_ * x + cyc;

@@ -17,7 +17,8 @@ namespace aerorom {
 double ControlSurface::deflection(double psi) const {
   double d = offset;
   for (int h = 0; h < 4; ++h)
-    d += cos_n[static_cast<std::size_t>(h)] * std::cos((h + 2) * psi) + sin_n[static_cast<std::size_t>(h)] * std::sin((h + 2) * psi);
+    d += cos_n[static_cast<std::size_t>(h)] * std::cos((h + 2) * psi) +
+         sin_n[static_cast<std::size_t>(h)] * std::sin((h + 2) * psi);
   return d;
 }
 
@@ -32,7 +33,8 @@ void RotorConfig::validate() const {
   range(radius_m, 0.1, 100, "rotor.radius_m");
   range(rpm, 1, 1e5, "rotor.rpm");
   range(blade_mass_kg, 1e-3, 1e5, "rotor.blade_mass_kg");
-  if (blades < 2 || blades > 12) throw Error(fmt::format("rotor config: rotor.blades must be in [2, 12] (got {})", blades));
+  if (blades < 2 || blades > 12)
+    throw Error(fmt::format("rotor config: rotor.blades must be in [2, 12] (got {})", blades));
   range(chord, 1e-3, 0.5, "rotor.chord");
   range(precone_deg, -10, 10, "rotor.precone_deg");
   range(twist_deg, -30, 30, "rotor.twist_deg");
@@ -41,7 +43,8 @@ void RotorConfig::validate() const {
   range(solidity, 1e-3, 0.5, "rotor.solidity");
   const double s = blades * chord / std::numbers::pi;
   if (std::abs(s - solidity) > 0.01 * solidity)
-    throw Error(fmt::format("rotor config: rotor.solidity {} differs from Nb c / (pi R) = {:.5f} by more than 1 %", solidity, s));
+    throw Error(fmt::format("rotor config: rotor.solidity {} differs from Nb c / (pi R) = {:.5f} by more than 1 %",
+                            solidity, s));
   range(root_cutout, 0.05, 0.9, "rotor.root_cutout");
   range(max_segment, 0.01, 1, "rotor.max_segment");
   if (gauss_points < 1 || gauss_points > 8) throw Error("rotor config: rotor.gauss_points must be in [1, 8]");
@@ -54,7 +57,8 @@ void RotorConfig::validate() const {
   range(tail_radius, 0.01, 1, "helicopter.tail_radius");
   range(tail_solidity, 1e-3, 0.5, "helicopter.tail_solidity");
   range(tail_tip_speed, 0.1, 2, "helicopter.tail_tip_speed");
-  if (!tables.count(airfoil_table)) throw Error(fmt::format("rotor config: airfoil_table '{}' is not in tables", airfoil_table));
+  if (!tables.count(airfoil_table))
+    throw Error(fmt::format("rotor config: airfoil_table '{}' is not in tables", airfoil_table));
   for (const auto& [k, t] : tables)
     if (t.table.empty() == t.case_manifest.empty())
       throw Error(fmt::format("rotor config: tables.{} needs exactly one of \"table\" or \"case\"", k));
@@ -125,23 +129,42 @@ RotorConfig read_rotor_config(const std::string& path) {
   get(j, "name", c.name, path, "");
   const nlohmann::json empty = nlohmann::json::object();
   const auto& r = j.value("rotor", empty);
-  for (auto [k, v] : {std::pair{"radius_m", &c.radius_m}, {"rpm", &c.rpm}, {"blade_mass_kg", &c.blade_mass_kg},
-                      {"chord", &c.chord}, {"precone_deg", &c.precone_deg}, {"twist_deg", &c.twist_deg},
-                      {"lock", &c.lock}, {"lift_slope", &c.lift_slope}, {"solidity", &c.solidity},
-                      {"root_cutout", &c.root_cutout}, {"max_segment", &c.max_segment}})
+  for (auto [k, v] : {std::pair{"radius_m", &c.radius_m},
+                      {"rpm", &c.rpm},
+                      {"blade_mass_kg", &c.blade_mass_kg},
+                      {"chord", &c.chord},
+                      {"precone_deg", &c.precone_deg},
+                      {"twist_deg", &c.twist_deg},
+                      {"lock", &c.lock},
+                      {"lift_slope", &c.lift_slope},
+                      {"solidity", &c.solidity},
+                      {"root_cutout", &c.root_cutout},
+                      {"max_segment", &c.max_segment}})
     get(r, k, *v, path, "rotor");
   get(r, "blades", c.blades, path, "rotor");
   get(r, "gauss_points", c.gauss_points, path, "rotor");
   const auto& b = j.value("blade", empty);
   auto& s = c.structure;
-  for (auto [k, v] : {std::pair{"EI_flap", &s.EI_flap}, {"EI_lag", &s.EI_lag}, {"GJ", &s.GJ}, {"I_MB2", &s.I_MB2},
-                      {"I_MB3", &s.I_MB3}, {"offset", &s.offset}, {"damping_ratio", &s.damping_ratio}})
+  for (auto [k, v] : {std::pair{"EI_flap", &s.EI_flap},
+                      {"EI_lag", &s.EI_lag},
+                      {"GJ", &s.GJ},
+                      {"I_MB2", &s.I_MB2},
+                      {"I_MB3", &s.I_MB3},
+                      {"offset", &s.offset},
+                      {"damping_ratio", &s.damping_ratio}})
     get(b, k, *v, path, "blade");
   get(b, "basis", s.basis, path, "blade");
   const auto& h = j.value("helicopter", empty);
-  for (auto [k, v] : {std::pair{"CW", &c.CW}, {"f_cdf", &c.f_cdf}, {"X_FA", &c.X_FA}, {"Z_FA", &c.Z_FA},
-                      {"X_FC", &c.X_FC}, {"Z_FC", &c.Z_FC}, {"X_t", &c.X_t}, {"Z_t", &c.Z_t},
-                      {"tail_radius", &c.tail_radius}, {"tail_solidity", &c.tail_solidity},
+  for (auto [k, v] : {std::pair{"CW", &c.CW},
+                      {"f_cdf", &c.f_cdf},
+                      {"X_FA", &c.X_FA},
+                      {"Z_FA", &c.Z_FA},
+                      {"X_FC", &c.X_FC},
+                      {"Z_FC", &c.Z_FC},
+                      {"X_t", &c.X_t},
+                      {"Z_t", &c.Z_t},
+                      {"tail_radius", &c.tail_radius},
+                      {"tail_solidity", &c.tail_solidity},
                       {"tail_tip_speed", &c.tail_tip_speed}})
     get(h, k, *v, path, "helicopter");
   if (!j.contains("tables") || !j["tables"].is_object()) throw InputError(path, "tables", "is required (an object)");

@@ -55,14 +55,15 @@ std::vector<rotor::SurfaceLimits> control_limits(const RotorConfig& cfg,
   for (std::size_t i = 0; i < cfg.surfaces.size(); ++i) {
     const auto& sf = cfg.surfaces[i];
     const auto it = tables.find(sf.table);
-    if (it == tables.end() || !it->second) throw Error(fmt::format("control: surfaces[{}].table '{}' is not loaded", i, sf.table));
+    if (it == tables.end() || !it->second)
+      throw Error(fmt::format("control: surfaces[{}].table '{}' is not loaded", i, sf.table));
     const ControlSurfaceType kind = it->second->data().control_surface;
-    if (kind == ControlSurfaceType::microflap)
-      out.push_back(rotor::SurfaceLimits::microflap(limits.microflap_height));
+    if (kind == ControlSurfaceType::microflap) out.push_back(rotor::SurfaceLimits::microflap(limits.microflap_height));
     else if (kind == ControlSurfaceType::plain_flap)
       out.push_back(rotor::SurfaceLimits::symmetric(limits.plain_flap_limit_deg * kDeg));
     else
-      throw Error(fmt::format("control: surfaces[{}] ('{}'): its table has no control surface (kind '{}')", i, sf.name, name(kind)));
+      throw Error(fmt::format("control: surfaces[{}] ('{}'): its table has no control surface (kind '{}')", i, sf.name,
+                              name(kind)));
   }
   if (out.empty()) throw Error("control: the rotor config has no control surface");
   return out;
@@ -81,12 +82,13 @@ void check_phase_sweep(const RotorConfig& cfg, const std::map<std::string, std::
   const auto lim = control_limits(cfg, tables, sw.limits);
   for (std::size_t i = 0; i < lim.size(); ++i)  // the sweep's deflection spans [0, 2 A]
     if (2 * sw.amplitude > lim[i].offset + lim[i].authority + 1e-15 || lim[i].offset - lim[i].authority > 1e-15)
-      throw Error(fmt::format("phase sweep: amplitude {} gives deflections [0, {}] outside the range [{}, {}] of surfaces[{}]",
-                              sw.amplitude, 2 * sw.amplitude, lim[i].offset - lim[i].authority,
-                              lim[i].offset + lim[i].authority, i));
+      throw Error(fmt::format(
+          "phase sweep: amplitude {} gives deflections [0, {}] outside the range [{}, {}] of surfaces[{}]",
+          sw.amplitude, 2 * sw.amplitude, lim[i].offset - lim[i].authority, lim[i].offset + lim[i].authority, i));
 }
 
-PhaseSweepSummary phase_sweep(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
+PhaseSweepSummary phase_sweep(const RotorConfig& cfg,
+                              const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
                               const RotorOptions& o, const PhaseSweepOptions& sw, const RotorSolution& baseline,
                               const RotorWarmStart& start) {
   check_phase_sweep(cfg, tables, sw);
@@ -125,8 +127,8 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg, const std::map<std::string
   auto reduction = [&](const RotorVibration& v) { return F0 > 0 ? 100 * (1 - v.hub[2].amplitude() / F0) : 0.0; };
   s.offset = solve(0, 0);
   if (sw.log)
-    sw.log(fmt::format("sweep 1/{}: constant deflection {:.4g}: F_HZ{} {:.4e} ({:+.1f} %)", total, sw.amplitude, cfg.blades,
-                       s.offset.hub[2].amplitude(), -reduction(s.offset)));
+    sw.log(fmt::format("sweep 1/{}: constant deflection {:.4g}: F_HZ{} {:.4e} ({:+.1f} %)", total, sw.amplitude,
+                       cfg.blades, s.offset.hub[2].amplitude(), -reduction(s.offset)));
   for (int n : sw.harmonics) {
     PhaseSweepSummary::Best best{n, 0, 0, 0};
     for (double p : phases) {
@@ -136,14 +138,17 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg, const std::map<std::string
         best = {n, p, pt.v.hub[2].amplitude(), pt.reduction_pct};
       s.points.push_back(pt);
       if (sw.log)
-        sw.log(fmt::format("sweep {}/{}: {}/rev, phi_c {:5.1f} deg: F_HZ{} {:.4e} ({:+.1f} %){}", s.points.size() + 1, total, n,
-                           p, cfg.blades, pt.v.hub[2].amplitude(), -pt.reduction_pct, pt.v.converged ? "" : ", NOT trimmed"));
+        sw.log(fmt::format("sweep {}/{}: {}/rev, phi_c {:5.1f} deg: F_HZ{} {:.4e} ({:+.1f} %){}", s.points.size() + 1,
+                           total, n, p, cfg.blades, pt.v.hub[2].amplitude(), -pt.reduction_pct,
+                           pt.v.converged ? "" : ", NOT trimmed"));
     }
     s.best.push_back(best);
   }
   s.seconds = seconds_since(t0);
   std::string best_text;
-  for (const auto& b : s.best) best_text += fmt::format("{}{}/rev {:.1f} % at {:g} deg", best_text.empty() ? "" : ", ", b.n, b.reduction_pct, b.phase_deg);
+  for (const auto& b : s.best)
+    best_text += fmt::format("{}{}/rev {:.1f} % at {:g} deg", best_text.empty() ? "" : ", ", b.n, b.reduction_pct,
+                             b.phase_deg);
   s.status = s.untrimmed > 0 ? Status::warning : Status::ok;
   s.message = fmt::format("phase sweep, A = {:g}: largest F_HZ{} reduction {}; {} solves in {:.1f} s{}", sw.amplitude,
                           cfg.blades, best_text, s.solves, s.seconds,
@@ -170,19 +175,22 @@ Eigen::VectorXd hhc_input_weights(const rotor::HhcInputs& in, double weight, dou
 void RotorHhcOptions::validate() const {
   check_harmonics(harmonics, "rotor HHC");
   check(relaxation, 0, 1, true, "rotor HHC", "relaxation");
-  if (max_updates < 1 || max_updates > 100) throw Error(fmt::format("rotor HHC: max_updates must be in [1, 100] (got {})", max_updates));
+  if (max_updates < 1 || max_updates > 100)
+    throw Error(fmt::format("rotor HHC: max_updates must be in [1, 100] (got {})", max_updates));
   check(j_tolerance, 0, 0.5, true, "rotor HHC", "j_tolerance");
   check(perturbation, 0, 1, true, "rotor HHC", "perturbation");
   if (reidentify_every < 0 || reidentify_every > 100)
     throw Error(fmt::format("rotor HHC: reidentify_every must be in [0, 100] (got {})", reidentify_every));
   if (!std::isfinite(input_weight) || input_weight > 1e6)
-    throw Error(fmt::format("rotor HHC: input_weight must be finite and at most 1e6 (negative: automatic; got {})", input_weight));
+    throw Error(fmt::format("rotor HHC: input_weight must be finite and at most 1e6 (negative: automatic; got {})",
+                            input_weight));
   limits.validate();
 }
 
 namespace {
 // The surfaces deflected by the HHC inputs u (offset + harmonics of `in`).
-std::vector<ControlSurface> with_inputs(std::vector<ControlSurface> c, const rotor::HhcInputs& in, const Eigen::VectorXd& u) {
+std::vector<ControlSurface> with_inputs(std::vector<ControlSurface> c, const rotor::HhcInputs& in,
+                                        const Eigen::VectorXd& u) {
   for (std::size_t s = 0; s < c.size(); ++s) {
     auto& sf = c[s];
     const int si = static_cast<int>(s);
@@ -199,9 +207,9 @@ std::vector<ControlSurface> with_inputs(std::vector<ControlSurface> c, const rot
 }
 }  // namespace
 
-RotorHhcSummary rotor_hhc(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
-                          const RotorOptions& o, const RotorHhcOptions& ho, const RotorSolution& baseline,
-                          const RotorWarmStart& start) {
+RotorHhcSummary rotor_hhc(const RotorConfig& cfg,
+                          const std::map<std::string, std::shared_ptr<const ModelTable>>& tables, const RotorOptions& o,
+                          const RotorHhcOptions& ho, const RotorSolution& baseline, const RotorWarmStart& start) {
   ho.validate();
   const auto t0 = std::chrono::steady_clock::now();
   RotorHhcSummary s;

@@ -55,17 +55,22 @@ std::string PhaseSweepSummary::json() const {
   nlohmann::json best_j = nlohmann::json::array();
   for (const auto& b : best)
     best_j.push_back({{"n", b.n}, {"phase_deg", b.phase_deg}, {"FHZ4", b.FHZ4}, {"reduction_pct", b.reduction_pct}});
-  return nlohmann::json{{"status", std::string(name(status))},
-          {"message", message},
-          {"amplitude", amplitude},
-          {"phase_step_deg", phase_step_deg},
-          {"baseline", {{"FHZ4", baseline.hub[2].amplitude()}, {"J", baseline.J}, {"hub", hub_json(baseline, blades, force_unit_N, moment_unit_Nm)}}},
-          {"offset", {{"FHZ4", offset.hub[2].amplitude()}, {"J", offset.J}, {"trimmed", offset.converged}}},
-          {"points", pts},
-          {"best", best_j},
-          {"solves", solves},
-          {"untrimmed", untrimmed},
-          {"seconds", seconds}}.dump();
+  return nlohmann::json{
+      {"status", std::string(name(status))},
+      {"message", message},
+      {"amplitude", amplitude},
+      {"phase_step_deg", phase_step_deg},
+      {"baseline",
+       {{"FHZ4", baseline.hub[2].amplitude()},
+        {"J", baseline.J},
+        {"hub", hub_json(baseline, blades, force_unit_N, moment_unit_Nm)}}},
+      {"offset", {{"FHZ4", offset.hub[2].amplitude()}, {"J", offset.J}, {"trimmed", offset.converged}}},
+      {"points", pts},
+      {"best", best_j},
+      {"solves", solves},
+      {"untrimmed", untrimmed},
+      {"seconds", seconds}}
+      .dump();
 }
 
 std::string RotorHhcSummary::json() const {
@@ -97,27 +102,28 @@ std::string RotorHhcSummary::json() const {
                    {"authority", inputs.surfaces[i].authority},
                    {"peak", rotor::hhc_peak(inputs, u, static_cast<int>(i))}});
   return nlohmann::json{{"status", std::string(name(loop.status))},
-          {"message", loop.message},
-          {"law", loop.law == rotor::HhcLaw::classical ? "classical" : "relaxed"},
-          {"J_baseline", loop.J_baseline()},
-          {"J_controlled", loop.J_final()},
-          {"reduction_pct", loop.reduction_pct()},
-          {"J_undeflected", J_undeflected},
-          {"input_weight", input_weight},
-          {"input_weight_requested", input_weight_requested},
-          {"J", loop.J},
-          {"updates", loop.updates},
-          {"converged", loop.converged},
-          {"evaluations", loop.evaluations},
-          {"identifications", loop.identifications},
-          {"untrimmed", untrimmed},
-          {"seconds", seconds},
-          {"inputs", inputs_j},
-          {"limits", lim},
-          {"saturated", loop.saturated()},
-          {"saturation_events", sat},
-          {"hub_baseline", hub_json(updates.front(), blades, force_unit_N, moment_unit_Nm)},
-          {"hub_controlled", hub_json(updates.back(), blades, force_unit_N, moment_unit_Nm)}}.dump();
+                        {"message", loop.message},
+                        {"law", loop.law == rotor::HhcLaw::classical ? "classical" : "relaxed"},
+                        {"J_baseline", loop.J_baseline()},
+                        {"J_controlled", loop.J_final()},
+                        {"reduction_pct", loop.reduction_pct()},
+                        {"J_undeflected", J_undeflected},
+                        {"input_weight", input_weight},
+                        {"input_weight_requested", input_weight_requested},
+                        {"J", loop.J},
+                        {"updates", loop.updates},
+                        {"converged", loop.converged},
+                        {"evaluations", loop.evaluations},
+                        {"identifications", loop.identifications},
+                        {"untrimmed", untrimmed},
+                        {"seconds", seconds},
+                        {"inputs", inputs_j},
+                        {"limits", lim},
+                        {"saturated", loop.saturated()},
+                        {"saturation_events", sat},
+                        {"hub_baseline", hub_json(updates.front(), blades, force_unit_N, moment_unit_Nm)},
+                        {"hub_controlled", hub_json(updates.back(), blades, force_unit_N, moment_unit_Nm)}}
+      .dump();
 }
 
 void write_sweep_csv(const PhaseSweepSummary& s, const std::string& dir) {
@@ -154,15 +160,15 @@ void write_hhc_csv(const RotorHhcSummary& s, const std::string& dir) {
   for (int sf = 0; sf < ns; ++sf)
     for (int h = 0; h < nh; ++h) {
       const auto c = rotor::hhc_harmonic(s.inputs, u, sf, h);
-      o += fmt::format("{},{},{:.8e},{:.8e},{:.8e},{:.4f}\n", sf + 1, c.n, c.c, c.s,
-                       c.amplitude, c.phase_deg);
+      o += fmt::format("{},{},{:.8e},{:.8e},{:.8e},{:.4f}\n", sf + 1, c.n, c.c, c.s, c.amplitude, c.phase_deg);
     }
   write_text_safely((d / "hhc_inputs.csv").string(), o);
   o = "load,baseline,controlled,baseline_SI,controlled_SI,unit_SI\n";
   for (std::size_t i = 0; i < 6; ++i) {
     const double unit = i < 3 ? s.force_unit_N : s.moment_unit_Nm;
     const double a = s.updates.front().hub[i].amplitude(), b = s.updates.back().hub[i].amplitude();
-    o += fmt::format("{}{},{:.8e},{:.8e},{:.6g},{:.6g},{}\n", kLoad[i], s.blades, a, b, a * unit, b * unit, i < 3 ? "N" : "N m");
+    o += fmt::format("{}{},{:.8e},{:.8e},{:.6g},{:.6g},{}\n", kLoad[i], s.blades, a, b, a * unit, b * unit,
+                     i < 3 ? "N" : "N m");
   }
   write_text_safely((d / "hhc_hub.csv").string(), o);
   o = "psi_deg";
@@ -170,7 +176,8 @@ void write_hhc_csv(const RotorHhcSummary& s, const std::string& dir) {
   o += "\n";
   for (int k = 0; k <= 360; ++k) {
     o += fmt::format("{}", k);
-    for (int sf = 0; sf < ns; ++sf) o += fmt::format(",{:.8e}", rotor::hhc_deflection(s.inputs, u, sf, k * std::numbers::pi / 180));
+    for (int sf = 0; sf < ns; ++sf)
+      o += fmt::format(",{:.8e}", rotor::hhc_deflection(s.inputs, u, sf, k * std::numbers::pi / 180));
     o += "\n";
   }
   write_text_safely((d / "hhc_deflection.csv").string(), o);

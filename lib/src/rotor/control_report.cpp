@@ -35,8 +35,8 @@ void sweep_plot(const PhaseSweepSummary& s, const fs::path& out, report::PlotScr
       }
     if (first) d += fmt::format("360 {}\n", num(first->v.hub[2].amplitude() * s.force_unit_N));  // periodic in phi_c
     d += "\n\n";
-    plot += fmt::format("{}'data/sweep.dat' index {} using 1:2 with linespoints lw 2 title '{}/rev'", block ? ", " : "", block,
-                        b.n);
+    plot += fmt::format("{}'data/sweep.dat' index {} using 1:2 with linespoints lw 2 title '{}/rev'", block ? ", " : "",
+                        block, b.n);
     ++block;
   }
   write_text_safely((out / "data" / "sweep.dat").string(), d);
@@ -54,10 +54,11 @@ void hhc_plots(const RotorHhcSummary& s, const fs::path& out, report::PlotScript
                      num(s.updates.back().hub[i].amplitude()));
   write_text_safely((out / "data" / "hub.dat").string(), d);
   ps.add("hub_bars", 800, 480,
-         fmt::format("set style data histogram\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
-                     "set ylabel '{0}/rev amplitude (non-dimensional)'\nset yrange [0:*]\nset grid ytics\nset key top right\n"
-                     "plot 'data/hub.dat' using 2:xtic(1) title 'baseline', '' using 3 title 'controlled'\n",
-                     s.blades));
+         fmt::format(
+             "set style data histogram\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
+             "set ylabel '{0}/rev amplitude (non-dimensional)'\nset yrange [0:*]\nset grid ytics\nset key top right\n"
+             "plot 'data/hub.dat' using 2:xtic(1) title 'baseline', '' using 3 title 'controlled'\n",
+             s.blades));
   d.clear();
   const auto& u = s.loop.u.back();
   for (int k = 0; k <= 360; ++k) {
@@ -71,17 +72,19 @@ void hhc_plots(const RotorHhcSummary& s, const fs::path& out, report::PlotScript
   write_text_safely((out / "data" / "deflection.dat").string(), d);
   std::string plot;
   for (std::size_t sf = 0; sf < s.surfaces.size(); ++sf)
-    plot += fmt::format("{}'data/deflection.dat' using 1:{} with lines lw 2 title {}", sf ? ", " : "", sf + 2,
-                        gnuplot_label(s.surfaces[sf] + (s.kinds[sf] == ControlSurfaceType::microflap ? " (% c)" : " (deg)")));
+    plot += fmt::format(
+        "{}'data/deflection.dat' using 1:{} with lines lw 2 title {}", sf ? ", " : "", sf + 2,
+        gnuplot_label(s.surfaces[sf] + (s.kinds[sf] == ControlSurfaceType::microflap ? " (% c)" : " (deg)")));
   for (std::size_t sf = 0; sf < s.surfaces.size(); ++sf) {  // the device range of each surface
     const auto& l = s.inputs.surfaces[sf];
     const double unit = s.kinds[sf] == ControlSurfaceType::microflap ? 100 : 180 / std::numbers::pi;
     for (double v : {l.offset - l.authority, l.offset + l.authority})
-      plot += fmt::format(", {} with lines dt 2 lc rgb 'black' {}", num(v * unit), v == l.offset - l.authority && sf == 0
-                                                                                   ? "title 'range'" : "notitle");
+      plot += fmt::format(", {} with lines dt 2 lc rgb 'black' {}", num(v * unit),
+                          v == l.offset - l.authority && sf == 0 ? "title 'range'" : "notitle");
   }
   ps.add("deflection", 900, 480,
-         fmt::format("set xlabel 'azimuth psi (deg)'\nset xrange [0:360]\nset xtics 45\nset ylabel 'deflection'\nset grid\nset offsets 0, 0, graph 0.04, graph 0.04\n"
+         fmt::format("set xlabel 'azimuth psi (deg)'\nset xrange [0:360]\nset xtics 45\nset ylabel 'deflection'\nset "
+                     "grid\nset offsets 0, 0, graph 0.04, graph 0.04\n"
                      "set key outside right\nplot {}\n",
                      plot));
   d.clear();
@@ -93,34 +96,38 @@ void hhc_plots(const RotorHhcSummary& s, const fs::path& out, report::PlotScript
 }
 
 std::string sweep_html(const PhaseSweepSummary& s, const std::string& ext) {
-  std::string h = fmt::format("<h2>Open-loop phase sweep</h2>\n<p>delta = A [1 - cos(n psi + phi_c)], A = {:g}; {}</p>\n",
-                              s.amplitude, html_escape(s.message));
+  std::string h = fmt::format(
+      "<h2>Open-loop phase sweep</h2>\n<p>delta = A [1 - cos(n psi + phi_c)], A = {:g}; {}</p>\n", s.amplitude,
+      html_escape(s.message));
   report::html_figure(h, "plots/sweep", ext, fmt::format("F_HZ{} against phi_c per harmonic", s.blades), 900);
-  h += fmt::format("<table>\n<tr><th>harmonic</th><th>best phi_c (deg)</th><th>F_HZ{0}</th><th>F_HZ{0} (N)</th>"
-                   "<th>reduction (%)</th></tr>\n",
-                   s.blades);
+  h += fmt::format(
+      "<table>\n<tr><th>harmonic</th><th>best phi_c (deg)</th><th>F_HZ{0}</th><th>F_HZ{0} (N)</th>"
+      "<th>reduction (%)</th></tr>\n",
+      s.blades);
   h += fmt::format("<tr><td>baseline</td><td></td><td>{:.4e}</td><td>{:.2f}</td><td></td></tr>\n",
                    s.baseline.hub[2].amplitude(), s.baseline.hub[2].amplitude() * s.force_unit_N);
   for (const auto& b : s.best)
-    h += fmt::format("<tr><td>{}/rev</td><td>{:g}</td><td>{:.4e}</td><td>{:.2f}</td><td>{:.1f}</td></tr>\n", b.n, b.phase_deg,
-                     b.FHZ4, b.FHZ4 * s.force_unit_N, b.reduction_pct);
+    h += fmt::format("<tr><td>{}/rev</td><td>{:g}</td><td>{:.4e}</td><td>{:.2f}</td><td>{:.1f}</td></tr>\n", b.n,
+                     b.phase_deg, b.FHZ4, b.FHZ4 * s.force_unit_N, b.reduction_pct);
   return h + "</table>\n";
 }
 
 std::string hhc_html(const RotorHhcSummary& s, const std::string& ext) {
-  std::string h = fmt::format("<h2>Closed-loop HHC</h2>\n<p>{}</p>\n<p>J baseline {:.4e} (surfaces at their offsets; "
-                              "undeflected {:.4e}), controlled {:.4e}: <b>{:.1f} % reduction</b>.</p>\n",
-                              html_escape(s.loop.message), s.loop.J_baseline(), s.J_undeflected, s.loop.J_final(),
-                              s.loop.reduction_pct());
+  std::string h = fmt::format(
+      "<h2>Closed-loop HHC</h2>\n<p>{}</p>\n<p>J baseline {:.4e} (surfaces at their offsets; "
+      "undeflected {:.4e}), controlled {:.4e}: <b>{:.1f} % reduction</b>.</p>\n",
+      html_escape(s.loop.message), s.loop.J_baseline(), s.J_undeflected, s.loop.J_final(), s.loop.reduction_pct());
   report::html_figure(h, "plots/hub_bars", ext, fmt::format("baseline vs controlled {}/rev hub loads", s.blades), 800);
   report::html_figure(h, "plots/deflection", ext, "deflection over one revolution (controlled)", 900);
   report::html_figure(h, "plots/J", ext, "J per update", 700);
-  h += "<table>\n<tr><th>surface</th><th>harmonic</th><th>cos</th><th>sin</th><th>amplitude</th><th>phase (deg)</th></tr>\n";
+  h += "<table>\n<tr><th>surface</th><th>harmonic</th><th>cos</th><th>sin</th><th>amplitude</th><th>phase "
+       "(deg)</th></tr>\n";
   for (std::size_t sf = 0; sf < s.surfaces.size(); ++sf)
     for (std::size_t k = 0; k < s.inputs.harmonics.size(); ++k) {
       const auto c = rotor::hhc_harmonic(s.inputs, s.loop.u.back(), static_cast<int>(sf), static_cast<int>(k));
-      h += fmt::format("<tr><td>{}</td><td>{}/rev</td><td>{:.4e}</td><td>{:.4e}</td><td>{:.4e}</td><td>{:.1f}</td></tr>\n",
-                       html_escape(s.surfaces[sf]), c.n, c.c, c.s, c.amplitude, c.phase_deg);
+      h += fmt::format(
+          "<tr><td>{}</td><td>{}/rev</td><td>{:.4e}</td><td>{:.4e}</td><td>{:.4e}</td><td>{:.1f}</td></tr>\n",
+          html_escape(s.surfaces[sf]), c.n, c.c, c.s, c.amplitude, c.phase_deg);
     }
   h += "</table>\n";
   if (s.loop.clips.empty()) return h + "<p>No input saturated.</p>\n";

@@ -73,7 +73,7 @@ TEST(ControlInputWeight, AutomaticRuleAndOverride) {
   dual.surfaces = {SurfaceLimits::microflap(0.015), SurfaceLimits::microflap(0.015)};
   ASSERT_EQ(dual.size(), 16);
   const double automatic = RotorHhcOptions{}.input_weight;
-  ASSERT_LT(automatic, 0);  // the default is the automatic choice
+  ASSERT_LT(automatic, 0);            // the default is the automatic choice
   EXPECT_EQ(kAutoInputWeight, 1e-4);  // the documented value (README rotor section)
   EXPECT_EQ(hhc_input_weight(automatic, dual.size()), 1e-4);
   EXPECT_EQ(hhc_input_weight(automatic, 14), 1e-4);

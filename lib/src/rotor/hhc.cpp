@@ -28,12 +28,15 @@ bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
 
 /// Q or R as a full matrix of size n: empty -> identity (Q) or zero (R); vector -> diagonal.
 Eigen::MatrixXd weight_matrix(const Eigen::MatrixXd& w, Eigen::Index n, bool identity_if_empty, const char* name) {
-  if (w.size() == 0) return identity_if_empty ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(n, n)) : Eigen::MatrixXd(Eigen::MatrixXd::Zero(n, n));
+  if (w.size() == 0)
+    return identity_if_empty ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(n, n))
+                             : Eigen::MatrixXd(Eigen::MatrixXd::Zero(n, n));
   if (w.cols() == 1 && w.rows() == n) return w.col(0).asDiagonal();
   if (w.rows() == n && w.cols() == n) return w;
-  throw Error(fmt::format("HHC options: {}: {} x {}, but the {} has {} components (a {} x {} matrix or a vector of "
-                          "{} is needed)",
-                          name, w.rows(), w.cols(), name[0] == 'Q' ? "plant output z" : "input u", n, n, n, n));
+  throw Error(
+      fmt::format("HHC options: {}: {} x {}, but the {} has {} components (a {} x {} matrix or a vector of "
+                  "{} is needed)",
+                  name, w.rows(), w.cols(), name[0] == 'Q' ? "plant output z" : "input u", n, n, n, n));
 }
 
 void check_weight(const Eigen::MatrixXd& w, const char* name) {
@@ -43,7 +46,8 @@ void check_weight(const Eigen::MatrixXd& w, const char* name) {
     if ((w.array() < 0).any()) bad(name, "diagonal weights must be >= 0");
     return;
   }
-  if (w.rows() != w.cols()) bad(name, fmt::format("{} x {}: a square matrix or a column vector is needed", w.rows(), w.cols()));
+  if (w.rows() != w.cols())
+    bad(name, fmt::format("{} x {}: a square matrix or a column vector is needed", w.rows(), w.cols()));
   if (!w.isApprox(w.transpose(), 1e-12)) bad(name, "must be symmetric");
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(w, Eigen::EigenvaluesOnly);
   if (es.eigenvalues().minCoeff() < -1e-12 * std::max(1.0, es.eigenvalues().cwiseAbs().maxCoeff()))
@@ -63,9 +67,10 @@ std::pair<double, double> harmonic_sum(const HhcInputs& in, const Eigen::VectorX
 }
 
 void check_plant_output(const Eigen::VectorXd& z, Eigen::Index expected, const PlantCall& call) {
-  const std::string what = call.kind == PlantCall::Kind::baseline       ? std::string("the baseline")
-                           : call.kind == PlantCall::Kind::perturbation ? fmt::format("perturbation of input {}", call.index)
-                                                                        : fmt::format("update {}", call.index);
+  const std::string what = call.kind == PlantCall::Kind::baseline ? std::string("the baseline")
+                           : call.kind == PlantCall::Kind::perturbation
+                               ? fmt::format("perturbation of input {}", call.index)
+                               : fmt::format("update {}", call.index);
   if (z.size() == 0) throw NumericError("HHC: the plant returned no outputs at " + what);
   if (expected >= 0 && z.size() != expected)
     throw NumericError(fmt::format("HHC: the plant returned {} outputs at {}, {} before", z.size(), what, expected));
@@ -83,32 +88,39 @@ void HhcInputs::validate() const {
   for (std::size_t i = 0; i < harmonics.size(); ++i) {
     if (harmonics[i] < 1 || harmonics[i] > 100)
       bad(fmt::format("inputs.harmonics[{}]", i), fmt::format("{} per rev; expected 1..100", harmonics[i]));
-    if (!seen.insert(harmonics[i]).second) bad(fmt::format("inputs.harmonics[{}]", i), fmt::format("{} given twice", harmonics[i]));
+    if (!seen.insert(harmonics[i]).second)
+      bad(fmt::format("inputs.harmonics[{}]", i), fmt::format("{} given twice", harmonics[i]));
   }
   for (std::size_t s = 0; s < surfaces.size(); ++s) {
     const auto& l = surfaces[s];
     const auto f = [&](const char* m) { return fmt::format("inputs.surfaces[{}].{}", s, m); };
     if (!std::isfinite(l.offset)) bad(f("offset"), "must be finite");
-    if (!(l.authority >= 0) || !std::isfinite(l.authority)) bad(f("authority"), fmt::format("{:g}; expected >= 0 (0 = unlimited)", l.authority));
+    if (!(l.authority >= 0) || !std::isfinite(l.authority))
+      bad(f("authority"), fmt::format("{:g}; expected >= 0 (0 = unlimited)", l.authority));
     if (!(l.harmonic_amplitude >= 0) || !std::isfinite(l.harmonic_amplitude))
       bad(f("harmonic_amplitude"), fmt::format("{:g}; expected >= 0 (0 = the authority)", l.harmonic_amplitude));
     if (l.authority > 0 && l.harmonic_amplitude > l.authority)
       bad(f("harmonic_amplitude"), fmt::format("{:g} exceeds the authority {:g}", l.harmonic_amplitude, l.authority));
-    if (l.authority == 0 && l.harmonic_amplitude > 0) bad(f("harmonic_amplitude"), "given for an unlimited surface (authority 0)");
+    if (l.authority == 0 && l.harmonic_amplitude > 0)
+      bad(f("harmonic_amplitude"), "given for an unlimited surface (authority 0)");
   }
 }
 
 void HhcOptions::validate() const {
   inputs.validate();
-  if (!(relaxation > 0 && relaxation <= 1)) bad("relaxation", fmt::format("{:g}; expected a factor in (0, 1]", relaxation));
+  if (!(relaxation > 0 && relaxation <= 1))
+    bad("relaxation", fmt::format("{:g}; expected a factor in (0, 1]", relaxation));
   check_weight(Q, "Q");
   check_weight(R, "R");
   if (max_updates < 1 || max_updates > 10000) bad("max_updates", fmt::format("{}; expected 1..10000", max_updates));
-  if (!(j_tolerance >= 0) || !std::isfinite(j_tolerance)) bad("j_tolerance", fmt::format("{:g}; expected a finite number >= 0", j_tolerance));
-  if (!(perturbation > 0) || !std::isfinite(perturbation)) bad("perturbation", fmt::format("{:g}; expected > 0", perturbation));
+  if (!(j_tolerance >= 0) || !std::isfinite(j_tolerance))
+    bad("j_tolerance", fmt::format("{:g}; expected a finite number >= 0", j_tolerance));
+  if (!(perturbation > 0) || !std::isfinite(perturbation))
+    bad("perturbation", fmt::format("{:g}; expected > 0", perturbation));
   if (!inputs.surfaces.empty() && perturbation > 1)
     bad("perturbation", fmt::format("{:g} of the amplitude limit; expected at most 1", perturbation));
-  if (reidentify_every < 0) bad("reidentify_every", fmt::format("{}; expected >= 0 (0 = identify once)", reidentify_every));
+  if (reidentify_every < 0)
+    bad("reidentify_every", fmt::format("{}; expected >= 0 (0 = identify once)", reidentify_every));
 }
 
 double hhc_deflection(const HhcInputs& in, const Eigen::VectorXd& u, int s, double psi) {
@@ -136,22 +148,26 @@ double hhc_peak(const HhcInputs& in, const Eigen::VectorXd& u, int s) {
 
 HarmonicCommand hhc_harmonic(const HhcInputs& in, const Eigen::VectorXd& u, int s, int h) {
   const double c = u(in.index(s, h, 0)), sn = u(in.index(s, h, 1));
-  return {in.harmonics.at(static_cast<std::size_t>(h)), c, sn, std::hypot(c, sn), std::atan2(sn, c) * 180 / std::numbers::pi};
+  return {in.harmonics.at(static_cast<std::size_t>(h)), c, sn, std::hypot(c, sn),
+          std::atan2(sn, c) * 180 / std::numbers::pi};
 }
 
 std::string ClipEvent::describe() const {
   std::string idx;
   for (auto i : inputs) idx += (idx.empty() ? "" : ", ") + std::to_string(i);
-  const std::string when = update > 0 ? fmt::format("update {}", update) : std::string("a finite-difference perturbation");
+  const std::string when = update > 0 ? fmt::format("update {}", update)
+                                      : std::string("a finite-difference perturbation");
   if (kind == Kind::optimized)
-    return fmt::format("{}: surface {} held on its limits by the constrained update (unconstrained {:.6g}, commanded "
-                       "{:.6g}; inputs {})",
-                       when, surface, requested, commanded, idx);
+    return fmt::format(
+        "{}: surface {} held on its limits by the constrained update (unconstrained {:.6g}, commanded "
+        "{:.6g}; inputs {})",
+        when, surface, requested, commanded, idx);
   if (kind == Kind::harmonic_amplitude)
-    return fmt::format("{}: surface {} {}/rev amplitude {:.6g} clipped to {:.6g} (inputs {}, {:.1f} % cut)", when, surface,
-                       harmonic, requested, commanded, idx, 100 * (1 - commanded / requested));
-  return fmt::format("{}: surface {} total harmonic deflection {:.6g} scaled to the authority {:.6g} (inputs {}, {:.1f} % cut)",
-                     when, surface, requested, commanded, idx, 100 * (1 - commanded / requested));
+    return fmt::format("{}: surface {} {}/rev amplitude {:.6g} clipped to {:.6g} (inputs {}, {:.1f} % cut)", when,
+                       surface, harmonic, requested, commanded, idx, 100 * (1 - commanded / requested));
+  return fmt::format(
+      "{}: surface {} total harmonic deflection {:.6g} scaled to the authority {:.6g} (inputs {}, {:.1f} % cut)", when,
+      surface, requested, commanded, idx, 100 * (1 - commanded / requested));
 }
 
 Eigen::VectorXd apply_limits(const HhcInputs& in, const Eigen::VectorXd& u, int update, std::vector<ClipEvent>* clips) {
@@ -170,7 +186,8 @@ Eigen::VectorXd apply_limits(const HhcInputs& in, const Eigen::VectorXd& u, int 
       const double a = std::hypot(v(ic), v(is));
       if (a > amax) {
         v(ic) *= amax / a, v(is) *= amax / a;
-        if (clips) clips->push_back({ClipEvent::Kind::harmonic_amplitude, update, si, in.harmonics[h], {ic, is}, a, amax});
+        if (clips)
+          clips->push_back({ClipEvent::Kind::harmonic_amplitude, update, si, in.harmonics[h], {ic, is}, a, amax});
       }
     }
     const double peak = hhc_peak(in, v, si);
@@ -191,7 +208,8 @@ Eigen::VectorXd apply_limits(const HhcInputs& in, const Eigen::VectorXd& u, int 
   return v;
 }
 
-double hhc_objective(const Eigen::VectorXd& z, const Eigen::VectorXd& u, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
+double hhc_objective(const Eigen::VectorXd& z, const Eigen::VectorXd& u, const Eigen::MatrixXd& Q,
+                     const Eigen::MatrixXd& R) {
   const Eigen::MatrixXd Qm = weight_matrix(Q, z.size(), true, "Q"), Rm = weight_matrix(R, u.size(), false, "R");
   return z.dot(Qm * z) + u.dot(Rm * u);
 }
@@ -238,9 +256,10 @@ Eigen::MatrixXd identify_transfer(const PlantFn& z, const Eigen::VectorXd& u0, c
   Eigen::FullPivLU<Eigen::MatrixXd> lu(dU);
   const double du_max = dU.cwiseAbs().maxCoeff();
   if (!(du_max > 0) || lu.rank() < n || lu.rcond() < 1e-10)
-    throw NumericError(fmt::format("HHC: the finite-difference perturbations do not span the {} inputs within their "
-                                   "limits (the current point sits on them); identify T at a point inside the limits",
-                                   n));
+    throw NumericError(
+        fmt::format("HHC: the finite-difference perturbations do not span the {} inputs within their "
+                    "limits (the current point sits on them); identify T at a point inside the limits",
+                    n));
   if (steps) *steps = h;
   return dZ * lu.inverse();
 }
@@ -253,17 +272,20 @@ struct LocalModel {
   Eigen::VectorXd g;
 };
 
-LocalModel local_model(const Eigen::MatrixXd& T, const Eigen::VectorXd& u, const Eigen::VectorXd& z, const HhcOptions& opt) {
+LocalModel local_model(const Eigen::MatrixXd& T, const Eigen::VectorXd& u, const Eigen::VectorXd& z,
+                       const HhcOptions& opt) {
   if (T.rows() != z.size() || T.cols() != u.size())
-    throw Error(fmt::format("HHC: T is {} x {}, but z has {} and u {} components", T.rows(), T.cols(), z.size(), u.size()));
+    throw Error(
+        fmt::format("HHC: T is {} x {}, but z has {} and u {} components", T.rows(), T.cols(), z.size(), u.size()));
   const Eigen::MatrixXd Qm = weight_matrix(opt.Q, z.size(), true, "Q"), Rm = weight_matrix(opt.R, u.size(), false, "R");
   const Eigen::MatrixXd TQ = T.transpose() * Qm;
   LocalModel m{TQ * T + Rm, TQ * (z - T * u)};
   Eigen::LDLT<Eigen::MatrixXd> ldlt(m.D);
   const double scale = std::max(m.D.diagonal().cwiseAbs().maxCoeff(), 1e-300);
   if (ldlt.info() != Eigen::Success || ldlt.vectorD().minCoeff() <= 1e-12 * scale)
-    throw NumericError("HHC: D = T'QT + R is singular: some input combination does not change the weighted outputs "
-                       "(identify T with a larger perturbation, or weight the inputs with R > 0)");
+    throw NumericError(
+        "HHC: D = T'QT + R is singular: some input combination does not change the weighted outputs "
+        "(identify T with a larger perturbation, or weight the inputs with R > 0)");
   return m;
 }
 
@@ -290,7 +312,8 @@ LimitSet limit_set(const HhcInputs& in, Eigen::Index n) {
   std::vector<int> limited;
   for (std::size_t s = 0; s < in.surfaces.size(); ++s)
     if (in.surfaces[s].authority > 0) limited.push_back(static_cast<int>(s));
-  const double shrink = std::cos(std::numbers::pi * *std::max_element(in.harmonics.begin(), in.harmonics.end()) / kBarrierSamples);
+  const double shrink = std::cos(std::numbers::pi * *std::max_element(in.harmonics.begin(), in.harmonics.end()) /
+                                 kBarrierSamples);
   const Eigen::Index m = static_cast<Eigen::Index>(limited.size()) * kBarrierSamples;
   r.G = Eigen::MatrixXd::Zero(m, n);
   r.box.resize(m);
@@ -349,9 +372,10 @@ Eigen::VectorXd interior_point(const Eigen::MatrixXd& D, const Eigen::VectorXd& 
       const double phi = t * f0(v) + barrier(r, v, &grad, &H);
       const Eigen::VectorXd dv = -H.ldlt().solve(grad);
       const double dec = -grad.dot(dv);  // Newton decrement squared
-      if (!(dec > 1e-10)) break;  // Newton decrement^2 / 2 below 5e-11 (barrier units)
+      if (!(dec > 1e-10)) break;         // Newton decrement^2 / 2 below 5e-11 (barrier units)
       double a = 1;
-      while (a > 1e-20 && !(t * f0(v + a * dv) + barrier(r, v + a * dv, nullptr, nullptr) <= phi - 0.25 * a * dec)) a *= 0.5;
+      while (a > 1e-20 && !(t * f0(v + a * dv) + barrier(r, v + a * dv, nullptr, nullptr) <= phi - 0.25 * a * dec))
+        a *= 0.5;
       if (a <= 1e-20) break;
       v += a * dv;
     }
@@ -361,7 +385,8 @@ Eigen::VectorXd interior_point(const Eigen::MatrixXd& D, const Eigen::VectorXd& 
 
 }  // namespace
 
-Eigen::VectorXd hhc_update(const Eigen::MatrixXd& T, const Eigen::VectorXd& u, const Eigen::VectorXd& z, const HhcOptions& opt) {
+Eigen::VectorXd hhc_update(const Eigen::MatrixXd& T, const Eigen::VectorXd& u, const Eigen::VectorXd& z,
+                           const HhcOptions& opt) {
   const LocalModel m = local_model(T, u, z, opt);
   return relax(u, Eigen::VectorXd(-m.D.ldlt().solve(m.g)), opt);  // Eq. 6.12
 }
@@ -407,9 +432,7 @@ void record_optimized(const HhcInputs& in, const Eigen::VectorXd& free, const Ei
 
 }  // namespace
 
-double HhcSummary::reduction_pct() const {
-  return J_baseline() > 0 ? 100 * (1 - J_final() / J_baseline()) : 0.0;
-}
+double HhcSummary::reduction_pct() const { return J_baseline() > 0 ? 100 * (1 - J_final() / J_baseline()) : 0.0; }
 
 HhcSummary run_hhc(const PlantFn& z, const Eigen::VectorXd& u0, const HhcOptions& opt, const Eigen::MatrixXd& T_given) {
   opt.validate();
@@ -464,13 +487,14 @@ HhcSummary run_hhc(const PlantFn& z, const Eigen::VectorXd& u0, const HhcOptions
   }
   if (!sum.clips.empty()) sum.status = Status::warning;
   if (!sum.converged) sum.status = Status::warning;
-  sum.message = fmt::format("{} HHC: J {:.6g} -> {:.6g} ({:.1f} % reduction) in {} update(s), {}; {} plant evaluations, {} "
-                            "identification(s){}",
-                            opt.law == HhcLaw::classical ? "classical" : "relaxed", sum.J_baseline(), sum.J_final(),
-                            sum.reduction_pct(), sum.updates,
-                            sum.converged ? "converged" : "stopped at max_updates (J still changing)", sum.evaluations,
-                            sum.identifications,
-                            sum.clips.empty() ? "" : fmt::format("; {} input clipping(s): {}", sum.clips.size(), sum.clips.front().describe()));
+  sum.message = fmt::format(
+      "{} HHC: J {:.6g} -> {:.6g} ({:.1f} % reduction) in {} update(s), {}; {} plant evaluations, {} "
+      "identification(s){}",
+      opt.law == HhcLaw::classical ? "classical" : "relaxed", sum.J_baseline(), sum.J_final(), sum.reduction_pct(),
+      sum.updates, sum.converged ? "converged" : "stopped at max_updates (J still changing)", sum.evaluations,
+      sum.identifications,
+      sum.clips.empty() ? ""
+                        : fmt::format("; {} input clipping(s): {}", sum.clips.size(), sum.clips.front().describe()));
   return sum;
 }
 

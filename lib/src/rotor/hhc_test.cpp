@@ -122,7 +122,8 @@ TEST(Hhc, SaturatedPlantNeverCommandsOutsideItsLimitsAndSaysSo) {
   const auto s = run_hhc(p.fn(), Eigen::Vector2d::Zero(), opt);
   for (const auto& u : p.commands) EXPECT_LE(std::hypot(u(0), u(1)), 0.5 * (1 + 1e-12));
   for (const auto& u : p.commands)
-    for (int i = 0; i < 3600; ++i) EXPECT_LE(std::abs(hhc_deflection(opt.inputs, u, 0, 2 * std::numbers::pi * i / 3600)), 0.5 + 1e-12);
+    for (int i = 0; i < 3600; ++i)
+      EXPECT_LE(std::abs(hhc_deflection(opt.inputs, u, 0, 2 * std::numbers::pi * i / 3600)), 0.5 + 1e-12);
   EXPECT_TRUE(s.saturated());
   EXPECT_EQ(s.status, Status::warning);
   ASSERT_FALSE(s.clips.empty());
@@ -236,11 +237,12 @@ TEST(Hhc, PeakOfTheHarmonicSum) {
   Eigen::VectorXd u(8);
   u << 0.3, -0.1, 0.05, 0.2, -0.15, 0.07, 0.02, -0.11;
   double dense = 0;
-  for (int i = 0; i < 400000; ++i) dense = std::max(dense, std::abs(hhc_deflection(in, u, 0, 2 * std::numbers::pi * i / 400000)));
+  for (int i = 0; i < 400000; ++i)
+    dense = std::max(dense, std::abs(hhc_deflection(in, u, 0, 2 * std::numbers::pi * i / 400000)));
   EXPECT_NEAR(hhc_peak(in, u, 0), dense, 1e-9);
   EXPECT_GE(hhc_peak(in, u, 0), dense - 1e-15);
   EXPECT_DOUBLE_EQ(hhc_deflection(in, u, 0, 0.0), 0.3 + 0.05 - 0.15 + 0.02);
-  EXPECT_EQ(in.index(0, 1, 1), 3);  // 3/rev sine
+  EXPECT_EQ(in.index(0, 1, 1), 3);            // 3/rev sine
   const auto h3 = hhc_harmonic(in, u, 0, 1);  // 0.05 cos 3psi + 0.2 sin 3psi = A cos(3 psi - phi)
   EXPECT_EQ(h3.n, 3);
   EXPECT_DOUBLE_EQ(h3.amplitude, std::hypot(0.05, 0.2));
@@ -330,7 +332,9 @@ TEST(Hhc, OptionsAndPlantErrorsNameTheField) {
   HhcOptions bad_size;
   bad_size.Q = Eigen::Vector2d(1, 1);  // z has 3 components
   EXPECT_THROW(run_hhc(p.fn(), Eigen::Vector2d::Zero(), bad_size), Error);
-  PlantFn nan_plant = [](const Eigen::VectorXd&, const PlantCall&) { return Eigen::VectorXd::Constant(3, std::nan("")); };
+  PlantFn nan_plant = [](const Eigen::VectorXd&, const PlantCall&) {
+    return Eigen::VectorXd::Constant(3, std::nan(""));
+  };
   EXPECT_THROW(run_hhc(nan_plant, Eigen::Vector2d::Zero(), HhcOptions{}), NumericError);
   // An input without effect: D = T'QT + R singular.
   LinearPlant dead{Eigen::MatrixXd::Zero(3, 2), Eigen::Vector3d(1, 1, 1), {}, {}};

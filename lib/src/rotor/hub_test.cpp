@@ -29,8 +29,8 @@ TEST(RotorHub, FourBladesPassOnlyMultiplesOfFourPerRev) {
     const double psi = 2 * std::numbers::pi * j / N;
     for (int i = 0; i < 6; ++i)
       for (int n = 0; n <= 9; ++n)
-        blade[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] +=
-            coef(n, i) * std::cos(n * psi) + 0.5 * coef(n, i) * std::sin(n * psi);
+        blade[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] += coef(n, i) * std::cos(n * psi) +
+                                                                           0.5 * coef(n, i) * std::sin(n * psi);
   }
   const auto hub = hub_loads(blade, Nb);
   for (int n = 0; n <= 9; ++n) {

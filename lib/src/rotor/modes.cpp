@@ -19,7 +19,8 @@ void BladeStructure::validate() const {
   positive(GJ, "GJ");
   positive(I_MB2 + I_MB3, "I_MB2 + I_MB3");
   if (!(I_MB2 >= 0) || !(I_MB3 >= 0)) throw Error("rotor blade: I_MB2 and I_MB3 must be >= 0");
-  if (!(offset >= 0 && offset < 0.5)) throw Error(fmt::format("rotor blade: offset must be in [0, 0.5) (got {})", offset));
+  if (!(offset >= 0 && offset < 0.5))
+    throw Error(fmt::format("rotor blade: offset must be in [0, 0.5) (got {})", offset));
   if (basis < 9 || basis > 30) throw Error(fmt::format("rotor blade: basis must be in [9, 30] (got {})", basis));
   if (flap_modes < 1 || flap_modes > basis || lag_modes < 1 || lag_modes > basis || torsion_modes < 1 ||
       torsion_modes > basis)
@@ -74,7 +75,8 @@ BladeModes blade_modes(const BladeStructure& s) {
 namespace {
 Eigen::VectorXd bending(const std::vector<double>& betas, const Eigen::MatrixXd& coef, double x, int d) {
   Eigen::VectorXd phi(static_cast<Eigen::Index>(betas.size()));
-  for (std::size_t j = 0; j < betas.size(); ++j) phi[static_cast<Eigen::Index>(j)] = rotor::CantileverMode(betas[j]).eval(x, d);
+  for (std::size_t j = 0; j < betas.size(); ++j)
+    phi[static_cast<Eigen::Index>(j)] = rotor::CantileverMode(betas[j]).eval(x, d);
   return coef.transpose() * phi;
 }
 }  // namespace

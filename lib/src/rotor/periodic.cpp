@@ -35,9 +35,8 @@ void revolution_map(BladeModel& b, State& y, int steps) {
   march_revolution(rhs, y, 0.0, steps, [](int, double, const State&) {});
 }
 
-PeriodicResult periodic_response(BladeModel& b, State& y, int steps, double tol, int max_revs,
-                                 RevolutionRecord& out, const std::function<void(int, double)>& per_rev,
-                                 const Monodromy* mono) {
+PeriodicResult periodic_response(BladeModel& b, State& y, int steps, double tol, int max_revs, RevolutionRecord& out,
+                                 const std::function<void(int, double)>& per_rev, const Monodromy* mono) {
   const std::size_t n = y.size(), ns = 2 * b.n_modes();
   const int depth = 10;
   std::deque<Eigen::VectorXd> dF, dG;

@@ -12,9 +12,9 @@
 namespace aerorom::rotor {
 
 struct RevolutionRecord {
-  std::vector<State> y;        // state at the start of each step
-  std::vector<Record> rec;     // rhs record at the start of each step
-  std::vector<Loads6> root;    // root loads of the blade
+  std::vector<State> y;      // state at the start of each step
+  std::vector<Record> rec;   // rhs record at the start of each step
+  std::vector<Loads6> root;  // root loads of the blade
 };
 
 struct PeriodicResult {
@@ -41,8 +41,7 @@ void revolution_map(BladeModel& b, State& y, int steps);
 /// March from y until the revolution-to-revolution change is below `tol` (or max_revs); `y`
 /// returns the state after the recorded revolution, `out` the recorded revolution. Anderson
 /// acceleration of the revolution map, or with a valid `mono` of its Newton step.
-PeriodicResult periodic_response(BladeModel& b, State& y, int steps, double tol, int max_revs,
-                                 RevolutionRecord& out, const std::function<void(int, double)>& per_rev,
-                                 const Monodromy* mono = nullptr);
+PeriodicResult periodic_response(BladeModel& b, State& y, int steps, double tol, int max_revs, RevolutionRecord& out,
+                                 const std::function<void(int, double)>& per_rev, const Monodromy* mono = nullptr);
 
 }  // namespace aerorom::rotor

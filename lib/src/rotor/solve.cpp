@@ -14,17 +14,20 @@ namespace aerorom {
 
 void RotorOptions::validate(int blades) const {
   if (!(mu >= 0 && mu <= 0.5)) throw Error(fmt::format("rotor options: mu must be in [0, 0.5] (got {})", mu));
-  if (!(std::abs(shaft_angle_deg) <= 20)) throw Error(fmt::format("rotor options: shaft_angle_deg must be in [-20, 20] (got {})", shaft_angle_deg));
+  if (!(std::abs(shaft_angle_deg) <= 20))
+    throw Error(fmt::format("rotor options: shaft_angle_deg must be in [-20, 20] (got {})", shaft_angle_deg));
   if (!(CT >= 0 && CT < 0.05)) throw Error(fmt::format("rotor options: CT must be in [0, 0.05) (got {})", CT));
   if (steps_per_rev < 360 || steps_per_rev > 720 || steps_per_rev % blades != 0)
-    throw Error(fmt::format("rotor options: steps_per_rev must be in [360, 720] and a multiple of {} (got {})", blades, steps_per_rev));
+    throw Error(fmt::format("rotor options: steps_per_rev must be in [360, 720] and a multiple of {} (got {})", blades,
+                            steps_per_rev));
   if (!(periodicity > 0 && periodicity < 1)) throw Error("rotor options: periodicity must be in (0, 1)");
   if (max_revolutions < 2) throw Error("rotor options: max_revolutions must be >= 2");
   if (!(trim_tolerance > 0)) throw Error("rotor options: trim_tolerance must be > 0");
   if (max_trim_iterations < 1) throw Error("rotor options: max_trim_iterations must be >= 1");
   if (!(relaxation > 0 && relaxation <= 1)) throw Error("rotor options: relaxation must be in (0, 1]");
   if (jacobian_refresh < 1) throw Error("rotor options: jacobian_refresh must be >= 1");
-  if (threads < 0 || threads > 64) throw Error(fmt::format("rotor options: threads must be in [0, 64] (got {})", threads));
+  if (threads < 0 || threads > 64)
+    throw Error(fmt::format("rotor options: threads must be in [0, 64] (got {})", threads));
 }
 
 namespace {
@@ -63,8 +66,12 @@ struct RotorSolver::Impl {
 
   Impl(const RotorConfig& c, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
        const RotorOptions& opt)
-      : cfg(checked(c, opt)), o(opt), modes(blade_modes(cfg.structure)), blade(cfg, modes, tables),
-        workers(make_workers(tables)), trim(cfg, o, pool()) {}
+      : cfg(checked(c, opt)),
+        o(opt),
+        modes(blade_modes(cfg.structure)),
+        blade(cfg, modes, tables),
+        workers(make_workers(tables)),
+        trim(cfg, o, pool()) {}
 
   std::vector<std::unique_ptr<rotor::BladeModel>> make_workers(
       const std::map<std::string, std::shared_ptr<const ModelTable>>& tables) const {
@@ -133,7 +140,8 @@ const std::vector<ControlSurface>& RotorSolver::deflections() const { return imp
 void RotorSolver::set_deflections(const std::vector<ControlSurface>& surfaces) {
   RotorConfig c = impl_->cfg;
   if (surfaces.size() != c.surfaces.size())
-    throw Error(fmt::format("rotor deflections: {} surfaces given, the rotor has {}", surfaces.size(), c.surfaces.size()));
+    throw Error(
+        fmt::format("rotor deflections: {} surfaces given, the rotor has {}", surfaces.size(), c.surfaces.size()));
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
     c.surfaces[i].offset = surfaces[i].offset;
     c.surfaces[i].cos_n = surfaces[i].cos_n;
@@ -219,8 +227,9 @@ RotorSolution RotorSolver::solve(const RotorWarmStart* start) {
   return s;
 }
 
-RotorSolution solve_rotor(const RotorConfig& cfg, const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
-                          const RotorOptions& o, const TrimState* start) {
+RotorSolution solve_rotor(const RotorConfig& cfg,
+                          const std::map<std::string, std::shared_ptr<const ModelTable>>& tables, const RotorOptions& o,
+                          const TrimState* start) {
   RotorSolver solver(cfg, tables, o);
   if (!start) return solver.solve();
   RotorWarmStart w;
@@ -254,20 +263,25 @@ std::string RotorSolution::json() const {
                {"CH", CH},
                {"CY", CY},
                {"CQ", CQ}};
-  j["periodicity"] = {{"change", v.periodicity}, {"required", options.periodicity}, {"revolutions", v.revolutions},
+  j["periodicity"] = {{"change", v.periodicity},
+                      {"required", options.periodicity},
+                      {"revolutions", v.revolutions},
                       {"steps_per_rev", options.steps_per_rev}};
   static const char* names[6] = {"FHX", "FHY", "FHZ", "MHX", "MHY", "MHZ"};
   nlohmann::json h = nlohmann::json::object();
   for (std::size_t i = 0; i < 6; ++i) {
     const double unit = i < 3 ? force_unit_N : moment_unit_Nm;
-    h[fmt::format("{}{}", names[i], config.blades)] = {{"cos", hub_4p[i].c}, {"sin", hub_4p[i].s},
+    h[fmt::format("{}{}", names[i], config.blades)] = {{"cos", hub_4p[i].c},
+                                                       {"sin", hub_4p[i].s},
                                                        {"amplitude", hub_4p[i].amplitude()},
                                                        {"amplitude_SI", hub_4p[i].amplitude() * unit},
                                                        {"unit_SI", i < 3 ? "N" : "N m"}};
   }
   j["hub_4p"] = h;
-  j["hub_4p_reference"] = {{"force", "M_b Omega^2 R"}, {"moment", "M_b Omega^2 R^2"},
-                           {"force_N", force_unit_N}, {"moment_Nm", moment_unit_Nm}};
+  j["hub_4p_reference"] = {{"force", "M_b Omega^2 R"},
+                           {"moment", "M_b Omega^2 R^2"},
+                           {"force_N", force_unit_N},
+                           {"moment_Nm", moment_unit_Nm}};
   j["J"] = v.J;
   j["J_weights"] = {1, 1, 1, 10, 10, 10};
   nlohmann::json og = nlohmann::json::array();

@@ -150,23 +150,26 @@ Eigen::VectorXd Trim::residuals(const TrimState& t, const MeanLoads& m) const {
 void Trim::on_blades(std::size_t n, const std::function<void(BladeModel&, std::size_t)>& body) {
   std::vector<BladeModel*> idle = blades_;
   std::mutex mu;
-  detail::parallel_for(n, static_cast<int>(blades_.size()), [&](std::size_t i) {
-    BladeModel* b = nullptr;
-    {
-      std::lock_guard<std::mutex> lk(mu);
-      b = idle.back();
-      idle.pop_back();
-    }
-    try {
-      body(*b, i);
-    } catch (...) {
-      std::lock_guard<std::mutex> lk(mu);
-      idle.push_back(b);
-      throw;
-    }
-    std::lock_guard<std::mutex> lk(mu);
-    idle.push_back(b);
-  }, [](std::size_t, std::size_t) {});
+  detail::parallel_for(
+      n, static_cast<int>(blades_.size()),
+      [&](std::size_t i) {
+        BladeModel* b = nullptr;
+        {
+          std::lock_guard<std::mutex> lk(mu);
+          b = idle.back();
+          idle.pop_back();
+        }
+        try {
+          body(*b, i);
+        } catch (...) {
+          std::lock_guard<std::mutex> lk(mu);
+          idle.push_back(b);
+          throw;
+        }
+        std::lock_guard<std::mutex> lk(mu);
+        idle.push_back(b);
+      },
+      [](std::size_t, std::size_t) {});
 }
 
 // Forward differences of one revolution from the kept state in each modal state (the last index
@@ -183,7 +186,8 @@ void Trim::compute_monodromy(const TrimState& t) {
   mono_.M.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(ns));
   const Eigen::Map<const Eigen::VectorXd> p0(p[ns].data(), static_cast<Eigen::Index>(n));
   for (std::size_t j = 0; j < ns; ++j)
-    mono_.M.col(static_cast<Eigen::Index>(j)) = (Eigen::Map<const Eigen::VectorXd>(p[j].data(), static_cast<Eigen::Index>(n)) - p0) / eps;
+    mono_.M.col(static_cast<Eigen::Index>(
+        j)) = (Eigen::Map<const Eigen::VectorXd>(p[j].data(), static_cast<Eigen::Index>(n)) - p0) / eps;
   const Eigen::Index m = static_cast<Eigen::Index>(ns);
   mono_.lu.compute(Eigen::MatrixXd::Identity(m, m) - mono_.M.topRows(m));
   monodromy_revolutions += static_cast<int>(ns) + 1;
@@ -215,7 +219,8 @@ Eigen::MatrixXd Trim::jacobian(const Eigen::VectorXd& u, const Eigen::VectorXd& 
     J.col(static_cast<Eigen::Index>(j)) = (residuals(unpack(up, base_), m[j]) - r0) / h;
     revolutions += revs[j];
   }
-  for (Eigen::Index j = static_cast<Eigen::Index>(nr); j < u.size(); ++j) {  // fuselage / tail unknowns: no new response
+  for (Eigen::Index j = static_cast<Eigen::Index>(nr); j < u.size();
+       ++j) {  // fuselage / tail unknowns: no new response
     Eigen::VectorXd up = u;
     up[j] += h;
     J.col(j) = (evaluate(up, false) - r0) / h;
@@ -245,7 +250,8 @@ TrimState Trim::solve(TrimState t, const Eigen::MatrixXd* J0) {
       rmax = residual.cwiseAbs().maxCoeff();
     }
     rmax_ = rmax;
-    if (o_.progress) o_.progress(static_cast<std::size_t>(iterations), static_cast<std::size_t>(o_.max_trim_iterations), "trim");
+    if (o_.progress)
+      o_.progress(static_cast<std::size_t>(iterations), static_cast<std::size_t>(o_.max_trim_iterations), "trim");
     if (o_.log)
       o_.log(fmt::format("trim iteration {}: max |residual| / C_W = {:.3e}, periodicity {:.2e}, revolutions {}",
                          iterations, rmax, periodicity, revolutions));
@@ -261,7 +267,7 @@ TrimState Trim::solve(TrimState t, const Eigen::MatrixXd* J0) {
     const Eigen::VectorXd du = -o_.relaxation * J_.colPivHouseholderQr().solve(residual);
     if (!du.allFinite()) throw NumericError("rotor trim: singular trim Jacobian");
     const Eigen::VectorXd r_new = evaluate(u + du, true);
-    if (r_new.cwiseAbs().maxCoeff() > 2 * rmax) since = o_.jacobian_refresh;  // refresh next time
+    if (r_new.cwiseAbs().maxCoeff() > 2 * rmax) since = o_.jacobian_refresh;   // refresh next time
     J_ += ((r_new - residual) - J_ * du) * du.transpose() / du.squaredNorm();  // Broyden
     ++since;
     u += du;

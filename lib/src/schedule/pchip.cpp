@@ -73,8 +73,8 @@ void check_axis(std::span<const double> x, const char* what) {
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i])) throw Error(fmt::format("PCHIP: {} axis node {} is not finite", what, i));
     if (i > 0 && !(x[i] > x[i - 1]))
-      throw Error(fmt::format("PCHIP: {} axis is not strictly increasing at node {} ({} after {})", what, i, x[i],
-                              x[i - 1]));
+      throw Error(
+          fmt::format("PCHIP: {} axis is not strictly increasing at node {} ({} after {})", what, i, x[i], x[i - 1]));
   }
 }
 
@@ -88,8 +88,7 @@ std::vector<double> inverse_widths(std::span<const double> x) {
 
 std::vector<double> pchip_slopes(std::span<const double> x, std::span<const double> y) {
   check_axis(x, "interpolation");
-  if (y.size() != x.size())
-    throw Error(fmt::format("PCHIP: {} values for {} nodes", y.size(), x.size()));
+  if (y.size() != x.size()) throw Error(fmt::format("PCHIP: {} values for {} nodes", y.size(), x.size()));
   const std::size_t n = x.size();
   std::vector<double> d(n, 0.0);
   if (n == 1) return d;
@@ -184,7 +183,8 @@ PchipGrid::PchipGrid(std::vector<std::vector<double>> axes, std::size_t width, s
 }
 
 PchipGrid::Query PchipGrid::locate(std::span<const double> q) const {
-  if (q.size() < axes_.size()) throw Error(fmt::format("PCHIP grid: {} coordinates for {} axes", q.size(), axes_.size()));
+  if (q.size() < axes_.size())
+    throw Error(fmt::format("PCHIP grid: {} coordinates for {} axes", q.size(), axes_.size()));
   Query r;
   for (std::size_t d = 0; d < axes_.size(); ++d) {
     r.pos[d] = locate_impl(axes_[d], q[d]);
@@ -196,14 +196,14 @@ PchipGrid::Query PchipGrid::locate(std::span<const double> q) const {
 
 namespace {
 
-constexpr std::size_t kChunk = 128;  // elements evaluated together (stack work arrays)
-constexpr std::size_t kWindow = 4;   // nodes per outer-axis window
+constexpr std::size_t kChunk = 128;                           // elements evaluated together (stack work arrays)
+constexpr std::size_t kWindow = 4;                            // nodes per outer-axis window
 constexpr double kTiny = std::numeric_limits<double>::min();  // smallest normal double
 
 /// R3.26 for ne elements: out = w0 y0 + w1 y1 + w2 d0 + w3 d1 (same association as pchip_eval).
 AEROROM_INLINE void hermite(const double* w, const double* AEROROM_RESTRICT y0, const double* AEROROM_RESTRICT y1,
-                    const double* AEROROM_RESTRICT d0, const double* AEROROM_RESTRICT d1, std::size_t ne,
-                    double* AEROROM_RESTRICT out) {
+                            const double* AEROROM_RESTRICT d0, const double* AEROROM_RESTRICT d1, std::size_t ne,
+                            double* AEROROM_RESTRICT out) {
   const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
   for (std::size_t e = 0; e < ne; ++e) out[e] = w0 * y0[e] + w1 * y1[e] + w2 * d0[e] + w3 * d1[e];
 }
@@ -218,8 +218,7 @@ AEROROM_INLINE void hermite(const double* w, const double* AEROROM_RESTRICT y0, 
 ///  end:              d = c0 a - c1 b  (= ((2 h0 + h1) del0 - h0 del1)/(h0 + h1), a over the end interval,
 ///                    b over its neighbour), 0 unless sign(d) = sign(a), limited to 3 del0 = c2 a
 ///                    when sign(a) != sign(b).
-PchipGrid::NodeRule PchipGrid::rule_for(const std::vector<double>& x, const std::vector<double>& inv_h,
-                                        std::size_t k) {
+PchipGrid::NodeRule PchipGrid::rule_for(const std::vector<double>& x, const std::vector<double>& inv_h, std::size_t k) {
   const std::size_t n = x.size();
   NodeRule r;
   if (n == 2) {
@@ -341,8 +340,8 @@ AEROROM_MULTIVERSION void PchipGrid::eval_chunk(const Query& q, std::size_t e0, 
   alignas(64) double s0[kWindow * kChunk], s1[kWindow * kChunk];
   // reduce axis d: rows of `len` values, one per window node, from src into dst (or, for a
   // single-node window, the result is row 0 itself)
-  auto reduce = [&](std::size_t d, const double* src, std::size_t len,
-                    double* dst) AEROROM_LAMBDA_INLINE -> const double* {
+  auto reduce = [&](std::size_t d, const double* src, std::size_t len, double* dst)
+                    AEROROM_LAMBDA_INLINE -> const double* {
     if (nw[d] == 1) return src;
     const std::size_t i = q.pos[d].i, k0 = i - lo[d];
     const double* g[kWindow] = {src, src + len, src + 2 * len, src + 3 * len};
@@ -377,7 +376,8 @@ double PchipGrid::eval(const Query& q, std::size_t e) const {
 }
 
 void PchipGrid::eval(const Query& q, std::span<double> out) const {
-  if (out.size() < width_) throw Error(fmt::format("PCHIP grid: output holds {} values, {} needed", out.size(), width_));
+  if (out.size() < width_)
+    throw Error(fmt::format("PCHIP grid: output holds {} values, {} needed", out.size(), width_));
   eval(q, 0, width_, out.data());
 }
 

@@ -59,7 +59,8 @@ ModelData point_sharing_model() {
   for (std::size_t i = 0; i < m.mach.size(); ++i)
     for (std::size_t j = 0; j < m.alpha_deg.size(); ++j)
       for (std::size_t n = 0; n < 3; ++n)
-        m.poles(i, j, n) = (0.015 + 0.1 * n * n) * (1 + 0.3 * m.mach[i] * m.mach[i]) * (1 + 0.01 * m.alpha_deg[j] * (n + 1));
+        m.poles(i, j, n) = (0.015 + 0.1 * n * n) * (1 + 0.3 * m.mach[i] * m.mach[i]) *
+                           (1 + 0.01 * m.alpha_deg[j] * (n + 1));
   return m;
 }
 
@@ -68,10 +69,10 @@ struct Point {
   bool clamp_M, clamp_a;
 };
 // Grid nodes, between nodes, on a grid edge, and outside on one or both axes.
-const Point kPoints[] = {{0.45, 2.0, false, false},  {0.3, -2.0, false, false}, {0.7, 10.0, false, false},
-                         {0.52, 3.3, false, false},  {0.66, -1.1, false, false}, {0.31, 9.9, false, false},
-                         {0.2, 3.3, true, false},    {0.9, 3.3, true, false},    {0.52, -8.0, false, true},
-                         {0.52, 14.0, false, true},  {0.1, 20.0, true, true},    {0.8, -5.0, true, true}};
+const Point kPoints[] = {{0.45, 2.0, false, false}, {0.3, -2.0, false, false},  {0.7, 10.0, false, false},
+                         {0.52, 3.3, false, false}, {0.66, -1.1, false, false}, {0.31, 9.9, false, false},
+                         {0.2, 3.3, true, false},   {0.9, 3.3, true, false},    {0.52, -8.0, false, true},
+                         {0.52, 14.0, false, true}, {0.1, 20.0, true, true},    {0.8, -5.0, true, true}};
 
 void expect_agreement(const ModelData& m) {
   const ModelTable t(m);
@@ -99,13 +100,16 @@ void expect_agreement(const ModelData& m) {
           // the collected and the single-k answers are the same computation
           EXPECT_EQ(from_data.Q(q, l, h), Qt[e]);
           EXPECT_EQ(from_table.Q(q, l, h), Qt[e]);
-          EXPECT_NEAR(std::abs(Qt[e] - ref[e]), 0.0, kAgreeTol * (1 + std::abs(ref[e]))) << "k " << ks[q] << " entry " << e;
+          EXPECT_NEAR(std::abs(Qt[e] - ref[e]), 0.0, kAgreeTol * (1 + std::abs(ref[e])))
+              << "k " << ks[q] << " entry " << e;
         }
     }
   }
 }
 
-TEST(TableFrequencyResponse, AgreesWithNestedPchipGridSharedPoles) { expect_agreement(table_testing::make_test_model(false)); }
+TEST(TableFrequencyResponse, AgreesWithNestedPchipGridSharedPoles) {
+  expect_agreement(table_testing::make_test_model(false));
+}
 
 TEST(TableFrequencyResponse, AgreesWithNestedPchipPerPointPoles) { expect_agreement(point_sharing_model()); }
 

@@ -79,9 +79,7 @@ void add_error_maps(const ModelData& m, std::string& t, nlohmann::json& j) {
       prms[p] = std::max(prms[p], m.rms_rel_error.data[p * nE + e]);
       emax[e] = std::max(emax[e], v);
     }
-  auto entry_name = [&](std::size_t e) {
-    return fmt::format("{}/{}", name(m.loads[e / nH]), name(m.motions[e % nH]));
-  };
+  auto entry_name = [&](std::size_t e) { return fmt::format("{}/{}", name(m.loads[e / nH]), name(m.motions[e % nH])); };
   // a (Mach x alpha) table of per-point values, text and JSON rows
   auto print_map = [&](const std::string& title, const std::vector<double>& v, auto cell) {
     t += title;
@@ -102,8 +100,8 @@ void add_error_maps(const ModelData& m, std::string& t, nlohmann::json& j) {
     return rows;
   };
   const auto map = print_map("fit error   max |Q~ - Q| / max|Q| over the entries, per (Mach, alpha):\n", pmax, pct);
-  j["error_map"] = {{"quantity", "max_rel_error, max over entries"}, {"rows", "mach"}, {"columns", "alpha_deg"},
-                    {"values", map}};
+  j["error_map"] = {
+      {"quantity", "max_rel_error, max over entries"}, {"rows", "mach"}, {"columns", "alpha_deg"}, {"values", map}};
 
   // The same error in units of the data's 1-sigma uncertainty, from the stored spectra (k > 0):
   // a fit limited by the data noise stays within ~2 sigma, one limited by the model does not.
@@ -114,8 +112,12 @@ void add_error_maps(const ModelData& m, std::string& t, nlohmann::json& j) {
                     "{:.1f} % of {} entries within 2 sigma{}\n",
                     100 * share, zm->entries, share < 0.9 ? " (the model, not the data noise, limits the fit)" : ""),
         zm->max_sigma_error.data, [](double z) { return fmt::format("{:.3g}", z); });
-    j["sigma_error_map"] = {{"quantity", "max |Q~ - Q| / sigma over entries, k > 0"}, {"rows", "mach"},
-                            {"columns", "alpha_deg"}, {"values", zmap}, {"within_2sigma", share}, {"entries", zm->entries}};
+    j["sigma_error_map"] = {{"quantity", "max |Q~ - Q| / sigma over entries, k > 0"},
+                            {"rows", "mach"},
+                            {"columns", "alpha_deg"},
+                            {"values", zmap},
+                            {"within_2sigma", share},
+                            {"entries", zm->entries}};
   }
 
   std::vector<std::size_t> order(nM * nA);
@@ -210,8 +212,8 @@ InspectReport inspect_model(const std::string& path) {
   j["format"] = r.format;
   j["software"] = prov("software");
   j["created"] = prov("created");
-  j["case"] = {{"name", m.case_name},           {"airfoil", m.airfoil},   {"control_surface", name(m.control_surface)},
-               {"control_x_c", m.control_x_c},  {"chord_m", m.chord_m}, {"speed_of_sound_mps", m.speed_of_sound_mps}};
+  j["case"] = {{"name", m.case_name},          {"airfoil", m.airfoil}, {"control_surface", name(m.control_surface)},
+               {"control_x_c", m.control_x_c}, {"chord_m", m.chord_m}, {"speed_of_sound_mps", m.speed_of_sound_mps}};
   j["source_manifest"] = prov("source_manifest");
   j["source_manifest_sha256"] = prov("source_manifest_sha256");
   j["fit_options"] = nlohmann::json::accept(prov("fit_options")) ? nlohmann::json::parse(prov("fit_options"))
@@ -223,7 +225,8 @@ InspectReport inspect_model(const std::string& path) {
   std::string t;
   t += fmt::format("{}: {} (written by {}, {})\n", path, r.format, prov("software"), prov("created"));
   t += fmt::format("case        {} — {}, control surface {}{}, chord {} m, a = {} m/s\n", m.case_name, m.airfoil,
-                   name(m.control_surface), m.control_surface == ControlSurfaceType::none ? "" : fmt::format(" at x/c = {}", m.control_x_c),
+                   name(m.control_surface),
+                   m.control_surface == ControlSurfaceType::none ? "" : fmt::format(" at x/c = {}", m.control_x_c),
                    m.chord_m, m.speed_of_sound_mps);
   if (!prov("source_manifest").empty())
     t += fmt::format("source      {} (sha256 {})\n", prov("source_manifest"), prov("source_manifest_sha256"));

@@ -31,7 +31,8 @@ void check_model_shapes(const ModelData& m, const std::string& path) {
   const auto np = static_cast<std::size_t>(std::max(m.n_poles, 0));
   auto need = [&](const char* what, const std::vector<std::size_t>& got, const std::vector<std::size_t>& want) {
     if (got != want)
-      throw Error(fmt::format("write_model {}: {} has shape {}, expected {}", path, what, shape_str(got), shape_str(want)));
+      throw Error(
+          fmt::format("write_model {}: {} has shape {}, expected {}", path, what, shape_str(got), shape_str(want)));
   };
   if (nM == 0 || nA == 0 || nL == 0 || nH == 0)
     throw Error(fmt::format("write_model {}: empty grid or load/motion list", path));
@@ -45,8 +46,9 @@ void check_model_shapes(const ModelData& m, const std::string& path) {
 
 void write_spectra_group(hid_t root, const Spectra& s, const StaticPolars& model_statics) {
   auto g = h5::create_group(root, model_layout::kSpectraGroup);
-  h5::write_attr(g.id(), "description", std::string("the Q(ik) spectra this model was fitted to, in the aerorom-spectra/1 "
-                                                    "layout (schemas/spectra.md)"));
+  h5::write_attr(g.id(), "description",
+                 std::string("the Q(ik) spectra this model was fitted to, in the aerorom-spectra/1 "
+                             "layout (schemas/spectra.md)"));
   if (!s.statics.loads.empty()) return detail::write_spectra_at(g.id(), s);
   Spectra with = s;  // spectra held in memory without their polars: the model's are theirs
   with.statics = model_statics;
@@ -56,8 +58,9 @@ void write_spectra_group(hid_t root, const Spectra& s, const StaticPolars& model
 std::string load_definition(Load l) {
   switch (l) {
     case Load::cl: return "cl: lift coefficient, normal to the freestream, up positive; lift per span L = rho U^2 b cl";
-    case Load::cm: return "cm: pitching-moment coefficient about moment_reference_x_c (the quarter chord), nose up "
-                          "positive; moment per span M = 2 rho U^2 b^2 cm";
+    case Load::cm:
+      return "cm: pitching-moment coefficient about moment_reference_x_c (the quarter chord), nose up "
+             "positive; moment per span M = 2 rho U^2 b^2 cm";
     case Load::cd: return "cd: drag coefficient, along the freestream; drag per span D = rho U^2 b cd";
     case Load::chm: return "chm: flap hinge-moment coefficient about the hinge (control_x_c), normalised as cm";
   }
@@ -65,11 +68,13 @@ std::string load_definition(Load l) {
 }
 std::string motion_definition(Motion h) {
   switch (h) {
-    case Motion::W0: return "W0 = U alpha + hdot, m/s: alpha pitch angle in rad (nose up positive), hdot downward "
-                            "velocity of the quarter chord";
+    case Motion::W0:
+      return "W0 = U alpha + hdot, m/s: alpha pitch angle in rad (nose up positive), hdot downward "
+             "velocity of the quarter chord";
     case Motion::W1: return "W1 = b alphadot, m/s: b semichord, alphadot pitch rate in rad/s";
-    case Motion::D0: return "D0 = U delta, m/s: delta in rad trailing edge down (plain flap) or deployment height / c "
-                            "(microflap)";
+    case Motion::D0:
+      return "D0 = U delta, m/s: delta in rad trailing edge down (plain flap) or deployment height / c "
+             "(microflap)";
     case Motion::D1: return "D1 = b deltadot, m/s (plain flap)";
   }
   return "";
@@ -78,8 +83,9 @@ std::string motion_definition(Motion h) {
 // /reference: what the tables are relative to, each with units (schemas/model.md).
 void write_reference_group(hid_t root, const ModelData& m) {
   auto g = h5::create_group(root, "reference");
-  h5::write_attr(g.id(), "description", std::string("reference quantities and definitions of the loads and motions: "
-                                                    "U f = Q~(sbar) h, f = /names/loads, h = /names/motions"));
+  h5::write_attr(g.id(), "description",
+                 std::string("reference quantities and definitions of the loads and motions: "
+                             "U f = Q~(sbar) h, f = /names/loads, h = /names/motions"));
   using V = std::vector<double>;
   h5::write(g.id(), "chord_m", V{m.chord_m}, "m", "chord c");
   h5::write(g.id(), "semichord_m", V{0.5 * m.chord_m}, "m",
@@ -125,12 +131,15 @@ void write_model(const std::string& path, const ModelData& m) {
   {
     auto g = h5::create_group(root, "grid");
     h5::write(g.id(), "mach", m.mach, "1", "Mach number axis of the schedule, strictly increasing");
-    h5::write(g.id(), "alpha_deg", m.alpha_deg, "deg", "mean angle of attack axis of the schedule, strictly increasing");
+    h5::write(g.id(), "alpha_deg", m.alpha_deg, "deg",
+              "mean angle of attack axis of the schedule, strictly increasing");
   }
   {
     auto g = h5::create_group(root, "names");
-    h5::write(g.id(), "loads", names_of(m.loads), "generalized loads f, order of the load axis (definitions: /reference)");
-    h5::write(g.id(), "motions", names_of(m.motions), "generalized motions h, order of the motion axis (definitions: /reference)");
+    h5::write(g.id(), "loads", names_of(m.loads),
+              "generalized loads f, order of the load axis (definitions: /reference)");
+    h5::write(g.id(), "motions", names_of(m.motions),
+              "generalized motions h, order of the motion axis (definitions: /reference)");
   }
   write_reference_group(root, m);
   {
@@ -192,7 +201,8 @@ void check_axis(const std::vector<double>& x, const std::string& path, const std
 void check_finite(const NdArray<double>& a, const std::string& path, const std::string& ds) {
   for (std::size_t i = 0; i < a.size(); ++i)
     if (!std::isfinite(a.data[i]))
-      throw InputError(path, fmt::format("dataset {} (flat element {})", ds, i), "holds NaN or Inf; the table is corrupt");
+      throw InputError(path, fmt::format("dataset {} (flat element {})", ds, i),
+                       "holds NaN or Inf; the table is corrupt");
 }
 
 template <class E>
@@ -202,9 +212,12 @@ std::vector<E> parse_names(const std::vector<std::string>& v, std::optional<E> (
   std::vector<E> r;
   for (std::size_t i = 0; i < v.size(); ++i) {
     auto e = parse(v[i]);
-    if (!e) throw InputError(path, fmt::format("dataset {} [{}]", ds, i), fmt::format("\"{}\" is not one of {}", v[i], expected));
+    if (!e)
+      throw InputError(path, fmt::format("dataset {} [{}]", ds, i),
+                       fmt::format("\"{}\" is not one of {}", v[i], expected));
     for (auto x : r)
-      if (x == *e) throw InputError(path, fmt::format("dataset {} [{}]", ds, i), fmt::format("\"{}\" appears twice", v[i]));
+      if (x == *e)
+        throw InputError(path, fmt::format("dataset {} [{}]", ds, i), fmt::format("\"{}\" appears twice", v[i]));
     r.push_back(*e);
   }
   return r;
@@ -262,7 +275,8 @@ ModelData read_model(const std::string& path) {
   m.speed_of_sound_mps = required_double_attr(root, "speed_of_sound_mps", path);
   m.reynolds = h5::read_attr_double(root, "reynolds");
   if (m.reynolds && !(*m.reynolds > 0))
-    throw InputError(path, "root attribute 'reynolds'", fmt::format("{} is not a positive Reynolds number", *m.reynolds));
+    throw InputError(path, "root attribute 'reynolds'",
+                     fmt::format("{} is not a positive Reynolds number", *m.reynolds));
   if (!(m.chord_m > 0) || !(m.speed_of_sound_mps > 0))
     throw InputError(path, "root attributes 'chord_m', 'speed_of_sound_mps'",
                      fmt::format("must be positive (found {} m, {} m/s)", m.chord_m, m.speed_of_sound_mps));
@@ -279,10 +293,13 @@ ModelData read_model(const std::string& path) {
   {
     h5::Handle d(H5Dopen2(root, "rom/poles", H5P_DEFAULT));
     auto sharing = h5::read_attr_string(d.id(), "sharing");
-    if (!sharing) throw InputError(path, "attribute 'sharing' of /rom/poles", "missing; expected \"grid\" or \"point\"");
+    if (!sharing)
+      throw InputError(path, "attribute 'sharing' of /rom/poles", "missing; expected \"grid\" or \"point\"");
     if (*sharing == "grid") m.sharing = PoleSharing::grid;
     else if (*sharing == "point") m.sharing = PoleSharing::point;
-    else throw InputError(path, "attribute 'sharing' of /rom/poles", fmt::format("\"{}\": expected \"grid\" or \"point\"", *sharing));
+    else
+      throw InputError(path, "attribute 'sharing' of /rom/poles",
+                       fmt::format("\"{}\": expected \"grid\" or \"point\"", *sharing));
     m.n_poles = static_cast<int>(m.poles.shape[2]);
     if (auto np = h5::read_attr_double(d.id(), "n_poles"); np && static_cast<int>(*np) != m.n_poles)
       throw InputError(path, "attribute 'n_poles' of /rom/poles",
@@ -298,11 +315,13 @@ ModelData read_model(const std::string& path) {
   if (m.sharing == PoleSharing::grid && np > 0)
     for (std::size_t i = 0; i < m.poles.size(); ++i)
       if (m.poles.data[i] != m.poles.data[i % np])
-        throw InputError(path, "dataset /rom/poles",
-                         fmt::format("sharing = \"grid\" but the poles differ at grid point {} of {}", i / np, nM * nA));
+        throw InputError(
+            path, "dataset /rom/poles",
+            fmt::format("sharing = \"grid\" but the poles differ at grid point {} of {}", i / np, nM * nA));
 
   m.coefficients = h5::read_doubles(root, "rom/coefficients", path, 5);
-  need_shape(m.coefficients, {nM, nA, np + 2, nL, nH}, path, "/rom/coefficients", "mach x alpha x (n_poles + 2) x load x motion");
+  need_shape(m.coefficients, {nM, nA, np + 2, nL, nH}, path, "/rom/coefficients",
+             "mach x alpha x (n_poles + 2) x load x motion");
   check_finite(m.coefficients, path, "/rom/coefficients");
 
   auto& s = m.statics;

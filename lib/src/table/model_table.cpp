@@ -25,9 +25,10 @@ void need(const char* what, const std::vector<std::size_t>& got, const std::vect
 bool check_axis(const std::vector<double>& axis, double q, const char* name, OutOfGrid policy, bool clamped) {
   if (std::isnan(q)) throw OutOfGridError(fmt::format("ModelTable: {} is NaN", name));
   if (clamped && policy == OutOfGrid::error)
-    throw OutOfGridError(fmt::format("ModelTable: {} = {} is outside the table's range [{}, {}] (out-of-grid policy "
-                                     "'error'; choose 'clamp' to saturate at the nearest grid edge)",
-                                     name, q, axis.front(), axis.back()));
+    throw OutOfGridError(
+        fmt::format("ModelTable: {} = {} is outside the table's range [{}, {}] (out-of-grid policy "
+                    "'error'; choose 'clamp' to saturate at the nearest grid edge)",
+                    name, q, axis.front(), axis.back()));
   return clamped;
 }
 
@@ -75,9 +76,7 @@ void ModelTable::set_polar_extension(const PolarExtension& e) {
   ext_ = e;
 }
 
-ModelTable::ModelTable(const std::string& path, OutOfGrid policy) : data_(read_model(path)), policy_(policy) {
-  init();
-}
+ModelTable::ModelTable(const std::string& path, OutOfGrid policy) : data_(read_model(path)), policy_(policy) { init(); }
 
 ModelTable::ModelTable(ModelData data, OutOfGrid policy) : data_(std::move(data)), policy_(policy) { init(); }
 
@@ -91,7 +90,8 @@ void ModelTable::init() {
   for (double g : m.poles.data)
     if (!(g > 0) || !std::isfinite(g)) throw Error(fmt::format("ModelTable: pole {} is not positive and finite", g));
   coef_ = PchipGrid({m.mach, m.alpha_deg}, coefficient_count(), m.coefficients.data);
-  if (n_poles() > 0 && m.sharing == PoleSharing::point) poles_ = PchipGrid({m.mach, m.alpha_deg}, n_poles(), m.poles.data);
+  if (n_poles() > 0 && m.sharing == PoleSharing::point)
+    poles_ = PchipGrid({m.mach, m.alpha_deg}, n_poles(), m.poles.data);
   const auto& s = m.statics;
   if (!s.loads.empty()) {
     need("static values", s.values.shape, {s.mach.size(), s.alpha_deg.size(), s.delta.size(), s.loads.size()});
@@ -123,8 +123,7 @@ void ModelTable::static_pchip(double mach, double alpha_deg, double delta, doubl
 }
 
 // The PolarExtension at an alpha outside the data (f.alpha already set); Mach and delta clamped.
-void ModelTable::extend_alpha(double mach, double alpha_deg, double delta, GridFlags& f,
-                              std::span<double> out) const {
+void ModelTable::extend_alpha(double mach, double alpha_deg, double delta, GridFlags& f, std::span<double> out) const {
   const auto& s = data_.statics;
   const std::size_t nL = s.loads.size(), nA = s.alpha_deg.size();
   const double a = wrap_deg(alpha_deg), alo = s.alpha_deg.front(), ahi = s.alpha_deg.back();

@@ -36,13 +36,16 @@ TEST(TableModelTable, CoefficientsExactAtNodesAndNestedPchipBetween) {
     for (std::size_t j = 0; j < m.alpha_deg.size(); ++j) {
       const auto f = t.coefficients(m.mach[i], m.alpha_deg[j], out);
       EXPECT_FALSE(f.any());
-      for (std::size_t e = 0; e < out.size(); ++e) ASSERT_EQ(out[e], m.coefficients.data[(i * m.alpha_deg.size() + j) * out.size() + e]);
+      for (std::size_t e = 0; e < out.size(); ++e)
+        ASSERT_EQ(out[e], m.coefficients.data[(i * m.alpha_deg.size() + j) * out.size() + e]);
     }
   for (double M : {0.31, 0.4, 0.52, 0.66, 0.7})
     for (double a : {-1.9, -0.5, 1.0, 3.3, 7.7, 9.99}) {
       t.coefficients(M, a, out);
       for (std::size_t e : {0u, 7u, 20u, 44u}) {
-        auto f = [&](std::size_t i, std::size_t j) { return m.coefficients.data[(i * m.alpha_deg.size() + j) * out.size() + e]; };
+        auto f = [&](std::size_t i, std::size_t j) {
+          return m.coefficients.data[(i * m.alpha_deg.size() + j) * out.size() + e];
+        };
         EXPECT_NEAR(out[e], nested_reference(m.mach, m.alpha_deg, f, M, a), kSameTol) << M << " " << a << " " << e;
       }
     }
@@ -143,7 +146,8 @@ TEST(TableModelTable, PerPointPolesScheduledAndBounded) {
   auto m = table_testing::make_test_model(false);
   m.sharing = PoleSharing::point;
   for (std::size_t i = 0; i < m.mach.size(); ++i)
-    for (std::size_t j = 0; j < m.alpha_deg.size(); ++j) m.poles(i, j, 1) = 0.05 + 0.01 * static_cast<double>(i + j % 2);
+    for (std::size_t j = 0; j < m.alpha_deg.size(); ++j)
+      m.poles(i, j, 1) = 0.05 + 0.01 * static_cast<double>(i + j % 2);
   const ModelTable t(m);
   double g[3];
   t.poles(0.45, 2.0, g);
@@ -158,7 +162,8 @@ TEST(TableModelTable, PerPointPolesScheduledAndBounded) {
 
 TEST(TableModelTable, LoadsFromFileLikeFromData) {
   const auto m = table_testing::make_test_model();
-  const auto path = (std::filesystem::temp_directory_path() / ("aerorom_table_mt_" + std::to_string(::getpid()) + ".h5")).string();
+  const auto path =
+      (std::filesystem::temp_directory_path() / ("aerorom_table_mt_" + std::to_string(::getpid()) + ".h5")).string();
   write_model(path, m);
   const ModelTable a(path), b(m);
   std::filesystem::remove(path);
@@ -186,7 +191,7 @@ TEST(TableModelTable, StaticPolarsContinuedPastTheData) {
   EXPECT_NEAR(v[0], 2 * M_PI * 13.5 * M_PI / 180 / beta, kSameTol);
   EXPECT_EQ(t.linear_continuation_count(), 1u);
   // Continuous where the post-stall part takes over, at +-90 deg and across +-180 deg.
-  constexpr double kStep = 1e-7;       // deg
+  constexpr double kStep = 1e-7;        // deg
   constexpr double kContinuous = 1e-5;  // |df| over kStep for slopes of O(10) per rad
   for (double edge : {12.0 + ext.margin_deg, -4.0 - ext.margin_deg, 90.0, -90.0}) {
     at(edge - kStep, v);
@@ -195,8 +200,8 @@ TEST(TableModelTable, StaticPolarsContinuedPastTheData) {
   }
   EXPECT_EQ(f.polar_region, PolarRegion::post_stall);
   at(90.0, v);
-  EXPECT_NEAR(v[0], 0.0, kSameTol);           // cl
-  EXPECT_NEAR(v[2], ext.cd_max, kSameTol);    // cd
+  EXPECT_NEAR(v[0], 0.0, kSameTol);              // cl
+  EXPECT_NEAR(v[2], ext.cd_max, kSameTol);       // cd
   EXPECT_NEAR(v[1], -ext.cd_max / 4, kSameTol);  // cm: normal force at mid-chord
   at(180.0, v);
   at(-180.0, w);

@@ -8,8 +8,8 @@ namespace aerorom::table_testing {
 
 /// Coefficient value used by make_test_model: smooth in (M, alpha), distinct per index.
 inline double test_coefficient(double M, double a_deg, std::size_t t, std::size_t l, std::size_t h) {
-  return (1.0 + 0.1 * static_cast<double>(t) + 0.01 * static_cast<double>(l * 4 + h)) *
-             (1.0 + M * M) * std::cos(0.05 * a_deg) +
+  return (1.0 + 0.1 * static_cast<double>(t) + 0.01 * static_cast<double>(l * 4 + h)) * (1.0 + M * M) *
+             std::cos(0.05 * a_deg) +
          0.02 * static_cast<double>(t + l + h) * a_deg;
 }
 inline double test_static(double M, double a_deg, double d, std::size_t l) {
@@ -27,7 +27,8 @@ inline Spectra spectra_on_grid(const ModelData& m, std::vector<double> k, double
   sp.k = std::move(k);
   sp.loads = m.loads;
   sp.motions = m.motions;
-  const std::vector<std::size_t> shape{sp.mach.size(), sp.alpha_deg.size(), sp.k.size(), sp.loads.size(), sp.motions.size()};
+  const std::vector<std::size_t> shape{sp.mach.size(), sp.alpha_deg.size(), sp.k.size(), sp.loads.size(),
+                                       sp.motions.size()};
   sp.Q = NdArray<cplx>(shape);
   sp.uncertainty = NdArray<double>(shape, sigma);
   sp.condition = NdArray<double>({sp.mach.size(), sp.alpha_deg.size(), sp.k.size()}, 3.0);
@@ -77,14 +78,16 @@ inline ModelData make_test_model(bool with_spectra = true) {
   for (std::size_t i = 0; i < nM; ++i)
     for (std::size_t j = 0; j < s.alpha_deg.size(); ++j)
       for (std::size_t d = 0; d < s.delta.size(); ++d)
-        for (std::size_t l = 0; l < 3; ++l) s.values(i, j, d, l) = test_static(s.mach[i], s.alpha_deg[j], s.delta[d], l);
+        for (std::size_t l = 0; l < 3; ++l)
+          s.values(i, j, d, l) = test_static(s.mach[i], s.alpha_deg[j], s.delta[d], l);
   m.provenance = {{"fit_options", R"({"poles":3,"pole_sharing":"grid"})"},
                   {"source_manifest", "sample_cfd/case.json"},
                   {"source_manifest_sha256", std::string(64, 'a')},
                   {"fit_termination", "CONVERGENCE"}};
   if (with_spectra) {
     Spectra sp = spectra_on_grid(m, {0, 0.05, 0.1, 0.2});
-    for (std::size_t n = 0; n < sp.Q.size(); ++n) sp.Q.data[n] = cplx(0.1 * static_cast<double>(n % 17), -0.01 * static_cast<double>(n % 5));
+    for (std::size_t n = 0; n < sp.Q.size(); ++n)
+      sp.Q.data[n] = cplx(0.1 * static_cast<double>(n % 17), -0.01 * static_cast<double>(n % 5));
     sp.created = "2024-05-01T12:00:00Z";
     sp.ingest_options = R"({"tolerance":0.02})";
     sp.source_manifest = "sample_cfd/case.json";
