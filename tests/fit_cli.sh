@@ -149,4 +149,27 @@ set +e
 "$AEROROM" fit spectra.h5 -o bad2.h5 --pole-list 0.05,x 2> bad2.err; rc=$?
 set -e
 [ $rc -eq 1 ] && grep -q -- '--pole-list' bad2.err || fail "bad --pole-list: exit $rc"
+# pole merge and restart flags: range checks name the flag, no output; the restarts in the summary
+for bad in "--merge-pole-ratio 0.5" "--merge-cost-factor 0.9" "--restart-cost-factor 0.99" "--restart-cost-factor nan"; do
+  set +e
+  # shellcheck disable=SC2086
+  "$AEROROM" fit spectra.h5 -o badm.h5 $bad 2> badm.err; rc=$?
+  set -e
+  flag=${bad%% *}
+  [ $rc -eq 1 ] && grep -q -- "$flag: " badm.err || fail "bad $bad: exit $rc, $(cat badm.err)"
+  [ ! -e badm.h5 ] || fail "badm.h5 left behind ($bad)"
+done
+"$AEROROM" fit spectra.h5 -o one.h5 --poles 3 --no-restarts --merge-pole-ratio 1 --json -q > one.json
+"$AEROROM" fit spectra.h5 -o three.h5 --poles 3 --restart-cost-factor 1 --merge-cost-factor 1.5 --json -q > three.json
+$PY - <<'PYEOF'
+import json
+one, three = json.load(open("one.json")), json.load(open("three.json"))
+assert [r["start"] for r in one["restarts"]] == ["Bode"] and one["restart_choice"] == "one start", one["restarts"]
+assert one["pole_merges"] == [], one["pole_merges"]
+rs = three["restarts"]
+assert len(rs) == 3 and sum(r["chosen"] for r in rs) == 1, rs
+low = min(r["final_cost"] for r in rs)
+chosen = next(r for r in rs if r["chosen"])
+assert chosen["final_cost"] <= low * (1 + 1e-9) and "restart_cost_factor = 1 " in three["restart_choice"], rs
+PYEOF
 echo "fit_cli: all checks passed"

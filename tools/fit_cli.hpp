@@ -1,7 +1,9 @@
 // Fit flags shared by `aerorom fit` and `aerorom build` (binds aerorom::FitOptions), and the
 // printing of a FitSummary.
 #pragma once
+#include <cmath>
 #include <cstdio>
+#include <fmt/format.h>
 #include <memory>
 #include <string>
 
@@ -15,7 +17,7 @@ struct FitFlags {
   FitOptions fit;
   std::string sharing = "grid";
   std::string pole_list;
-  bool fixed_poles = false, no_spectra = false;
+  bool fixed_poles = false, no_spectra = false, no_restarts = false;
 };
 
 inline void add_fit_flags(aerorom::cli::Command& sub, FitFlags& f) {
@@ -43,6 +45,21 @@ inline void add_fit_flags(aerorom::cli::Command& sub, FitFlags& f) {
       ->check(positive());
   sub.add_option("--min-pole-ratio", f.fit.min_pole_ratio, "Smallest ratio between consecutive poles")
       ->default_val(f.fit.min_pole_ratio);
+  sub.add_option("--merge-pole-ratio", f.fit.merge_pole_ratio,
+                 "Refined consecutive poles closer than this ratio are a near-duplicate pair: one is dropped when the "
+                 "cost then rises by at most --merge-cost-factor. 0: automatic (1.1 x --min-pole-ratio); 1: never "
+                 "merge; else > 1")
+      ->default_val(f.fit.merge_pole_ratio);
+  sub.add_option("--merge-cost-factor", f.fit.merge_cost_factor,
+                 "A near-duplicate pole is dropped when the cost with one pole less is at most this factor (>= 1) x "
+                 "the cost before")
+      ->default_val(f.fit.merge_cost_factor);
+  sub.add_flag("--no-restarts", f.no_restarts,
+               "Refine from the Bode poles only (default: also from two log-spaced starts, the best kept)");
+  sub.add_option("--restart-cost-factor", f.fit.restart_cost_factor,
+                 "Restarts whose cost is within this factor (>= 1) of the lowest compete on the max relative error "
+                 "(the smallest wins); 1: the lowest cost only")
+      ->default_val(f.fit.restart_cost_factor);
   sub.add_option("--constrain-k", f.fit.constrain_k, "Data frequencies where Q~ = Q exactly (comma-separated)")
       ->delimiter(',');
   sub.add_flag("--fixed-poles", f.fixed_poles, "Do not refine the poles (fixed Bode start or --pole-list)");
@@ -64,6 +81,15 @@ inline void finish_fit_flags(FitFlags& f) {
   f.fit.sharing = f.sharing == "point" ? PoleSharing::point : PoleSharing::grid;
   f.fit.refine = !f.fixed_poles;
   f.fit.keep_spectra = !f.no_spectra;
+  f.fit.restarts = !f.no_restarts;
+  auto factor = [](double v, const char* flag, const char* what) {  // range checks naming the flag
+    if (!std::isfinite(v) || !(v >= 1))
+      throw InputError("command line", flag, fmt::format("{:g}: {}", v, what));
+  };
+  if (f.fit.merge_pole_ratio != 0)
+    factor(f.fit.merge_pole_ratio, "--merge-pole-ratio", "must be 0 (automatic), 1 (never merge) or a finite ratio > 1");
+  factor(f.fit.merge_cost_factor, "--merge-cost-factor", "must be a finite factor >= 1");
+  factor(f.fit.restart_cost_factor, "--restart-cost-factor", "must be a finite factor >= 1 (1: the lowest cost only)");
   f.fit.pole_list.clear();
   std::size_t pos = 0;
   while (!f.pole_list.empty() && pos <= f.pole_list.size()) {

@@ -98,8 +98,15 @@ struct FitOptions {
   // the quasi-steady static form there (reported); false = fitted like the others.
   bool noise_only_fixed_poles = true;
   // Refine from the Bode poles and also (true, default) from poles log-spaced over the data band
-  // and over [kmin / 2, 2 kmax], keeping the lowest cost (no effect with pole_list).
+  // and over [kmin / 2, 2 kmax] (no effect with pole_list); which one is kept: restart_cost_factor.
   bool restarts = true;
+  // Restart selection on the max error as well as the cost: every restart whose final cost is
+  // within restart_cost_factor x the lowest final cost (plus round-off) is a candidate, and the
+  // candidate with the smallest max relative error |Q~ - Q| / max_k |Q_ij| over the data k > 0 and
+  // the entries that steer the poles wins (ties: the lower cost). 1 = the lowest cost only. The
+  // cost is a weighted sum of squares: restarts that end near one cost differ in where the error
+  // sits, and the one without a peak error is kept. Default 1.25 (the rms residual within ~12 %).
+  double restart_cost_factor = 1.25;
   // Near-duplicate poles (grid sharing): after the refinement, consecutive poles whose ratio is
   // below merge_pole_ratio are a candidate pair; one of them is dropped (the one whose removal
   // raises the projected cost least), the coefficients are re-projected and the reduced set is
@@ -198,6 +205,19 @@ struct FitSummary {
     bool merged = false;
   };
   std::vector<PoleMerge> pole_merges;
+  // The starts of the grid refinement (FitOptions::restarts; of the pole count used), each with its
+  // final cost and max relative error over the steering entries, and which one was kept and why
+  // (FitOptions::restart_cost_factor). Point sharing: the grid set the per-point sets start from.
+  struct Restart {
+    std::string start;  // "Bode", "log-spaced over the data band", ..., or "pole_list"
+    std::vector<double> initial_poles, final_poles;
+    double final_cost = 0, max_rel_error = 0;
+    int iterations = 0;
+    std::string termination;
+    bool chosen = false;
+  };
+  std::vector<Restart> restarts;
+  std::string restart_choice;
   std::vector<std::string> warnings;
   std::vector<std::string> notes;  // observations that need no action (e.g. poles pressed together)
   double seconds = 0;

@@ -59,6 +59,9 @@ void FitOptions::validate() const {
                                         merge_pole_ratio));
   if (!(merge_cost_factor >= 1) || !std::isfinite(merge_cost_factor))
     bad("merge_cost_factor", fmt::format("must be a finite factor >= 1 (got {:g})", merge_cost_factor));
+  if (!(restart_cost_factor >= 1) || !std::isfinite(restart_cost_factor))
+    bad("restart_cost_factor", fmt::format("must be a finite factor >= 1, 1 = the lowest cost only (got {:g})",
+                                           restart_cost_factor));
   if (!(noise_fraction >= 0 && noise_fraction < 1))
     bad("noise_fraction", fmt::format("must be in [0, 1): a fraction of the entry scale, 0 = scale weights only (got {:g})",
                                       noise_fraction));
@@ -79,6 +82,7 @@ std::string FitOptions::json() const {
           {"constrain_k", constrain_k},
           {"reduce_poles", reduce_poles}, {"max_iterations", max_iterations},
           {"free_rate_c0", free_rate_c0}, {"noise_only_fixed_poles", noise_only_fixed_poles}, {"restarts", restarts},
+          {"restart_cost_factor", restart_cost_factor},
           {"merge_pole_ratio", merge_pole_ratio}, {"merge_cost_factor", merge_cost_factor},
           {"function_tolerance", function_tolerance}, {"parameter_tolerance", parameter_tolerance},
           {"gradient_tolerance", gradient_tolerance}, {"threads", threads}, {"keep_spectra", keep_spectra}}.dump();
@@ -316,6 +320,8 @@ void summarise(const Trial& best, const ModelData& m, const FitOptions& o, FitSu
   for (auto& w : best.warnings) sum.warnings.push_back(w);
   sum.notes = best.notes;
   sum.pole_merges = best.merges;
+  sum.restarts = best.restarts;
+  sum.restart_choice = best.restart_choice;
   sum.status = sum.warnings.empty() ? Status::ok : Status::warning;
   const auto merged = std::count_if(best.merges.begin(), best.merges.end(), [](const auto& pm) { return pm.merged; });
   sum.message = fmt::format("{} poles{} ({} sharing), cost {:.4g} -> {:.4g}, max relative error {:.3g} -> {:.3g} "

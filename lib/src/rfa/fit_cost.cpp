@@ -18,6 +18,8 @@ namespace aerorom::fitting {
 namespace {
 
 constexpr double kRankTol = 1e-11;          // relative column-pivoted-QR rank threshold (scaled columns)
+// Width of the distinctness penalty's smooth corner, as a share of log(min_pole_ratio).
+constexpr double kPenaltySoftness = 0.03;
 
 struct PointCost {
   const Setup* S;
@@ -117,16 +119,23 @@ class PointCostVP final : public ceres::CostFunction {
   int n_;
 };
 
-/// Hinge penalty keeping consecutive poles at least min_ratio apart: w * max(0, log r - (p_{j+1} - p_j)).
+/// Penalty keeping consecutive poles at least min_ratio apart: a smoothed hinge on the log gap,
+/// w / log r * s softplus(v / s) with v = log r - (log g_{j+1} - log g_j) and s = kPenaltySoftness
+/// log r. A plain hinge max(0, v) has a Jacobian that jumps where a pair presses against the minimum
+/// ratio (v = 0): the Gauss-Newton model flips there from step to step, the trust region shrinks and
+/// the refinement crawls to the iteration limit. The softplus is smooth and differs from the hinge
+/// by at most s log 2 (2 % of log r at the default softness), where the pair sits at the minimum ratio.
 struct DistinctCost {
   const Setup* S;
   int n;
   double log_ratio, w;
   template <class T>
   bool operator()(T const* const* par, T* res) const {
+    const double s = kPenaltySoftness * log_ratio;
     for (int j = 0; j + 1 < n; ++j) {
-      T v = T(log_ratio) - (S->log_gamma(par[0][j + 1]) - S->log_gamma(par[0][j]));
-      res[j] = v > T(0.0) ? T(w / log_ratio) * v : T(0.0);
+      const T z = (T(log_ratio) - (S->log_gamma(par[0][j + 1]) - S->log_gamma(par[0][j]))) / T(s);
+      const T softplus = z > T(0.0) ? z + log(T(1.0) + exp(-z)) : log(T(1.0) + exp(z));
+      res[j] = T(w / log_ratio * s) * softplus;
     }
     return true;
   }
@@ -177,6 +186,22 @@ double point_max_error(const Setup& S, const Point& P, const std::vector<double>
       const double re = R(q, e) / P.W(q, e), im = R(K + q, e) / P.W(K + q, e);
       mx = std::max(mx, std::hypot(re, im) / P.scale(e));
     }
+  return mx;
+}
+
+// The refinement's own coefficients (weights Wr) and the error relative to each steering entry's
+// scale, max over the data k > 0; noise-only and outside entries are skipped.
+double point_steering_max_error(const Setup& S, const Point& P, const std::vector<double>& g) {
+  const int n = static_cast<int>(g.size()), K = static_cast<int>(S.k.size());
+  Mat<double> C, R;
+  solve_roger_point<double>(S, P, P.Wr, g.data(), n, &C, &R);
+  const Eigen::MatrixXd D = P.Y - point_design<double>(S.k, P, g.data(), n) * C;
+  double mx = 0;
+  for (int e = 0; e < static_cast<int>(S.E); ++e) {
+    const auto ue = static_cast<std::size_t>(e);
+    if (!P.in[ue] || P.noise_only[ue]) continue;
+    for (int q = 0; q < K; ++q) mx = std::max(mx, std::hypot(D(q, e), D(K + q, e)) / P.scale(e));
+  }
   return mx;
 }
 

@@ -200,23 +200,62 @@ std::vector<std::vector<double>> start_sets(const Setup& S, int n, const std::ve
   return sets;
 }
 
-// The shared refinement over the whole grid from every start set; the lowest final cost wins.
-PoleSetResult refine_grid(const Setup& S, const std::vector<std::vector<double>>& sets, const FitOptions& o) {
+// What each start set of start_sets is, for the summary.
+std::string start_label(std::size_t i, bool given) {
+  if (given) return "pole_list";
+  return i == 0 ? "Bode" : i == 1 ? "log-spaced over the data band" : "log-spaced over [kmin / 2, 2 kmax]";
+}
+
+// The restart kept: the lowest final cost, unless other restarts end within restart_cost_factor x
+// that cost (plus round-off): then, among those, the smallest max relative error over the entries
+// that steer the poles (ties: the lower cost). Fills `choice` with the reason.
+std::size_t choose_restart(const std::vector<FitSummary::Restart>& rs, double allowance, const FitOptions& o,
+                           std::string& choice) {
+  std::size_t lowest = 0;
+  for (std::size_t i = 1; i < rs.size(); ++i)
+    if (rs[i].final_cost < rs[lowest].final_cost) lowest = i;
+  std::size_t chosen = lowest;
+  const double limit = o.restart_cost_factor * rs[lowest].final_cost + allowance;
+  for (std::size_t i = 0; i < rs.size(); ++i)
+    if (rs[i].final_cost <= limit && (rs[i].max_rel_error < rs[chosen].max_rel_error ||
+                                      (rs[i].max_rel_error == rs[chosen].max_rel_error && rs[i].final_cost < rs[chosen].final_cost)))
+      chosen = i;
+  if (rs.size() == 1)
+    choice = "one start";
+  else if (chosen == lowest)
+    choice = fmt::format("start '{}': the lowest cost ({:.6g}); no other start within restart_cost_factor = {:g} x of it has a "
+                         "smaller max relative error",
+                         rs[chosen].start, rs[chosen].final_cost, o.restart_cost_factor);
+  else
+    choice = fmt::format("start '{}': max relative error {:.3g} against {:.3g} of the lowest-cost start '{}', at cost {:.6g} "
+                         "within restart_cost_factor = {:g} x its {:.6g}",
+                         rs[chosen].start, rs[chosen].max_rel_error, rs[lowest].max_rel_error, rs[lowest].start,
+                         rs[chosen].final_cost, o.restart_cost_factor, rs[lowest].final_cost);
+  return chosen;
+}
+
+// The shared refinement over the whole grid from every start set; the restart kept by
+// choose_restart. Every restart is recorded in `restarts`.
+PoleSetResult refine_grid(const Setup& S, const std::vector<std::vector<double>>& sets, bool given, const FitOptions& o,
+                          std::vector<FitSummary::Restart>& restarts, std::string& choice) {
   std::vector<const Point*> pts;
   for (const auto& P : S.points) pts.push_back(&P);
-  PoleSetResult best;
+  std::vector<PoleSetResult> res;
+  restarts.clear();
+  int iterations = 0;
   for (std::size_t i = 0; i < sets.size(); ++i) {
-    PoleSetResult r = refine(S, pts, sets[i], o, std::max(1, o.threads), true);
-    if (i == 0) {
-      best = r;
-    } else if (r.final_cost < best.final_cost) {
-      r.initial_cost = best.initial_cost;  // reported from the first (Bode) start
-      r.iterations += best.iterations;
-      best = r;
-    } else {
-      best.iterations += r.iterations;
-    }
+    res.push_back(refine(S, pts, sets[i], o, std::max(1, o.threads), true));
+    const PoleSetResult& r = res.back();
+    double mx = 0;
+    for (auto* P : pts) mx = std::max(mx, point_steering_max_error(S, *P, r.poles));
+    restarts.push_back({start_label(i, given), sets[i], r.poles, r.final_cost, mx, r.iterations, r.termination, false});
+    iterations += r.iterations;
   }
+  const std::size_t chosen = choose_restart(restarts, kMergeRoundoff * data_energy(pts), o, choice);
+  restarts[chosen].chosen = true;
+  PoleSetResult best = res[chosen];
+  best.initial_cost = res.front().initial_cost;  // reported from the first (Bode) start
+  best.iterations = iterations;
   return best;
 }
 
@@ -276,7 +315,7 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
   const std::vector<double>& g0 = sets.front();
   const std::size_t np = S.points.size();
   for (const auto& P : S.points) t.initial_max_error = std::max(t.initial_max_error, point_max_error(S, P, g0));
-  PoleSetResult gr = refine_grid(S, sets, o);
+  PoleSetResult gr = refine_grid(S, sets, !start.empty(), o, t.restarts, t.restart_choice);
   if (o.progress) o.progress(static_cast<std::size_t>(o.max_iterations), static_cast<std::size_t>(o.max_iterations), fmt::format("refining {} poles", n));
   if (o.sharing == PoleSharing::grid) {
     std::vector<const Point*> pts;

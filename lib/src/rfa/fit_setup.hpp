@@ -185,6 +185,9 @@ ceres::CostFunction* make_distinct_cost(const Setup& S, int n, double log_ratio,
 double data_cost(const Setup& S, const Point& P, const std::vector<double>& g);
 /// Largest relative error |Q~ - Q| / scale of one point's entries at the data k > 0.
 double point_max_error(const Setup& S, const Point& P, const std::vector<double>& g);
+/// Largest relative error |Q~ - Q| / scale at the data k > 0 over the entries that steer the poles
+/// (noise-only entries left out), with the coefficients of the refinement's weights (Wr).
+double point_steering_max_error(const Setup& S, const Point& P, const std::vector<double>& g);
 /// Share of a point's entries (k > 0, with an uncertainty in the spectra) whose fit error is
 /// within 2 sigma: (within, counted).
 std::pair<std::size_t, std::size_t> point_within_2sigma(const Setup& S, const Spectra& s, const Point& P,
@@ -204,6 +207,8 @@ struct Trial {
   std::vector<std::string> warnings;
   std::vector<std::string> notes;
   std::vector<FitSummary::PoleMerge> merges;
+  std::vector<FitSummary::Restart> restarts;  // the grid refinement's starts
+  std::string restart_choice;
   double initial_max_error = 0;
 };
 Trial run_order(const Setup& S, int n, const std::vector<double>& start, const FitOptions& o);

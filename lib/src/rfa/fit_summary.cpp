@@ -94,6 +94,13 @@ std::string FitSummary::json(const Spectra& s) const {
                       {"poles_before", m.poles_before}, {"cost_before", m.cost_before}, {"cost_after", m.cost_after},
                       {"merged", m.merged}});
   j["pole_merges"] = merges;
+  auto rs = nlohmann::json::array();
+  for (const auto& r : restarts)
+    rs.push_back({{"start", r.start}, {"initial_poles", r.initial_poles}, {"final_poles", r.final_poles},
+                  {"final_cost", r.final_cost}, {"max_rel_error", r.max_rel_error}, {"iterations", r.iterations},
+                  {"termination", r.termination}, {"chosen", r.chosen}});
+  j["restarts"] = rs;
+  j["restart_choice"] = restart_choice;
   j["notes"] = notes;
   j["warnings"] = warnings;
   j["seconds"] = seconds;
@@ -126,6 +133,13 @@ std::string FitSummary::text(const Spectra& s) const {
     t += fmt::format("  poles at a bound (within a factor {:g}): {} at gamma_min, {} at gamma_max{}\n", kAtBoundRatio, at_lo,
                      at_hi, at_lo ? fmt::format("; the slowest lag settles over ~1/gamma_min = {:.0f} semichords", 1 / gamma_min)
                                   : "");
+  if (restarts.size() > 1) {
+    t += "  restarts (final cost, max relative error over the steering entries, iterations):\n";
+    for (const auto& r : restarts)
+      t += fmt::format("    {} {}: {:.6g}, {:.3g}, {} ({})\n", r.chosen ? "*" : " ", r.start, r.final_cost, r.max_rel_error,
+                       r.iterations, r.termination);
+    t += "  kept: " + restart_choice + "\n";
+  }
   t += fmt::format("  cost: initial {:.6g}  final {:.6g}\n", initial_cost, final_cost);
   t += fmt::format("  max relative error: initial {:.3g}  final {:.3g}\n", initial_max_rel_error, final_max_rel_error);
   t += fmt::format("  worst entry: {}/{} at M = {:g}, alpha = {:g} deg, k = {:g}: {:.3g}\n", name(worst.load),

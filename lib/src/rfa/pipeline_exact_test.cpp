@@ -74,6 +74,9 @@ PathResult run_path(const ThinAirfoilCase& c, const std::string& label, const Fi
   std::printf("%s: ingest %.3g, Q_cl,W1(0) %.3g, %d-pole band error %.3g (%s); %s, %d iterations; poles %s\n", label.c_str(),
               r.ingest_error, r.zero_w1_error, m.n_poles, r.band_error, r.worst.c_str(), r.fit.termination.c_str(), r.fit.iterations,
               fmt::format("{}", fmt::join(r.fit.final_poles.at(0), ", ")).c_str());
+  for (const auto& x : r.fit.restarts)
+    std::printf("  %s %s: cost %.6g max %.4g it %d %s\n", x.chosen ? "*" : " ", x.start.c_str(), x.final_cost, x.max_rel_error,
+                x.iterations, x.termination.c_str());
   fs::remove_all(dir);
   return r;
 }
@@ -92,6 +95,7 @@ TEST_P(PipelineExact, SixPolesWithinTwoE4OverTheBand) {
   const auto [lo, hi] = r.fit.poles_at_bounds();
   EXPECT_EQ(lo + hi, 0u) << "poles at a bound";
   EXPECT_EQ(r.fit.termination, "CONVERGENCE");
+  for (const auto& x : r.fit.restarts) EXPECT_EQ(x.termination, "CONVERGENCE") << x.start;
   RecordProperty("band_error", fmt::format("{:.3g}", r.band_error));
   c.with_cd = false;  // the same without the drag entries
   const PathResult r2 = run_path(c, std::string("nocd_") + tag(GetParam()), 6);
@@ -141,6 +145,7 @@ TEST(PipelineExactStack, TwoPitchAmplitudesInOneLeastSquaresFit) {
   EXPECT_LT(mean_ratio[1], 0.88);
   EXPECT_LT(mean_ratio[0], 1.15);
   EXPECT_LE(stacked.band_error, kBandTol) << stacked.worst;
+  EXPECT_EQ(stacked.fit.termination, "CONVERGENCE");
 }
 
 // An unseen multi-harmonic pitch motion (fundamental k = 0.05, harmonics 1-3) reaching 0.5 deg

@@ -399,6 +399,71 @@ TEST(RfaFit, ExtrapolationAboveTheBandIsChecked) {
   EXPECT_TRUE(good.warnings.empty()) << good.warnings.front();
 }
 
+// Restart selection on the max error as well as the cost. Exact Roger data at 3 grid points, each of
+// its own 4 poles (random, log-uniform over 0.003..1.8; coefficients over two decades), fitted with 4
+// grid-shared poles (the model error of sharing); the W1 columns carry declared uncertainties growing as 1/k, so that their low-k values
+// weigh less in the cost than in the max relative error (as rate columns do). The starts end in two
+// minima: the lowest cost with a peak error, and one at a cost within the default
+// restart_cost_factor with a max error ~30 % lower. The default keeps the latter, the lowest-cost
+// rule (restart_cost_factor = 1) the former.
+Spectra two_minima_spectra() {
+  std::mt19937 rng(53);
+  std::uniform_real_distribution<double> u(0, 1), c(-2, 2);
+  Spectra s = empty_spectra({0.3, 0.4, 0.5}, {0.0}, data_k(), {Load::cl, Load::cm}, {Motion::W0, Motion::W1});
+  for (std::size_t iM = 0; iM < 3; ++iM) {
+    RogerTruth t;
+    for (int j = 0; j < 4; ++j) t.poles.push_back(0.003 * std::pow(600.0, u(rng)));
+    std::sort(t.poles.begin(), t.poles.end());
+    for (int e = 0; e < 4; ++e) {
+      std::vector<double> cc(6);
+      for (auto& v : cc) v = c(rng) * std::pow(10.0, 2 * u(rng) - 1);
+      t.coef.push_back(cc);
+    }
+    fill_roger(s, iM, 0, t);
+    for (std::size_t q = 1; q < s.k.size(); ++q)
+      for (std::size_t l = 0; l < 2; ++l) s.uncertainty(iM, 0, q, l, 1) = 0.05 * std::abs(s.Q(iM, 0, 0, l, 1)) * 0.02 / s.k[q];
+  }
+  return s;
+}
+
+TEST(RfaFit, RestartWithTheSmallerMaxErrorIsKept) {
+  const Spectra s = two_minima_spectra();
+  auto run = [&](double factor, FitSummary& sum) {
+    FitOptions o;
+    o.n_poles = 4;
+    o.restart_cost_factor = factor;
+    fit(s, o, &sum);
+    EXPECT_EQ(sum.restarts.size(), 3u);
+    std::size_t lowest = 0, chosen = 0;
+    for (std::size_t i = 0; i < sum.restarts.size(); ++i) {
+      if (sum.restarts[i].final_cost < sum.restarts[lowest].final_cost) lowest = i;
+      if (sum.restarts[i].chosen) chosen = i;
+      std::printf("[ restarts ] factor %g: %s%s cost %.6g, max rel. error %.4g, %d iterations\n", factor,
+                  sum.restarts[i].chosen ? "* " : "  ", sum.restarts[i].start.c_str(), sum.restarts[i].final_cost,
+                  sum.restarts[i].max_rel_error, sum.restarts[i].iterations);
+    }
+    EXPECT_EQ(sum.final_poles.at(0), sum.restarts[chosen].final_poles);
+    return std::pair{lowest, chosen};
+  };
+  FitSummary def, low;
+  const auto [lowest, chosen] = run(FitOptions{}.restart_cost_factor, def);
+  const auto [lowest1, chosen1] = run(1.0, low);
+  ASSERT_NE(chosen, lowest) << def.restart_choice;
+  const auto &c = def.restarts[chosen], &l = def.restarts[lowest];
+  EXPECT_LE(c.final_cost, FitOptions{}.restart_cost_factor * l.final_cost);
+  EXPECT_GT(c.final_cost, 1.01 * l.final_cost);  // a genuinely different minimum
+  EXPECT_LT(c.max_rel_error, 0.8 * l.max_rel_error);
+  EXPECT_NE(def.restart_choice.find("restart_cost_factor"), std::string::npos) << def.restart_choice;
+  EXPECT_EQ(chosen1, lowest1) << low.restart_choice;
+  // the user-visible figure: the summary's max relative error of the model
+  EXPECT_LT(def.final_max_rel_error, 0.8 * low.final_max_rel_error);
+  EXPECT_LT(def.final_cost, 1.3 * low.final_cost);
+  const auto j = nlohmann::json::parse(def.json(s));
+  ASSERT_EQ(j.at("restarts").size(), 3u);
+  EXPECT_TRUE(j.at("restarts").at(chosen).at("chosen").get<bool>());
+  EXPECT_EQ(j.at("restart_choice").get<std::string>(), def.restart_choice);
+}
+
 TEST(RfaFit, TheodorsenSixPoles) {
   Spectra s = theodorsen_spectra(data_k());
   FitOptions fixed;
@@ -669,6 +734,16 @@ TEST(RfaFit, BadOptionsAndInput) {
   o = FitOptions{};
   o.pole_list = {0.05, 0.051};  // closer than min_pole_ratio
   EXPECT_THROW(fit(s, o, nullptr), Error);
+  for (double f : {0.99, std::nan(""), HUGE_VAL}) {
+    o = FitOptions{};
+    o.restart_cost_factor = f;
+    try {
+      o.validate();
+      ADD_FAILURE() << "restart_cost_factor " << f << " accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("restart_cost_factor"), std::string::npos) << e.what();
+    }
+  }
   o = FitOptions{};
   s.Q(0, 0, 3, 0, 0) = cplx(std::nan(""), 0);
   EXPECT_THROW(fit(s, o, nullptr), InputError);
