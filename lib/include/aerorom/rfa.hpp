@@ -215,6 +215,9 @@ struct FitSummary {
     int iterations = 0;
     std::string termination;
     bool chosen = false;
+    // >= 0: stopped where its poles came within 0.1 % of that earlier restart's optimum (its path
+    // would end there); it is not a candidate of its own
+    int joined = -1;
   };
   std::vector<Restart> restarts;
   std::string restart_choice;

@@ -174,8 +174,9 @@ Trial choose_order(const Setup& S, const Spectra& s, const FitOptions& o, FitSum
   }
   if (best.termination.find("NO_CONVERGENCE") != std::string::npos)
     best.warnings.push_back(fmt::format("the pole refinement stopped at the iteration limit (max_iterations = {}) before "
-                                        "converging: the poles improve on the start but may not be optimal",
-                                        o.max_iterations));
+                                        "converging: {}",
+                                        o.max_iterations,
+                                        best.stall.empty() ? "the poles improve on the start but may not be optimal" : best.stall));
   for (std::size_t i = 0; i < S.points.size(); ++i)
     check_rank(S, S.points[i], best.point_poles[i], s.mach[S.points[i].iM], s.alpha_deg[S.points[i].iA]);
   return best;

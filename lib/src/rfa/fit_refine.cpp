@@ -25,6 +25,13 @@ constexpr int kMergeIterations = 50;
 // Cost allowance of a merge relative to the data's weighted energy (0.5 |W Y|^2): round-off of
 // exact fits, where the costs before and after are both ~0.
 constexpr double kMergeRoundoff = 1e-24;
+// A restart is stopped where every pole is within this distance in log gamma (0.1 %) of an earlier
+// restart's optimum.
+constexpr double kJoinLog = 1e-3;
+// A refinement at the iteration limit is reported as stalled (flat cost) when its last kTailIterations
+// lowered the cost by less than kStalledDrop (relative), else as still falling.
+constexpr int kTailIterations = 20;
+constexpr double kStalledDrop = 1e-3;
 
 /// Reports Ceres iterations of the grid refinement as progress (done = iteration, total = limit).
 struct ProgressCallback final : ceres::IterationCallback {
@@ -38,17 +45,69 @@ struct ProgressCallback final : ceres::IterationCallback {
   }
 };
 
+/// Follows a refinement: the sorted log poles after each iteration (for the report of a refinement
+/// stopped at the iteration limit), and stops a restart that has reached the optimum of an earlier
+/// one, every pole within kJoinLog (in log gamma) of that optimum's: the rest of its path would only
+/// repeat the earlier refinement's tail (on the sample grids the three starts end in one optimum).
+struct TrackCallback final : ceres::IterationCallback {
+  const Setup* S = nullptr;
+  const std::vector<double>* p = nullptr;
+  const std::vector<std::vector<double>>* optima = nullptr;  // log poles, sorted; may be null
+  std::vector<std::vector<double>> path;                      // log poles per iteration
+  int joined = -1;
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    std::vector<double> lg(p->size());
+    for (std::size_t j = 0; j < lg.size(); ++j) lg[j] = S->log_gamma((*p)[j]);
+    std::sort(lg.begin(), lg.end());
+    path.push_back(lg);
+    for (std::size_t i = 0; optima && i < optima->size(); ++i) {
+      double d = 0;
+      for (std::size_t j = 0; j < lg.size(); ++j) d = std::max(d, std::abs(lg[j] - (*optima)[i][j]));
+      if (d < kJoinLog) {
+        joined = static_cast<int>(i);
+        return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+      }
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+};
+
+// Why a refinement stopped at the iteration limit: how much its last kTailIterations lowered the
+// cost and which pole moved most meanwhile.
+std::string stall_report(const ceres::Solver::Summary& sum, const std::vector<std::vector<double>>& path) {
+  const std::size_t m = sum.iterations.size();
+  if (m < 2 || path.size() < 2) return "";
+  const std::size_t tail = std::min<std::size_t>(kTailIterations, std::min(m, path.size()) - 1);
+  const double c1 = sum.iterations[m - 1].cost, c0 = sum.iterations[m - 1 - tail].cost;
+  const double drop = c1 > 0 ? (c0 - c1) / c1 : 0.0;
+  const auto& a = path[path.size() - 1 - tail];
+  const auto& b = path.back();
+  std::size_t jm = 0;
+  for (std::size_t j = 1; j < b.size(); ++j)
+    if (std::abs(b[j] - a[j]) > std::abs(b[jm] - a[jm])) jm = j;
+  const std::string moved = fmt::format("pole {:.4g} moved most ({:.2g} %)", std::exp(b[jm]), 100 * std::expm1(std::abs(b[jm] - a[jm])));
+  if (drop < kStalledDrop)
+    return fmt::format("over its last {} iterations the cost fell by {:.2g} % only and {}: the cost is flat along that "
+                       "direction (the data hardly determine it), so more iterations change the fit little",
+                       tail, 100 * drop, moved);
+  return fmt::format("over its last {} iterations the cost still fell by {:.2g} % and {}: raise max_iterations", tail,
+                     100 * drop, moved);
+}
+
 struct PoleSetResult {
   std::vector<double> poles;
   double initial_cost = 0, final_cost = 0;
   int iterations = 0;
   std::string termination;
   bool kept_start = false;
+  int joined = -1;  // index of the earlier restart whose optimum this one reached (stopped there)
+  std::string stall;  // at the iteration limit: why (stall_report)
 };
 
 /// Refine one pole set over the given points (grid sharing: all points; point sharing: one).
 PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::vector<double> g0,
-                     const FitOptions& o, int threads, bool report = false) {
+                     const FitOptions& o, int threads, bool report = false,
+                     const std::vector<std::vector<double>>* optima = nullptr) {
   PoleSetResult r;
   std::sort(g0.begin(), g0.end());
   for (auto* P : pts) r.initial_cost += data_cost(S, *P, g0);
@@ -85,10 +144,16 @@ PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::
     cb = std::make_unique<ProgressCallback>(&o.progress, o.max_iterations, fmt::format("refining {} poles", n));
     so.callbacks.push_back(cb.get());
   }
+  TrackCallback track;
+  track.S = &S, track.p = &p, track.optima = optima;
+  so.update_state_every_iteration = true;
+  so.callbacks.push_back(&track);
   ceres::Solver::Summary sum;
   ceres::Solve(so, &problem, &sum);
+  r.joined = track.joined;
   r.iterations = static_cast<int>(sum.iterations.size()) - 1;
   r.termination = ceres::TerminationTypeToString(sum.termination_type);
+  if (sum.termination_type == ceres::NO_CONVERGENCE) r.stall = stall_report(sum, track.path);
   std::vector<double> g(g0.size());
   for (std::size_t j = 0; j < g.size(); ++j) g[j] = std::exp(S.log_gamma(p[j]));
   std::sort(g.begin(), g.end());
@@ -211,13 +276,13 @@ std::string start_label(std::size_t i, bool given) {
 // that steer the poles (ties: the lower cost). Fills `choice` with the reason.
 std::size_t choose_restart(const std::vector<FitSummary::Restart>& rs, double allowance, const FitOptions& o,
                            std::string& choice) {
-  std::size_t lowest = 0;
+  std::size_t lowest = 0;  // a restart stopped at an earlier one's optimum is that one
   for (std::size_t i = 1; i < rs.size(); ++i)
-    if (rs[i].final_cost < rs[lowest].final_cost) lowest = i;
+    if (rs[i].joined < 0 && rs[i].final_cost < rs[lowest].final_cost) lowest = i;
   std::size_t chosen = lowest;
   const double limit = o.restart_cost_factor * rs[lowest].final_cost + allowance;
   for (std::size_t i = 0; i < rs.size(); ++i)
-    if (rs[i].final_cost <= limit && (rs[i].max_rel_error < rs[chosen].max_rel_error ||
+    if (rs[i].joined < 0 && rs[i].final_cost <= limit && (rs[i].max_rel_error < rs[chosen].max_rel_error ||
                                       (rs[i].max_rel_error == rs[chosen].max_rel_error && rs[i].final_cost < rs[chosen].final_cost)))
       chosen = i;
   if (rs.size() == 1)
@@ -243,12 +308,24 @@ PoleSetResult refine_grid(const Setup& S, const std::vector<std::vector<double>>
   std::vector<PoleSetResult> res;
   restarts.clear();
   int iterations = 0;
+  std::vector<std::vector<double>> optima;  // log poles of the converged restarts
+  std::vector<std::size_t> optimum_of;       // their restart indices
   for (std::size_t i = 0; i < sets.size(); ++i) {
-    res.push_back(refine(S, pts, sets[i], o, std::max(1, o.threads), true));
+    res.push_back(refine(S, pts, sets[i], o, std::max(1, o.threads), true, &optima));
     const PoleSetResult& r = res.back();
     double mx = 0;
     for (auto* P : pts) mx = std::max(mx, point_steering_max_error(S, *P, r.poles));
     restarts.push_back({start_label(i, given), sets[i], r.poles, r.final_cost, mx, r.iterations, r.termination, false});
+    if (r.joined >= 0) {
+      const std::size_t j = optimum_of[static_cast<std::size_t>(r.joined)];
+      restarts.back().joined = static_cast<int>(j);
+      restarts.back().termination = fmt::format("stopped at the optimum of '{}'", restarts[j].start);
+    } else if (r.termination == "CONVERGENCE") {
+      std::vector<double> lg;
+      for (double g : r.poles) lg.push_back(std::log(g));
+      optima.push_back(std::move(lg));
+      optimum_of.push_back(i);
+    }
     iterations += r.iterations;
   }
   const std::size_t chosen = choose_restart(restarts, kMergeRoundoff * data_energy(pts), o, choice);
@@ -329,6 +406,7 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
     t.final_cost = gr.final_cost;
     t.iterations = gr.iterations;
     t.termination = gr.termination;
+    t.stall = gr.stall;
     if (gr.kept_start) t.warnings.push_back("the refinement ended above the initial cost; the initial poles were kept");
     if (t.merges.empty() || t.merges.back().merged) report_pressed(gr.poles, o, t.notes);  // else the merge note says why
     report_at_bounds(S, pts, gr.poles, t.notes);

@@ -209,6 +209,7 @@ struct Trial {
   std::vector<FitSummary::PoleMerge> merges;
   std::vector<FitSummary::Restart> restarts;  // the grid refinement's starts
   std::string restart_choice;
+  std::string stall;  // grid refinement at the iteration limit: why it stopped
   double initial_max_error = 0;
 };
 Trial run_order(const Setup& S, int n, const std::vector<double>& start, const FitOptions& o);

@@ -98,7 +98,7 @@ std::string FitSummary::json(const Spectra& s) const {
   for (const auto& r : restarts)
     rs.push_back({{"start", r.start}, {"initial_poles", r.initial_poles}, {"final_poles", r.final_poles},
                   {"final_cost", r.final_cost}, {"max_rel_error", r.max_rel_error}, {"iterations", r.iterations},
-                  {"termination", r.termination}, {"chosen", r.chosen}});
+                  {"termination", r.termination}, {"chosen", r.chosen}, {"joined", r.joined}});
   j["restarts"] = rs;
   j["restart_choice"] = restart_choice;
   j["notes"] = notes;

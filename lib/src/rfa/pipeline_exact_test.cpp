@@ -95,7 +95,8 @@ TEST_P(PipelineExact, SixPolesWithinTwoE4OverTheBand) {
   const auto [lo, hi] = r.fit.poles_at_bounds();
   EXPECT_EQ(lo + hi, 0u) << "poles at a bound";
   EXPECT_EQ(r.fit.termination, "CONVERGENCE");
-  for (const auto& x : r.fit.restarts) EXPECT_EQ(x.termination, "CONVERGENCE") << x.start;
+  for (const auto& x : r.fit.restarts)  // converged, or stopped at an earlier restart's converged optimum
+    EXPECT_TRUE(x.termination == "CONVERGENCE" || x.joined >= 0) << x.start << ": " << x.termination;
   RecordProperty("band_error", fmt::format("{:.3g}", r.band_error));
   c.with_cd = false;  // the same without the drag entries
   const PathResult r2 = run_path(c, std::string("nocd_") + tag(GetParam()), 6);

@@ -436,7 +436,8 @@ TEST(RfaFit, RestartWithTheSmallerMaxErrorIsKept) {
     EXPECT_EQ(sum.restarts.size(), 3u);
     std::size_t lowest = 0, chosen = 0;
     for (std::size_t i = 0; i < sum.restarts.size(); ++i) {
-      if (sum.restarts[i].final_cost < sum.restarts[lowest].final_cost) lowest = i;
+      // a restart stopped at an earlier one's optimum stands for that one
+      if (sum.restarts[i].joined < 0 && sum.restarts[i].final_cost < sum.restarts[lowest].final_cost) lowest = i;
       if (sum.restarts[i].chosen) chosen = i;
       std::printf("[ restarts ] factor %g: %s%s cost %.6g, max rel. error %.4g, %d iterations\n", factor,
                   sum.restarts[i].chosen ? "* " : "  ", sum.restarts[i].start.c_str(), sum.restarts[i].final_cost,
@@ -535,6 +536,30 @@ TEST(RfaFit, RefinementLowersTheCostFromAPoorStart) {
     }
     previous = sum.final_cost;
   }
+}
+
+// A refinement stopped at the iteration limit says why: how far the cost still fell over its last
+// iterations and which pole moved most.
+TEST(RfaFit, IterationLimitIsExplained) {
+  Spectra s = theodorsen_spectra(data_k());
+  FitOptions o;
+  o.n_poles = 4;
+  o.restarts = false;
+  o.max_iterations = 6;
+  FitSummary sum;
+  fit(s, o, &sum);
+  ASSERT_EQ(sum.termination, "NO_CONVERGENCE");
+  bool said = false;
+  for (const auto& w : sum.warnings)
+    said = said || (w.find("iteration limit (max_iterations = 6)") != std::string::npos &&
+                    w.find("over its last 6 iterations the cost still fell by") != std::string::npos &&
+                    w.find("moved most") != std::string::npos && w.find("raise max_iterations") != std::string::npos);
+  EXPECT_TRUE(said) << ::testing::PrintToString(sum.warnings);
+  o.max_iterations = 200;
+  FitSummary conv;
+  fit(s, o, &conv);
+  EXPECT_EQ(conv.termination, "CONVERGENCE");
+  for (const auto& w : conv.warnings) EXPECT_EQ(w.find("iteration limit"), std::string::npos) << w;
 }
 
 TEST(RfaFit, TooManyPolesForTheData) {
