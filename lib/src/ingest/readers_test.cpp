@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -24,7 +25,8 @@ struct TempDir {
   fs::path dir;
   TempDir() {
     dir = fs::temp_directory_path() /
-          (std::string("aerorom_readers_test_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+          (std::string("aerorom_readers_test_") + std::to_string(::getpid()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir);
     fs::create_directories(dir);
   }

@@ -1,6 +1,7 @@
 // End to end on the user's path with exact data: thin-airfoil time histories (theory.hpp) ->
 // ingest() -> fit() -> frequency_response(), against Theodorsen's Q over the data band.
 #include <fmt/format.h>
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -46,7 +47,7 @@ PathResult run_path(const ThinAirfoilCase& c, const std::string& label, int pole
 }
 
 PathResult run_path(const ThinAirfoilCase& c, const std::string& label, const FitOptions& fo) {
-  const fs::path dir = fs::temp_directory_path() / ("aerorom_pipeline_exact_" + label);
+  const fs::path dir = fs::temp_directory_path() / fmt::format("aerorom_pipeline_exact_{}_{}", label, ::getpid());
   const std::string manifest = c.write(dir);
   IngestOptions io;
   io.threads = 2;
@@ -166,7 +167,7 @@ TEST(PipelineExactValidate, MultiHarmonicPastTheSteadyData) {
     peak = std::max(peak, a);
   }
   for (auto& x : h) x.amp_deg *= 2.5 / peak;
-  const fs::path dir = fs::temp_directory_path() / "aerorom_pipeline_exact_validate";
+  const fs::path dir = fs::temp_directory_path() / fmt::format("aerorom_pipeline_exact_validate_{}", ::getpid());
   fs::remove_all(dir);
   fs::create_directories(dir);
   const Case vc = load_case(c.write_general(dir, 0.05, h, 800));

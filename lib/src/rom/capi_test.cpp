@@ -1,5 +1,6 @@
 // C API (aerorom.h): status codes, thread-local messages, and the same loads as SectionRom.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -20,7 +21,7 @@ class RomCApi : public ::testing::Test {
  protected:
   void SetUp() override {
     path_ = (std::filesystem::temp_directory_path() /
-             ("aerorom_capi_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+             ("aerorom_capi_" + std::to_string(::getpid()) + "_" +
               ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".h5"))
                 .string();
     write_model(path_, romtest::synthetic_model());

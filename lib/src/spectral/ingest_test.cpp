@@ -4,6 +4,7 @@
 #include "aerorom/ingest.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,7 +39,7 @@ struct Case {
 
 Case write_case(const std::string& tag) {
   Case c;
-  c.dir = fs::temp_directory_path() / ("aerorom_ingest_test_" + tag);
+  c.dir = fs::temp_directory_path() / fmt::format("aerorom_ingest_test_{}_{}", tag, ::getpid());
   fs::remove_all(c.dir);
   fs::create_directories(c.dir);
   const double U = c.M * c.a, b = c.chord / 2, A = kPi / 180;
@@ -161,7 +162,7 @@ TEST(SpectralIngest, TheodorsenThroughCsvFilesWithinAcceptance) {
 }
 
 TEST(SpectralIngest, ReadSpectraRejectsOtherFilesAndMissingDatasets) {
-  const auto p = (fs::temp_directory_path() / "aerorom_spectra_bad.h5").string();
+  const auto p = (fs::temp_directory_path() / fmt::format("aerorom_spectra_bad_{}.h5", ::getpid())).string();
   EXPECT_THROW(read_spectra(p + ".none"), InputError);
   Spectra s;
   s.mach = {0.5};
