@@ -20,6 +20,7 @@
 #                     the CLI, tests and benchmarks link it.
 
 set(AEROROM_CORE_RUNTIME_SOURCES
+  src/core/error.cpp
   src/core/h5.cpp
   src/core/safety.cpp
   src/core/types.cpp
@@ -29,6 +30,7 @@ set(AEROROM_CORE_SOURCES
   src/core/progress.cpp
   src/core/theory.cpp)
 set(AEROROM_CORE_TESTS
+  src/core/error_test.cpp
   src/core/h5_test.cpp
   src/core/options_test.cpp
   src/core/safety_test.cpp

@@ -281,3 +281,33 @@ variant("v_huge_coef.h5", huge_coef)
 PAYLOAD = "p'\nsystem \"cd .. && touch INJECTED\"\n'.csv"
 shutil.copy(PITCH, PAYLOAD)
 write_manifest("m_inject.json", manifest([pitch_run(path=PAYLOAD)]))
+
+# all problems at once: four runs that never become periodic (loads growing through the run) and
+# two missing files, in one manifest; every one must be named, and the total counted
+tend = float(rows[-1].split(",")[0])
+growing = []
+for r in rows:
+    c = r.split(",")
+    g = 1 + 0.5 * float(c[0]) / tend
+    growing.append(",".join(c[:4] + [f"{float(v) * g:.8g}" for v in c[4:]]))
+many = []
+for i in range(4):
+    write(f"grow{i}.csv", "\n".join([header] + growing) + "\n")
+    many.append(pitch_run(path=f"grow{i}.csv"))
+many.insert(2, pitch_run(path="missing_a.csv"))
+many.append(pitch_run(path="missing_b.csv"))
+write_manifest("m_many.json", manifest(many))
+
+# spectra: scaled by 1e300 (refused as implausible), a NaN in Q (named against the spectra file)
+variant("sp_scaled.h5", lambda f: f["Q"].__setitem__(Ellipsis, f["Q"][()] * 1e300), base="spectra.h5")
+
+
+def nan_q(f):
+    a = f["Q"][()]
+    a.flat[7] = np.nan
+    f["Q"][...] = a
+
+
+variant("sp_nan.h5", nan_q, base="spectra.h5")
+variant("sp_statics_scaled.h5", lambda f: f["statics/values"].__setitem__(Ellipsis, f["statics/values"][()] * 1e300),
+        base="spectra.h5")

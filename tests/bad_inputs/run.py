@@ -3,7 +3,7 @@
 For each case: the exit status and a message fragment must match; the messages must be short
 (<= 4 KiB) and free of raw control characters; the command must finish within 10 s; and no file
 may be left behind or changed, apart from the outputs a case declares (writes=FILE), which must
-hold no NaN or Inf and are then removed.
+hold no NaN or Inf and are then removed. Further fragments (and="...") must all appear too.
 Env: AEROROM (CLI), SRC (source tree), WORK (scratch directory)."""
 import hashlib
 import os
@@ -55,15 +55,16 @@ def parse_cases():
         tok = shlex.split(line)
         name, status, fragment, rest = tok[0], int(tok[1]), tok[2], tok[3:]
         writes = [t[len("writes="):] for t in rest if t.startswith("writes=")]
-        args = [t for t in rest if not t.startswith("writes=")]
-        cases.append((ln, name, status, fragment, writes, args))
+        also = [t[len("and="):] for t in rest if t.startswith("and=")]
+        args = [t for t in rest if not t.startswith(("writes=", "and="))]
+        cases.append((ln, name, status, [fragment] + also, writes, args))
     return cases
 
 
 BAD_NUMBER = re.compile(r"(?<![A-Za-z_])(nan|inf)(?![A-Za-z_])", re.I)
 
 
-def run_case(name, status, fragment, writes, args):
+def run_case(name, status, fragments, writes, args):
     before = snapshot()
     t0 = time.monotonic()
     try:
@@ -75,8 +76,9 @@ def run_case(name, status, fragment, writes, args):
     problems = []
     if r.returncode != status:
         problems.append(f"exit {r.returncode}, expected {status}")
-    if fragment not in out:
-        problems.append(f"message lacks {fragment!r}")
+    for fragment in fragments:
+        if fragment not in out:
+            problems.append(f"message lacks {fragment!r}")
     if len(r.stderr) > 4096:
         problems.append(f"stderr is {len(r.stderr)} bytes")
     if re.search(rb"[\x00-\x08\x0b-\x1f\x7f]", r.stderr):
@@ -107,8 +109,8 @@ def main():
         sys.exit(f"duplicate case names: {sorted(dup)}")
     failed = 0
     slowest = (0.0, "")
-    for ln, name, status, fragment, writes, args in cases:
-        res = run_case(name, status, fragment, writes, args)
+    for ln, name, status, fragments, writes, args in cases:
+        res = run_case(name, status, fragments, writes, args)
         problems, dt = res if isinstance(res, tuple) else (res, 10.0)
         slowest = max(slowest, (dt, name))
         if problems:

@@ -51,10 +51,16 @@ struct Case {
   std::vector<CaseRun> runs;
 };
 
+class ErrorCollector;
+
 /// Parse and check a manifest. Any violation is an InputError naming the manifest, the field
 /// (e.g. "runs[3].k") and what was expected; the rules are those of schemas/case.schema.json.
-Case load_case(const std::string& path);
-Case parse_case(const std::string& json_text, const std::string& manifest_path);
+/// Every problem is found before any is reported (each run's first one), several as an ErrorList.
+/// With `problems`, the problems of single runs are recorded there instead and those runs are left
+/// out of `runs`, so that the caller can check the others before reporting them all; problems of
+/// the manifest as a whole are always thrown.
+Case load_case(const std::string& path, ErrorCollector* problems = nullptr);
+Case parse_case(const std::string& json_text, const std::string& manifest_path, ErrorCollector* problems = nullptr);
 
 /// True for motions that need a reduced frequency k (pitch, plunge, flap, microflap, W0..D1).
 bool is_oscillatory(MotionKind m);

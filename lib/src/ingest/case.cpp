@@ -290,9 +290,45 @@ CaseRun parse_run(const Ctx& cx, const json& rj, const std::string& w, const Cas
   return r;
 }
 
+using RunKey = std::tuple<double, double, double, int, double, bool, double, double, double>;
+
+// Run i of the manifest: its fields, its file resolved against the manifest's directory (a
+// regular file), and not a duplicate of an earlier run (seen_file, seen: the runs accepted so far).
+CaseRun resolve_run(const Ctx& cx, const json& rj, std::size_t i, const Case& c, const std::filesystem::path& dir,
+                    std::map<std::string, std::size_t>& seen_file, std::map<RunKey, std::size_t>& seen) {
+  const std::string w = fmt::format("runs[{}]", i);
+  if (!rj.is_object()) cx.fail(w, "expected a run object {\"file\": ..., \"mach\": ..., ...}");
+  CaseRun r = parse_run(cx, rj, w, c);
+  r.index = i;
+  const bool polar = r.format == RunFormat::polar;
+
+  std::filesystem::path p(r.file);
+  r.path = (p.is_absolute() ? p : dir / p).lexically_normal().string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(r.path, ec)) {
+    const int err = std::filesystem::exists(r.path, ec) ? (std::filesystem::is_directory(r.path, ec) ? EISDIR : 0)
+                                                        : (::access(r.path.c_str(), F_OK) == 0 ? 0 : errno);
+    cx.fail(field(w, "file"), fmt::format("{}: {} (paths are relative to the manifest)", display_path(r.path),
+                                          err ? open_error_text(r.path, err) : "not a regular file"));
+  }
+  // k and amplitudes are > 0 when given: -1 stands for "none" in the key.
+  const bool described = r.motion == MotionKind::steady || r.amplitude_deg || r.amplitude_c;
+  const RunKey key{r.mach, r.alpha_deg, r.k.value_or(-1.0), static_cast<int>(r.motion), r.delta_mean, polar,
+                   r.amplitude_deg.value_or(-1.0), r.amplitude_c.value_or(-1.0), r.phase_deg.value_or(0.0)};
+  if (const auto same = seen_file.find(r.path); same != seen_file.end())
+    cx.fail(w, fmt::format("duplicate of runs[{}] (the same file {}); expected each run once", same->second, r.file));
+  if (const auto dup = described ? seen.find(key) : seen.end(); dup != seen.end())
+    cx.fail(w, fmt::format("duplicate of runs[{}] (same mach {}, alpha_deg {}, k {}, motion {}, delta_mean {}, "
+                           "amplitude and phase); expected one run per condition and motion",
+                           dup->second, r.mach, r.alpha_deg, fmt_opt(r.k), name(r.motion), r.delta_mean));
+  seen_file.emplace(r.path, i);
+  if (described) seen.emplace(key, i);
+  return r;
+}
+
 }  // namespace
 
-Case parse_case(const std::string& json_text, const std::string& manifest_path) {
+Case parse_case(const std::string& json_text, const std::string& manifest_path, ErrorCollector* problems) {
   const Ctx cx{manifest_path};
   json j;
   try {
@@ -314,77 +350,61 @@ Case parse_case(const std::string& json_text, const std::string& manifest_path) 
   if (!j.contains("format")) cx.fail("format", "missing required field 'format'; expected \"aerorom-case/1\"");
   if (!j["format"].is_string() || j["format"].get<std::string>() != "aerorom-case/1")
     cx.fail("format", fmt::format("unsupported format {}; expected \"aerorom-case/1\"", shown(j["format"])));
-  cx.check_keys(j, "",
-                {"format", "name", "airfoil", "description", "chord_m", "speed_of_sound_mps", "reynolds",
-                 "control_surface", "loads", "runs"},
-                {"name", "chord_m", "speed_of_sound_mps", "runs"});
+  // Every independent problem is found before any is reported: those of the whole manifest here,
+  // then each run's first problem.
+  ErrorCollector top;
+  top.attempt([&] {
+    cx.check_keys(j, "",
+                  {"format", "name", "airfoil", "description", "chord_m", "speed_of_sound_mps", "reynolds",
+                   "control_surface", "loads", "runs"},
+                  {"name", "chord_m", "speed_of_sound_mps", "runs"});
+  });
+  if (!top.empty()) top.throw_if_any();  // a required field is missing: nothing else can be read
 
-  c.name = cx.string(j, "name", "name");
-  if (j.contains("airfoil")) c.airfoil = cx.string(j, "airfoil", "airfoil");
-  if (j.contains("description")) (void)cx.string(j, "description", "description");
-  c.chord_m = cx.number(j, "chord_m", "chord_m");
-  if (!(c.chord_m > 0)) cx.fail("chord_m", fmt::format("chord {} m; expected a length > 0", c.chord_m));
-  c.speed_of_sound_mps = cx.number(j, "speed_of_sound_mps", "speed_of_sound_mps");
-  if (!(c.speed_of_sound_mps > 0))
-    cx.fail("speed_of_sound_mps", fmt::format("speed of sound {} m/s; expected > 0", c.speed_of_sound_mps));
-  if (j.contains("reynolds")) {
+  top.attempt([&] { c.name = cx.string(j, "name", "name"); });
+  top.attempt([&] { if (j.contains("airfoil")) c.airfoil = cx.string(j, "airfoil", "airfoil"); });
+  top.attempt([&] { if (j.contains("description")) (void)cx.string(j, "description", "description"); });
+  top.attempt([&] {
+    c.chord_m = cx.number(j, "chord_m", "chord_m");
+    if (!(c.chord_m > 0)) cx.fail("chord_m", fmt::format("chord {} m; expected a length > 0", c.chord_m));
+  });
+  top.attempt([&] {
+    c.speed_of_sound_mps = cx.number(j, "speed_of_sound_mps", "speed_of_sound_mps");
+    if (!(c.speed_of_sound_mps > 0))
+      cx.fail("speed_of_sound_mps", fmt::format("speed of sound {} m/s; expected > 0", c.speed_of_sound_mps));
+  });
+  top.attempt([&] {
+    if (!j.contains("reynolds")) return;
     c.reynolds = cx.number(j, "reynolds", "reynolds");
     if (!(*c.reynolds >= 1e2 && *c.reynolds <= 1e10))
       cx.fail("reynolds", fmt::format("Reynolds number {}; expected the chord Reynolds number U c / nu in [1e2, 1e10]",
                                       *c.reynolds));
-  }
-
-  parse_control_surface(cx, j, c);
-  parse_loads(cx, j, c);
-
+  });
+  const bool surface_ok = top.attempt([&] { parse_control_surface(cx, j, c); });
+  top.attempt([&] { parse_loads(cx, j, c); });
   const json& runs = j["runs"];
-  if (!runs.is_array() || runs.empty()) cx.fail("runs", "expected a non-empty array of runs");
+  top.attempt([&] { if (!runs.is_array() || runs.empty()) cx.fail("runs", "expected a non-empty array of runs"); });
+  if (!surface_ok || !runs.is_array()) top.throw_if_any();  // the runs cannot be checked against the case
+
+  // Run problems go to the caller's collector (the bad runs left out) when it gave one and the
+  // manifest as a whole is sound; otherwise they are thrown with the others at the end.
+  ErrorCollector& run_problems = problems && top.empty() ? *problems : top;
   const std::filesystem::path dir = std::filesystem::path(manifest_path).parent_path();
   // Duplicates (checked in O(R log R) for large grids) are only true ones: the same file twice, or
   // the same motion at the same condition with the same amplitude and phase. Several recorded
   // motions at one condition (general validation runs, pitch at two amplitudes) are distinct runs;
   // a motion the manifest describes (amplitude given) or a steady run is known by its condition.
   std::map<std::string, std::size_t> seen_file;
-  std::map<std::tuple<double, double, double, int, double, bool, double, double, double>, std::size_t> seen;
+  std::map<RunKey, std::size_t> seen;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    const std::string w = fmt::format("runs[{}]", i);
-    const json& rj = runs[i];
-    if (!rj.is_object()) cx.fail(w, "expected a run object {\"file\": ..., \"mach\": ..., ...}");
-    CaseRun r = parse_run(cx, rj, w, c);
-    r.index = i;
-    const bool polar = r.format == RunFormat::polar;
-
-    std::filesystem::path p(r.file);
-    r.path = (p.is_absolute() ? p : dir / p).lexically_normal().string();
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(r.path, ec)) {
-      const int err = std::filesystem::exists(r.path, ec) ? (std::filesystem::is_directory(r.path, ec) ? EISDIR : 0)
-                                                          : (::access(r.path.c_str(), F_OK) == 0 ? 0 : errno);
-      cx.fail(field(w, "file"), fmt::format("{}: {} (paths are relative to the manifest)", display_path(r.path),
-                                            err ? open_error_text(r.path, err) : "not a regular file"));
-    }
-
-    if (const auto [same, fresh_file] = seen_file.try_emplace(r.path, i); !fresh_file)
-      cx.fail(w, fmt::format("duplicate of runs[{}] (the same file {}); expected each run once", same->second, r.file));
-    // k and amplitudes are > 0 when given: -1 stands for "none" in the key.
-    const bool described = r.motion == MotionKind::steady || r.amplitude_deg || r.amplitude_c;
-    const auto [dup, fresh] =
-        described ? seen.try_emplace(std::make_tuple(r.mach, r.alpha_deg, r.k.value_or(-1.0), static_cast<int>(r.motion),
-                                                     r.delta_mean, polar, r.amplitude_deg.value_or(-1.0),
-                                                     r.amplitude_c.value_or(-1.0), r.phase_deg.value_or(0.0)),
-                                     i)
-                  : std::make_pair(seen.end(), true);
-    if (!fresh)
-      cx.fail(w, fmt::format("duplicate of runs[{}] (same mach {}, alpha_deg {}, k {}, motion {}, delta_mean {}, "
-                             "amplitude and phase); expected one run per condition and motion",
-                             dup->second, r.mach, r.alpha_deg, fmt_opt(r.k), name(r.motion), r.delta_mean));
-    c.runs.push_back(std::move(r));
+    run_problems.attempt([&] { c.runs.push_back(resolve_run(cx, runs[i], i, c, dir, seen_file, seen)); });
   }
+  top.throw_if_any();
   return c;
 }
 
-Case load_case(const std::string& path) {
-  return parse_case(read_text_file(path, 64u << 20, "case manifest"), path);
+Case load_case(const std::string& path, ErrorCollector* problems) {
+  return parse_case(read_text_file(path, 64u << 20, "case manifest"), path, problems);
 }
 
 }  // namespace aerorom

@@ -192,3 +192,44 @@ TEST(IngestCase, DuplicateRunsAreOnlyTrueDuplicates) {
   const std::string st2 = R"({"file": "c.csv", "mach": 0.5, "alpha_deg": 0, "motion": "steady"})";
   EXPECT_NE(std::string(error_of(with_runs(st + ", " + st2), s).what()).find("duplicate of runs[0]"), std::string::npos);
 }
+
+// Every problem of a manifest is found before any is reported (each run's first one); with a
+// collector the runs' problems go there and those runs are left out, so that the caller can check
+// the others; a problem of the manifest as a whole is always thrown, with the runs' problems.
+TEST(IngestCase, EveryProblemAtOnce) {
+  Scratch s;
+  const std::string runs = std::string(kPitch) +
+                           R"(, {"file": "none1.csv", "mach": 0.5, "alpha_deg": 3, "k": 0.1, "motion": "pitch"},
+                              {"file": "b.dat", "format": "openfoam", "mach": 7, "alpha_deg": 3, "motion": "steady"},
+                              {"file": "none2.csv", "mach": 0.5, "alpha_deg": 4, "k": 0.1, "motion": "pitch"})";
+  try {
+    parse_case(with_runs(runs), s.manifest());
+    ADD_FAILURE() << "nothing thrown";
+  } catch (const ErrorList& e) {
+    ASSERT_EQ(e.problems().size(), 3u) << e.what();
+    EXPECT_NE(e.problems()[0].find("runs[1].file"), std::string::npos) << e.problems()[0];
+    EXPECT_NE(e.problems()[0].find("file not found"), std::string::npos) << e.problems()[0];
+    EXPECT_NE(e.problems()[1].find("runs[2].mach"), std::string::npos) << e.problems()[1];
+    EXPECT_NE(e.problems()[2].find("runs[3].file"), std::string::npos) << e.problems()[2];
+    EXPECT_EQ(std::string(e.what()).rfind("3 problems:\n", 0), 0u) << e.what();
+  }
+  ErrorCollector problems;
+  const Case c = parse_case(with_runs(runs), s.manifest(), &problems);
+  ASSERT_EQ(c.runs.size(), 1u);
+  EXPECT_EQ(c.runs[0].index, 0u);
+  EXPECT_EQ(problems.size(), 3u);
+
+  ErrorCollector more;
+  try {
+    parse_case(with_runs(runs, R"( "reynolds": 1, )"), s.manifest(), &more);
+    ADD_FAILURE() << "nothing thrown";
+  } catch (const ErrorList& e) {
+    ASSERT_EQ(e.problems().size(), 4u) << e.what();
+    EXPECT_NE(e.problems()[0].find("reynolds"), std::string::npos) << e.problems()[0];
+  }
+  EXPECT_TRUE(more.empty());
+  // one problem keeps its type
+  EXPECT_NE(error_of(with_runs(std::string(kPitch) + R"(, {"file": "none1.csv", "mach": 0.5, "alpha_deg": 3,
+                                                           "k": 0.1, "motion": "pitch"})"), s).where().find("runs[1].file"),
+            std::string::npos);
+}

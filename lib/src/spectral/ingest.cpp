@@ -373,7 +373,8 @@ void zero_frequency(const Case& c, const std::vector<RunResult>& res, const NdAr
 Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, IngestSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
   opt.validate();
-  const Case c = load_case(manifest_path);
+  ErrorCollector problems;  // every run is checked before any problem is reported
+  const Case c = load_case(manifest_path, &problems);
   const std::vector<Load>& loads = c.loads;
   const std::size_t L = loads.size();
   spectral::HarmonicOptions ho{opt.cycle_tolerance, opt.allow_transient, opt.fit_transient, opt.min_cycles};
@@ -383,9 +384,12 @@ Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, Inges
   std::vector<RunResult> res(R);
   auto work = [&](std::size_t i) { res[i] = read_and_analyse(c, c.runs[i], loads, ho); };
   const unsigned nt = opt.threads > 0 ? static_cast<unsigned>(opt.threads) : std::max(1u, std::thread::hardware_concurrency());
-  detail::parallel_for(R, static_cast<int>(nt), work, [&](std::size_t i, std::size_t d) {
-    if (opt.progress) opt.progress(d, R, c.runs[i].file);
+  problems.attempt([&] {
+    detail::parallel_for(R, static_cast<int>(nt), work, [&](std::size_t i, std::size_t d) {
+      if (opt.progress) opt.progress(d, R, c.runs[i].file);
+    });
   });
+  problems.throw_if_any();
 
   Spectra s;
   detail::copy_case_identity(c, s);

@@ -1,6 +1,7 @@
 // write_spectra / read_spectra: the `aerorom-spectra/1` HDF5 layout of schemas/spectra.md.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "aerorom/error.hpp"
@@ -14,6 +15,7 @@ namespace {
 constexpr const char* kFamily = "aerorom-spectra";
 constexpr int kMajor = 1;
 constexpr const char* kFormat = "aerorom-spectra/1.0";
+constexpr double kMaxSpectrum = 1e6;  // largest plausible |Q|, sigma or static load
 
 using detail::delta_units;
 using detail::names_of;
@@ -142,6 +144,13 @@ Spectra detail::read_spectra_at(hid_t r, const std::string& path, const std::str
   check_shape(path, p + "Q", s.Q.shape, shape);
   s.uncertainty = h5::read_doubles(r, "uncertainty", path, 5);
   check_shape(path, p + "uncertainty", s.uncertainty.shape, shape);
+  // Transfer functions and their sigmas are O(1..100) per unit motion: a magnitude beyond
+  // kMaxSpectrum is a scaling or units error of the file, never aerodynamics.
+  for (std::size_t i = 0; i < s.Q.data.size(); ++i)
+    if (!(std::abs(s.Q.data[i]) <= kMaxSpectrum && s.uncertainty.data[i] <= kMaxSpectrum))
+      throw InputError(path, fmt::format("dataset {}{}", p, std::abs(s.Q.data[i]) <= kMaxSpectrum ? "uncertainty" : "Q"),
+                       fmt::format("value {} has magnitude {:.3g}, implausible for aerodynamic data (at most {:g}): check "
+                                   "the units and scaling of the file", i, std::max(std::abs(s.Q.data[i]), s.uncertainty.data[i]), kMaxSpectrum));
   s.condition = h5::read_doubles(r, "condition", path, 3);
   check_shape(path, p + "condition", s.condition.shape, {shape[0], shape[1], shape[2]});
   if (s.k.empty() || s.k[0] != 0.0)
@@ -157,6 +166,11 @@ Spectra detail::read_spectra_at(hid_t r, const std::string& path, const std::str
     st.loads = parse_loads(h5::read_strings(g.id(), "loads", path), path, p + "statics/loads");
     st.values = h5::read_doubles(g.id(), "values", path, 4);
     check_shape(path, p + "statics/values", st.values.shape, {st.mach.size(), st.alpha_deg.size(), st.delta.size(), st.loads.size()});
+    for (std::size_t i = 0; i < st.values.data.size(); ++i)
+      if (!(std::abs(st.values.data[i]) <= kMaxSpectrum))
+        throw InputError(path, "dataset " + p + "statics/values",
+                         fmt::format("value {} is {:.3g}, implausible for a static load coefficient (at most {:g} in "
+                                     "magnitude): check the units and scaling of the file", i, st.values.data[i], kMaxSpectrum));
   }
   if (complete || h5::exists(r, "runs")) {
     auto g = h5::open_group(r, "runs", path);
