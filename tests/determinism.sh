@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Determinism: the ingest thread count changes no dataset or attribute, and two fits of the same
-# spectra differ only in their `created` attributes (and the run times of fit_summary). Env: AEROROM (CLI), SRC, WORK.
+# Determinism: the thread count of ingest and of fit changes no dataset or attribute, and two fits of
+# the same spectra differ only in their `created` attributes (and the run times of fit_summary).
+# Every dataset is compared bit for bit. Env: AEROROM (CLI), SRC, WORK.
 set -euo pipefail
 : "${AEROROM:?}" "${SRC:?}" "${WORK:?}"
 rm -rf "$WORK"; mkdir -p "$WORK"; cd "$WORK"
@@ -9,8 +10,9 @@ case="$SRC/sample_cfd/naca0012_microflap/case.json"
 "$AEROROM" ingest "$case" -o s2.h5 --threads 2 -q
 "$AEROROM" fit s1.h5 -o m1.h5 --threads 2 -q
 "$AEROROM" fit s1.h5 -o m2.h5 --threads 2 -q
+"$AEROROM" fit s1.h5 -o m3.h5 --threads 1 -q
 /usr/bin/python3 - <<'PY'
-import h5py, numpy as np, sys
+import h5py, json, numpy as np, sys
 
 def items(path):
     out = {}
@@ -26,7 +28,7 @@ def items(path):
     return out
 
 bad = 0
-for a, b in (("s1.h5", "s2.h5"), ("m1.h5", "m2.h5")):
+for a, b in (("s1.h5", "s2.h5"), ("m1.h5", "m2.h5"), ("m1.h5", "m3.h5")):
     x, y = items(a), items(b)
     if set(x) != set(y):
         print(f"{a} vs {b}: objects differ: {sorted(set(x) ^ set(y))[:5]}"); bad += 1
@@ -38,8 +40,13 @@ for a, b in (("s1.h5", "s2.h5"), ("m1.h5", "m2.h5")):
             same = u.shape == v.shape and u.tobytes() == v.tobytes()
         if k.endswith("@fit_summary") or k.endswith("@ingest_summary"):
             continue  # run times
+        if k.endswith("@fit_options") and b == "m3.h5":  # the options record the thread count asked for
+            opts = [json.loads(w.decode() if isinstance(w, bytes) else str(w)) for w in (x[k], y[k])]
+            assert opts[0].pop("threads") == 2 and opts[1].pop("threads") == 1, opts
+            same = opts[0] == opts[1]
         if not same:
-            print(f"{a} vs {b}: {k} differs"); bad += 1
+            d = (f" (max |difference| {np.max(np.abs(u - v)):.3g})" if u.dtype.kind == "f" and u.shape == v.shape else "")
+            print(f"{a} vs {b}: {k} differs{d}"); bad += 1
     with h5py.File(a, "r") as f, h5py.File(b, "r") as g:
         assert "created" in f.attrs and "created" in g.attrs
 print("determinism:", "PASS" if not bad else f"{bad} differences")

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include "aerorom/error.hpp"
 #include "core/parallel.hpp"
@@ -46,6 +47,41 @@ struct PoleSetResult {
   bool kept_start = false;
 };
 
+/// The residuals of several points as one Ceres block, each point evaluated on a worker into its
+/// own rows. Ceres then sums one block on one thread: its threaded evaluation sums per-thread
+/// partial costs and gradients, whose grouping (and so the last bits of the result) would
+/// depend on the thread count. A worker takes at least kPointsPerWorker points per evaluation
+/// (fewer are not worth a thread's start); the result is the same for any number of workers.
+class PointsCost final : public ceres::CostFunction {
+ public:
+  static constexpr int kPointsPerWorker = 6;
+  PointsCost(const Setup& S, const std::vector<const Point*>& pts, int n, int threads)
+      : threads_(std::clamp(static_cast<int>(pts.size()) / kPointsPerWorker, 1, std::max(1, threads))) {
+    int rows = 0;
+    for (auto* P : pts) {
+      parts_.emplace_back(make_point_cost(S, *P, n));
+      offset_.push_back(rows);
+      rows += parts_.back()->num_residuals();
+    }
+    set_num_residuals(rows);
+    mutable_parameter_block_sizes()->push_back(n);
+  }
+  bool Evaluate(double const* const* par, double* res, double** jac) const override {
+    const int n = parameter_block_sizes()[0];
+    std::vector<char> ok(parts_.size(), 0);
+    detail::parallel_for(parts_.size(), threads_, [&](std::size_t i) {
+      double* j[] = {jac && jac[0] ? jac[0] + static_cast<std::ptrdiff_t>(offset_[i]) * n : nullptr};
+      ok[i] = parts_[i]->Evaluate(par, res + offset_[i], jac ? j : nullptr);
+    }, [](std::size_t, std::size_t) {});
+    return std::all_of(ok.begin(), ok.end(), [](char v) { return v != 0; });
+  }
+
+ private:
+  std::vector<std::unique_ptr<ceres::CostFunction>> parts_;
+  std::vector<int> offset_;
+  int threads_;
+};
+
 /// Refine one pole set over the given points (grid sharing: all points; point sharing: one).
 PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::vector<double> g0,
                      const FitOptions& o, int threads, bool report = false) {
@@ -63,7 +99,7 @@ PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::
   // a start at a bound (where the parameterisation is flat) is moved inside it
   for (std::size_t j = 0; j < g0.size(); ++j) p[j] = std::clamp(S.to_param(g0[j]), -kStartParam, kStartParam);
   ceres::Problem problem;
-  for (auto* P : pts) problem.AddResidualBlock(make_point_cost(S, *P, n), nullptr, p.data());
+  problem.AddResidualBlock(new PointsCost(S, pts, n, threads), nullptr, p.data());
   for (int j = 0; j < n; ++j) {
     problem.SetParameterLowerBound(p.data(), j, -kMaxParam);
     problem.SetParameterUpperBound(p.data(), j, kMaxParam);
@@ -78,7 +114,7 @@ PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::
   so.function_tolerance = o.function_tolerance;
   so.parameter_tolerance = o.parameter_tolerance;
   so.gradient_tolerance = o.gradient_tolerance;
-  so.num_threads = threads;
+  so.num_threads = 1;  // the points' evaluation is parallel inside PointsCost
   so.logging_type = ceres::SILENT;
   std::unique_ptr<ProgressCallback> cb;
   if (report && o.progress) {

@@ -760,5 +760,30 @@ TEST(RfaFit, DesignMatrixIsRogersBasis) {
     }
   }
 }
+TEST(RfaFit, ThreadCountChangesNothing) {
+  // 3 Mach x 8 alpha points of noisy 2-pole data fitted with 4 poles: the grid refinement evaluates the points on
+  // several workers, each into its own residual rows; the model must be bit-identical for any
+  // thread count.
+  Spectra s = empty_spectra({0.2, 0.4, 0.6}, {-4, -2, 0, 2, 4, 6, 8, 10}, data_k(), {Load::cl, Load::cm},
+                            {Motion::W0, Motion::W1});
+  std::mt19937 rng(9);
+  std::normal_distribution<double> nd(0.0, 3e-2);
+  for (std::size_t m = 0; m < s.mach.size(); ++m)
+    for (std::size_t a = 0; a < s.alpha_deg.size(); ++a) {
+      fill_roger(s, m, a, random_roger(rng, 2, 4));
+      for (std::size_t q = 1; q < s.k.size(); ++q)
+        for (std::size_t l = 0; l < 2; ++l)
+          for (std::size_t h = 0; h < 2; ++h) s.Q(m, a, q, l, h) += cplx(nd(rng), nd(rng));
+    }
+  FitOptions o;
+  o.n_poles = 4;
+  o.threads = 1;
+  const ModelData one = fit(s, o, nullptr);
+  o.threads = 2;
+  const ModelData three = fit(s, o, nullptr);
+  EXPECT_EQ(one.poles.data, three.poles.data);
+  EXPECT_EQ(one.coefficients.data, three.coefficients.data);
+  EXPECT_EQ(one.max_rel_error.data, three.max_rel_error.data);
+}
 }  // namespace
 }  // namespace aerorom
