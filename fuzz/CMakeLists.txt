@@ -32,7 +32,7 @@ endif()
 # -O1 and line tables only: a short compile, fast enough to fuzz, stack traces with lines.
 set(src ${PROJECT_SOURCE_DIR}/lib/src)
 add_library(aerorom_fuzz_lib STATIC
-  ${src}/core/h5.cpp ${src}/core/safety.cpp ${src}/core/types.cpp ${src}/core/util.cpp
+  ${src}/core/error.cpp ${src}/core/h5.cpp ${src}/core/safety.cpp ${src}/core/types.cpp ${src}/core/util.cpp
   ${src}/roger/roger.cpp ${src}/schedule/pchip.cpp
   ${src}/table/frequency_response.cpp ${src}/table/model_io.cpp ${src}/table/model_table.cpp
   ${src}/rom/capi.cpp ${src}/rom/section_rom.cpp ${src}/spectral/spectra_io.cpp
