@@ -8,7 +8,8 @@ command -v clang-format >/dev/null || { echo "format.sh: clang-format not found 
 mapfile -t files < <(git ls-files -- lib tools bench tests fuzz examples | grep -E '\.(c|cc|cpp|h|hpp)$' || true)
 if [[ ${1:-} == --check ]]; then
   # one clang-format process: --dry-run warns once per line it would change
-  out=$(clang-format --style=file --dry-run "${files[@]}" 2>&1 | grep -E '^[^ ]+:[0-9]+:[0-9]+: (warning|error)' |
+  # (grep finds nothing on a formatted tree: not an error)
+  out=$(clang-format --style=file --dry-run "${files[@]}" 2>&1 | { grep -E '^[^ ]+:[0-9]+:[0-9]+: (warning|error)' || true; } |
         cut -d: -f1 | sort | uniq -c | awk '{print "differs from clang-format: " $2 " (" $1 " places)"}')
   [[ -z $out ]] && exit 0
   echo "$out"

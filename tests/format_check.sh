@@ -1,10 +1,8 @@
 #!/usr/bin/env bash
 # Every C/C++ file in lib/ tools/ bench/ tests/ fuzz/ examples/ must be as clang-format (with the
 # repository's .clang-format) writes it; scripts/format.sh formats them.
-# Until the tree has been formatted once, the check reports the differing files and exits 77,
-# which ctest shows as "skipped" (SKIP_RETURN_CODE in tests/CMakeLists.txt). After the
-# reformat, set ENFORCED=1 below: from then on a difference fails the test.
-ENFORCED=0
+# ENFORCED=1: a difference fails the test (0 would report it and exit 77, "skipped" in ctest).
+ENFORCED=1
 set -uo pipefail
 SRC=${SRC:-$(cd "$(dirname "$0")/.." && pwd)}
 command -v clang-format >/dev/null || { echo "format_check: clang-format not found"; exit 1; }
