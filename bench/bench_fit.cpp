@@ -79,13 +79,15 @@ int main(int argc, char** argv) {
   o.n_poles = 6;
   o.threads = threads;
   o.keep_spectra = false;
-  std::printf("bench_fit: %zu Mach x %zu alpha = %.0f points, %zu k (incl. 0), %zu loads x %zu motions, 6 poles, "
-              "%d threads, best of %d\n",
-              s.mach.size(), s.alpha_deg.size(), npts, s.k.size(), s.loads.size(), s.motions.size(), threads, repeats);
+  std::printf(
+      "bench_fit: %zu Mach x %zu alpha = %.0f points, %zu k (incl. 0), %zu loads x %zu motions, 6 poles, "
+      "%d threads, best of %d\n",
+      s.mach.size(), s.alpha_deg.size(), npts, s.k.size(), s.loads.size(), s.motions.size(), threads, repeats);
   auto report = [&](const char* what, const Run& r) {
-    std::printf("  %-24s %7.3f s wall (%6.3f s CPU)  %7.3f ms/point  cost %.4g -> %.4g  max rel err %.3g -> %.3g  %d it  %s\n", what,
-                r.best, r.cpu, 1e3 * r.best / npts, r.sum.initial_cost, r.sum.final_cost, r.sum.initial_max_rel_error,
-                r.sum.final_max_rel_error, r.sum.iterations, r.sum.termination.c_str());
+    std::printf(
+        "  %-24s %7.3f s wall (%6.3f s CPU)  %7.3f ms/point  cost %.4g -> %.4g  max rel err %.3g -> %.3g  %d it  %s\n",
+        what, r.best, r.cpu, 1e3 * r.best / npts, r.sum.initial_cost, r.sum.final_cost, r.sum.initial_max_rel_error,
+        r.sum.final_max_rel_error, r.sum.iterations, r.sum.termination.c_str());
     if (!r.sum.final_poles.empty()) {
       std::printf("  %-24s poles", "");
       for (double g : r.sum.final_poles.front()) std::printf(" %.4g", g);

@@ -69,7 +69,7 @@ aerorom::Spectra synthetic(bool slow) {
       const double M = s.mach[i], a = s.alpha_deg[j], pg = 1.0 / std::sqrt(1.0 - M * M);
       const Flow fl = flow(M, a);
       const double dsep = fl.slope_static - fl.slope_attached;  // separation's share of the slope
-      const double vortex = 0.3 * fl.sep * fl.sep;               // deep-stall vortex lift, per rad
+      const double vortex = 0.3 * fl.sep * fl.sep;              // deep-stall vortex lift, per rad
       for (std::size_t q = 0; q < s.k.size(); ++q) {
         const double k = s.k[q];
         const cplx ik(0, k), C = theodorsen(k * (1.0 + 0.8 * M * M));

@@ -52,10 +52,13 @@ const bool registered = aerorom::cli::register_command(
         bar.finish();
         aerorom::write_model(o->output, m);
         if (!c.json && !c.quiet) std::printf("ingest: %s\n", isum.message.c_str());
-        aerorom::cli::print_fit_summary(
-            c, sum, s, o->output,
-            {{"ingest", {{"status", std::string(aerorom::name(isum.status))}, {"message", isum.message},
-                         {"runs", isum.runs}, {"grid_points", isum.grid_points}, {"warnings", isum.warnings}}}});
+        aerorom::cli::print_fit_summary(c, sum, s, o->output,
+                                        {{"ingest",
+                                          {{"status", std::string(aerorom::name(isum.status))},
+                                           {"message", isum.message},
+                                           {"runs", isum.runs},
+                                           {"grid_points", isum.grid_points},
+                                           {"warnings", isum.warnings}}}});
         return 0;
       };
     });

@@ -23,16 +23,19 @@ const bool registered = aerorom::cli::register_command(
       sub.add_flag("--strict-grid", *strict, "Fail when the motion leaves the model grid (default: clamp and flag)");
       return [o, linear, strict, &c, &sub]() {
         using aerorom::Range;
-        if (sub.count("--mach")) aerorom::check_range(o->mach, Range::closed(0.01, 0.99), "command line", "--mach", "a subsonic Mach number");
+        if (sub.count("--mach"))
+          aerorom::check_range(o->mach, Range::closed(0.01, 0.99), "command line", "--mach", "a subsonic Mach number");
         aerorom::note_input(o->model_path);
         aerorom::note_input(o->motion_path);
         aerorom::check_output(o->output_path);
-        aerorom::check_range(o->pitch_axis_c, Range::closed(-2, 3), "command line", "--pitch-axis", "x/c from the leading edge");
+        aerorom::check_range(o->pitch_axis_c, Range::closed(-2, 3), "command line", "--pitch-axis",
+                             "x/c from the leading edge");
         if (*linear) o->rom.static_form = aerorom::StaticForm::linear;
         if (*strict) o->rom.out_of_grid = aerorom::OutOfGrid::error;
         const auto s = aerorom::eval_motion(*o);
         if (c.json) aerorom::cli::print_json(nlohmann::json::parse(s.json()));
-        else if (!c.quiet) std::printf("eval: %s -> %s (%s)\n", o->motion_path.c_str(), o->output_path.c_str(), s.message.c_str());
+        else if (!c.quiet)
+          std::printf("eval: %s -> %s (%s)\n", o->motion_path.c_str(), o->output_path.c_str(), s.message.c_str());
         return 0;
       };
     });

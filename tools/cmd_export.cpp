@@ -22,7 +22,9 @@ const bool registered = aerorom::cli::register_command(
     "export", "Export a model table: C81 (cl, cd, cm over alpha x Mach) or an OpenFAST AeroDyn airfoil file",
     [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
       auto o = std::make_shared<Options>();
-      sub.add_option("format", o->format, "c81 | openfast")->required()->check(aerorom::cli::one_of({"c81", "openfast"}));
+      sub.add_option("format", o->format, "c81 | openfast")
+          ->required()
+          ->check(aerorom::cli::one_of({"c81", "openfast"}));
       sub.add_option("model", o->model, "model table (aerorom-model/1 .h5)")->required();
       sub.add_option("-o,--output", o->output, "file to write (.c81 / .dat)")->required();
       const auto help = [](const auto& table, std::string_view name) {
@@ -39,7 +41,8 @@ const bool registered = aerorom::cli::register_command(
           ->default_val(o->openfast.extension.cd_max);
       sub.add_option("--margin", o->openfast.extension.margin_deg, help(ext, "margin_deg"))
           ->default_val(o->openfast.extension.margin_deg);
-      sub.add_option("--step", o->openfast.step_deg, "openfast: " + help(of, "step_deg"))->default_val(o->openfast.step_deg);
+      sub.add_option("--step", o->openfast.step_deg, "openfast: " + help(of, "step_deg"))
+          ->default_val(o->openfast.step_deg);
       return [o, &c]() {
         o->c81.delta = o->openfast.delta = o->delta;
         o->c81.extension = o->openfast.extension;

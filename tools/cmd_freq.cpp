@@ -26,8 +26,9 @@ double number(const std::string& tok, const std::string& list) {
     if (used == tok.size() && std::isfinite(v)) return v;
   } catch (const std::exception&) {
   }
-  throw aerorom::InputError("command line", "--k", aerorom::quoted(tok) + " in " + aerorom::quoted(list) +
-                                                       " is not a number (expected 0.02,0.05,... or start:stop:step)");
+  throw aerorom::InputError("command line", "--k",
+                            aerorom::quoted(tok) + " in " + aerorom::quoted(list) +
+                                " is not a number (expected 0.02,0.05,... or start:stop:step)");
 }
 
 // "0.02,0.05,0.1" or "start:stop:step" (stop included when it falls on the step within 1e-9).
@@ -42,11 +43,14 @@ std::vector<double> parse_k(const std::string& s) {
   }
   std::vector<double> k;
   if (sep == ':') {
-    if (tok.size() != 3) throw aerorom::InputError("command line", "--k", aerorom::quoted(s) + ": a range is start:stop:step");
+    if (tok.size() != 3)
+      throw aerorom::InputError("command line", "--k", aerorom::quoted(s) + ": a range is start:stop:step");
     const double a = number(tok[0], s), b = number(tok[1], s), h = number(tok[2], s);
-    if (!(h > 0) || b < a) throw aerorom::InputError("command line", "--k", aerorom::quoted(s) + ": need step > 0 and stop >= start");
+    if (!(h > 0) || b < a)
+      throw aerorom::InputError("command line", "--k", aerorom::quoted(s) + ": need step > 0 and stop >= start");
     const double n = std::floor((b - a) / h + 1e-9);
-    if (n > 1e6) throw aerorom::InputError("command line", "--k", aerorom::quoted(s) + ": more than a million frequencies");
+    if (n > 1e6)
+      throw aerorom::InputError("command line", "--k", aerorom::quoted(s) + ": more than a million frequencies");
     for (int i = 0; i <= static_cast<int>(n); ++i) k.push_back(a + i * h);
   } else {
     for (auto& t : tok) k.push_back(number(t, s));
@@ -69,7 +73,8 @@ const bool registered = aerorom::cli::register_command(
       sub.add_flag("--bode", o->bode, "Bode-plot data: add columns mag (|Q~|) and phase_deg (arg Q~, degrees)");
       return [o, &c]() {
         const std::vector<double> k = parse_k(o->klist);
-        aerorom::check_range(o->mach, aerorom::Range::closed(0, 0.99), "command line", "--mach", "a subsonic Mach number");
+        aerorom::check_range(o->mach, aerorom::Range::closed(0, 0.99), "command line", "--mach",
+                             "a subsonic Mach number");
         aerorom::check_range(o->alpha, aerorom::Range::closed(-180, 180), "command line", "--alpha", "degrees");
         const aerorom::ModelData m = aerorom::read_model(o->model);
         aerorom::check_output(o->output);
@@ -88,16 +93,25 @@ const bool registered = aerorom::cli::register_command(
               text += "\n";
             }
         aerorom::write_text_safely(o->output, text);
-        const std::string warn =
-            r.clamped ? fmt::format("(M, alpha) = ({:g}, {:g}) is outside the model grid; clamped to its edge", o->mach, o->alpha)
-                      : "";
+        const std::string warn = r.clamped
+                                     ? fmt::format(
+                                           "(M, alpha) = ({:g}, {:g}) is outside the model grid; clamped to its edge",
+                                           o->mach, o->alpha)
+                                     : "";
         if (c.json) {
-          aerorom::cli::print_json({{"status", r.clamped ? "warning" : "ok"}, {"output", o->output},
-                                    {"mach", o->mach}, {"alpha_deg", o->alpha}, {"k", k}, {"poles", r.poles},
-                                    {"clamped", r.clamped}, {"warnings", r.clamped ? nlohmann::json{warn} : nlohmann::json::array()}});
+          aerorom::cli::print_json({{"status", r.clamped ? "warning" : "ok"},
+                                    {"output", o->output},
+                                    {"mach", o->mach},
+                                    {"alpha_deg", o->alpha},
+                                    {"k", k},
+                                    {"poles", r.poles},
+                                    {"clamped", r.clamped},
+                                    {"warnings", r.clamped ? nlohmann::json{warn} : nlohmann::json::array()}});
         } else {
           if (r.clamped) std::fprintf(stderr, "aerorom freq: warning: %s\n", warn.c_str());
-          if (!c.quiet) std::printf("wrote %s (%zu k x %zu loads x %zu motions)\n", o->output.c_str(), k.size(), r.loads.size(), r.motions.size());
+          if (!c.quiet)
+            std::printf("wrote %s (%zu k x %zu loads x %zu motions)\n", o->output.c_str(), k.size(), r.loads.size(),
+                        r.motions.size());
         }
         return 0;
       };

@@ -62,8 +62,8 @@ const bool registered = aerorom::cli::register_command(
         } else {
           for (auto& w : sum.warnings) std::fprintf(stderr, "aerorom ingest: warning: %s\n", w.c_str());
           if (!c.quiet)
-            std::printf("%s\nwrote %s (%.1f MB read in %.2f s, %.0f MB/s)\n", sum.message.c_str(), o->output.c_str(), mb,
-                        sum.seconds, mbs);
+            std::printf("%s\nwrote %s (%.1f MB read in %.2f s, %.0f MB/s)\n", sum.message.c_str(), o->output.c_str(),
+                        mb, sum.seconds, mbs);
         }
         return 0;
       };

@@ -19,7 +19,9 @@ const bool registered = aerorom::cli::register_command(
         aerorom::InspectReport r;
         if (fmt.rfind("aerorom-spectra/", 0) == 0) r = aerorom::inspect_spectra(o->file);
         else if (fmt.rfind("aerorom-model/", 0) == 0) r = aerorom::inspect_model(o->file);
-        else throw aerorom::InputError(o->file, "root attribute 'format'", "\"" + fmt + "\" is not a file aerorom can inspect");
+        else
+          throw aerorom::InputError(o->file, "root attribute 'format'",
+                                    "\"" + fmt + "\" is not a file aerorom can inspect");
         if (c.json) aerorom::cli::print_json(nlohmann::json::parse(r.json));
         else std::fputs(r.text.c_str(), stdout);
         return 0;

@@ -28,12 +28,14 @@ void add_control_options(aerorom::cli::Command& sub, Options& o) {
   sub.add_option("--amplitude", o.sw.amplitude, "sweep amplitude A (microflap: chord fraction; plain flap: rad)")
       ->default_val(o.sw.amplitude);
   sub.add_option("--phase-step", o.sw.phase_step_deg, "sweep phase step, deg")->default_val(o.sw.phase_step_deg);
-  sub.add_option("--harmonics", o.harmonics, "harmonics of the sweep and of the HHC inputs, per rev")->delimiter(',')
+  sub.add_option("--harmonics", o.harmonics, "harmonics of the sweep and of the HHC inputs, per rev")
+      ->delimiter(',')
       ->default_str("2,3,4,5");
   sub.add_flag("--hhc", o.hhc, "closed-loop higher-harmonic control of the N_b/rev hub loads");
   sub.add_option("--relaxed", o.relaxed, "relaxed HHC law with this relaxation factor (default: classical law)");
   sub.add_option("--max-updates", o.h.max_updates, "HHC: at most this many updates")->default_val(o.h.max_updates);
-  sub.add_option("--j-tolerance", o.h.j_tolerance, "HHC: stop when J changes by less than this fraction of the baseline J")
+  sub.add_option("--j-tolerance", o.h.j_tolerance,
+                 "HHC: stop when J changes by less than this fraction of the baseline J")
       ->default_val(o.h.j_tolerance);
   sub.add_option("--reidentify", o.h.reidentify_every, "HHC: re-identify T every N updates (0: once)")
       ->default_val(o.h.reidentify_every);
@@ -43,8 +45,10 @@ void add_control_options(aerorom::cli::Command& sub, Options& o) {
                  "HHC: R per input as a fraction of the undeflected J at the amplitude limit (negative: automatic)")
       ->default_val(o.h.input_weight);
   sub.add_option("--saturation", o.saturation, "HHC limits: optimize (constrained update) | truncate")
-      ->check(aerorom::cli::one_of({"optimize", "truncate"}))->default_val(o.saturation);
-  sub.add_option("--microflap-height", o.h.limits.microflap_height, "microflap deflection range [0, height], chord fraction")
+      ->check(aerorom::cli::one_of({"optimize", "truncate"}))
+      ->default_val(o.saturation);
+  sub.add_option("--microflap-height", o.h.limits.microflap_height,
+                 "microflap deflection range [0, height], chord fraction")
       ->default_val(o.h.limits.microflap_height);
   sub.add_option("--plain-flap-limit", o.h.limits.plain_flap_limit_deg, "plain flap deflection limit, +- deg")
       ->default_val(o.h.limits.plain_flap_limit_deg);
@@ -56,9 +60,11 @@ const bool registered = aerorom::cli::register_command(
       sub.add_option("config", o->config, "rotor config (aerorom-rotor/1 JSON)")->required();
       sub.add_option("-o,--output", o->output, "output directory (CSV, summary.json, plots/)")->default_val(o->output);
       sub.add_option("--mu", o->r.mu, "advance ratio")->default_val(o->r.mu);
-      sub.add_option("--trim", o->trim, "trim: propulsive | windtunnel")->check(aerorom::cli::one_of({"propulsive", "windtunnel"}))
+      sub.add_option("--trim", o->trim, "trim: propulsive | windtunnel")
+          ->check(aerorom::cli::one_of({"propulsive", "windtunnel"}))
           ->default_val(o->trim);
-      sub.add_option("--inflow", o->inflow, "inflow: drees | uniform")->check(aerorom::cli::one_of({"drees", "uniform"}))
+      sub.add_option("--inflow", o->inflow, "inflow: drees | uniform")
+          ->check(aerorom::cli::one_of({"drees", "uniform"}))
           ->default_val(o->inflow);
       sub.add_option("--shaft-angle", o->r.shaft_angle_deg, "wind-tunnel trim: shaft angle, deg (forward tilt +)")
           ->default_val(o->r.shaft_angle_deg);
@@ -110,7 +116,8 @@ const bool registered = aerorom::cli::register_command(
         if (sweep) aerorom::write_sweep_csv(*sweep, o->output);
         if (o->hhc) hhc = aerorom::rotor_hhc(cfg, tables, o->r, o->h, s, base);
         if (hhc) aerorom::write_hhc_csv(*hhc, o->output);
-        if (!o->no_plots) aerorom::write_control_report(o->output, cfg.name, sweep ? &*sweep : nullptr, hhc ? &*hhc : nullptr);
+        if (!o->no_plots)
+          aerorom::write_control_report(o->output, cfg.name, sweep ? &*sweep : nullptr, hhc ? &*hhc : nullptr);
         if (c.json) {
           auto j = nlohmann::json::parse(s.json());
           if (sweep) j["sweep"] = nlohmann::json::parse(sweep->json());
@@ -119,11 +126,12 @@ const bool registered = aerorom::cli::register_command(
           j["output_dir"] = o->output;
           aerorom::cli::print_json(j);
         } else if (talk) {
-          std::printf("rotor: %s at mu %.3g: %s in %d iterations (max residual %.2e C_W), periodicity %.1e, "
-                      "%d/rev vertical shear %.3e (%.1f N), J %.3e -> %s\n",
-                      o->trim.c_str(), o->r.mu, v.converged ? "trimmed" : "NOT trimmed", v.trim_iterations,
-                      v.residual_max, v.periodicity, cfg.blades, v.hub[2].amplitude(),
-                      v.hub[2].amplitude() * s.force_unit_N, v.J, o->output.c_str());
+          std::printf(
+              "rotor: %s at mu %.3g: %s in %d iterations (max residual %.2e C_W), periodicity %.1e, "
+              "%d/rev vertical shear %.3e (%.1f N), J %.3e -> %s\n",
+              o->trim.c_str(), o->r.mu, v.converged ? "trimmed" : "NOT trimmed", v.trim_iterations, v.residual_max,
+              v.periodicity, cfg.blades, v.hub[2].amplitude(), v.hub[2].amplitude() * s.force_unit_N, v.J,
+              o->output.c_str());
           if (sweep) std::printf("rotor: %s\n", sweep->message.c_str());
           if (hhc) std::printf("rotor: %s\n", hhc->loop.message.c_str());
         }

@@ -13,7 +13,9 @@ struct Options {
   bool no_plots = false, linear = false, out_of_grid_error = false;
 };
 const bool registered = aerorom::cli::register_command(
-    "validate", "Run the ROM through a case's CFD motions and report the errors against the CFD and the quasi-steady baseline (metrics.json, plots, index.html)",
+    "validate",
+    "Run the ROM through a case's CFD motions and report the errors against the CFD and the quasi-steady baseline "
+    "(metrics.json, plots, index.html)",
     [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
       auto o = std::make_shared<Options>();
       sub.add_option("model", o->model, "model table (aerorom-model/1 .h5)")->required();
@@ -29,7 +31,8 @@ const bool registered = aerorom::cli::register_command(
       sub.add_option("--gnuplot", o->v.gnuplot, "gnuplot executable")->default_val(o->v.gnuplot);
       sub.add_flag("--no-plots", o->no_plots, "metrics.json and the table only (no gnuplot)");
       sub.add_flag("--linear", o->linear, "linear static form C0 h instead of the static polars");
-      sub.add_flag("--out-of-grid-error", o->out_of_grid_error, "fail when a run leaves the model grid (default clamp)");
+      sub.add_flag("--out-of-grid-error", o->out_of_grid_error,
+                   "fail when a run leaves the model grid (default clamp)");
       return [o, &c]() {
         o->v.plots = !o->no_plots;
         if (o->linear) o->v.rom.static_form = aerorom::StaticForm::linear;
@@ -40,7 +43,10 @@ const bool registered = aerorom::cli::register_command(
         bar.finish();
         if (c.json) {
           auto j = nlohmann::json::parse(r.json());
-          aerorom::cli::print_json({{"status", j["status"]}, {"message", j["message"]}, {"warnings", j["warnings"]}, {"output_dir", r.output_dir},
+          aerorom::cli::print_json({{"status", j["status"]},
+                                    {"message", j["message"]},
+                                    {"warnings", j["warnings"]},
+                                    {"output_dir", r.output_dir},
                                     {"summary", j["summary"]}});
         } else if (!c.quiet) {
           std::printf("%s\n", r.message.c_str());

@@ -5,7 +5,8 @@
 
 namespace {
 const bool registered = aerorom::cli::register_command(
-    "version", "Print the software and file-format versions", [](aerorom::cli::Command&, const aerorom::cli::Common& c) {
+    "version", "Print the software and file-format versions",
+    [](aerorom::cli::Command&, const aerorom::cli::Common& c) {
       return [&c]() {
         nlohmann::json j{{"status", "ok"},
                          {"software", "aerorom " AEROROM_VERSION},

@@ -83,11 +83,11 @@ inline void finish_fit_flags(FitFlags& f) {
   f.fit.keep_spectra = !f.no_spectra;
   f.fit.restarts = !f.no_restarts;
   auto factor = [](double v, const char* flag, const char* what) {  // range checks naming the flag
-    if (!std::isfinite(v) || !(v >= 1))
-      throw InputError("command line", flag, fmt::format("{:g}: {}", v, what));
+    if (!std::isfinite(v) || !(v >= 1)) throw InputError("command line", flag, fmt::format("{:g}: {}", v, what));
   };
   if (f.fit.merge_pole_ratio != 0)
-    factor(f.fit.merge_pole_ratio, "--merge-pole-ratio", "must be 0 (automatic), 1 (never merge) or a finite ratio > 1");
+    factor(f.fit.merge_pole_ratio, "--merge-pole-ratio",
+           "must be 0 (automatic), 1 (never merge) or a finite ratio > 1");
   factor(f.fit.merge_cost_factor, "--merge-cost-factor", "must be a finite factor >= 1");
   factor(f.fit.restart_cost_factor, "--restart-cost-factor", "must be a finite factor >= 1 (1: the lowest cost only)");
   f.fit.pole_list.clear();
@@ -101,7 +101,8 @@ inline void finish_fit_flags(FitFlags& f) {
       if (used != tok.size()) throw std::invalid_argument(tok);
       f.fit.pole_list.push_back(v);
     } catch (const std::exception&) {
-      throw InputError("command line", "--pole-list", "\"" + tok + "\" is not a number (expected e.g. 0.015,0.05,0.35)");
+      throw InputError("command line", "--pole-list",
+                       "\"" + tok + "\" is not a number (expected e.g. 0.015,0.05,0.35)");
     }
     pos = e + 1;
   }

@@ -19,24 +19,24 @@ std::string_view name(MotionKind m);
 /// One run of the manifest. For foreign formats (no motion columns) the motion is analytic:
 /// signal(t) = mean + amplitude * sin(omega t + phase), omega = 2 k U / c.
 struct CaseRun {
-  std::string file;           // as written in the manifest
-  std::string path;           // resolved against the manifest directory
+  std::string file;  // as written in the manifest
+  std::string path;  // resolved against the manifest directory
   RunFormat format = RunFormat::csv;
   double mach = 0;
-  double alpha_deg = 0;       // mean angle of attack
-  std::optional<double> k;    // required for oscillatory runs
+  double alpha_deg = 0;     // mean angle of attack
+  std::optional<double> k;  // required for oscillatory runs
   MotionKind motion = MotionKind::steady;
-  double pitch_axis_c = 0.25; // pitch axis, fraction of chord from the leading edge
+  double pitch_axis_c = 0.25;  // pitch axis, fraction of chord from the leading edge
   // Analytic motion for foreign formats (units: pitch deg, plunge fraction of c, flap deg,
   // microflap fraction of c). amplitude_c for plunge; amplitude_deg for pitch / flap.
   std::optional<double> amplitude_deg, amplitude_c, phase_deg;
-  double delta_mean = 0;      // mean control deflection of the run (flap deg / microflap c)
+  double delta_mean = 0;  // mean control deflection of the run (flap deg / microflap c)
   // OpenFOAM moment reference point (x/c) and lift/drag sign conventions, when not c/4.
   double moment_ref_c = 0.25;
-  bool moment_ref_c_given = false;  // true when the manifest sets moment_ref_c (else OpenFOAM CofR / c/4)
-  double t0_s = 0;            // time of motion start (foreign formats), s
+  bool moment_ref_c_given = false;    // true when the manifest sets moment_ref_c (else OpenFOAM CofR / c/4)
+  double t0_s = 0;                    // time of motion start (foreign formats), s
   std::optional<double> time_step_s;  // SU2 without a Cur_Time column: t = Time_Iter * time_step_s
-  std::size_t index = 0;      // position in the manifest's runs array (for messages)
+  std::size_t index = 0;              // position in the manifest's runs array (for messages)
 };
 
 struct Case {
@@ -44,10 +44,10 @@ struct Case {
   std::string manifest_sha256;
   std::string name, airfoil;
   double chord_m = 0, speed_of_sound_mps = 0;
-  std::optional<double> reynolds;        // chord Reynolds number U c / nu of the data (optional)
+  std::optional<double> reynolds;  // chord Reynolds number U c / nu of the data (optional)
   ControlSurfaceType control_surface = ControlSurfaceType::none;
   double control_x_c = 0;
-  std::vector<Load> loads;               // subset of cl, cm, cd, chm in manifest order
+  std::vector<Load> loads;  // subset of cl, cm, cd, chm in manifest order
   std::vector<CaseRun> runs;
 };
 

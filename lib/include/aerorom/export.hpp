@@ -19,19 +19,19 @@ struct ExportSummary {
   Status status = Status::ok;
   std::string message;
   std::string file;
-  std::string format;         // "c81" | "openfast"
+  std::string format;  // "c81" | "openfast"
   std::size_t n_mach = 0, n_alpha = 0;
-  std::string details;        // format-specific JSON object, compact text (OpenFAST: the UA block values and
-                              // their sources); empty: none
+  std::string details;  // format-specific JSON object, compact text (OpenFAST: the UA block values and
+                        // their sources); empty: none
   std::vector<std::string> warnings;
   std::string json() const;  // compact JSON text
 };
 
 struct C81Options {
-  std::string airfoil_name;   // A30 name; empty = the model's airfoil (or case name); cut to 30 bytes
-  double delta = 0;           // control deflection to export at; must be a node of the static polars' delta axis
-  PolarExtension extension;   // past the data: linear margin, then Viterna / flat plate
-  void validate() const;      // throws Error naming the field (c81_options_table, polar_extension_options_table)
+  std::string airfoil_name;  // A30 name; empty = the model's airfoil (or case name); cut to 30 bytes
+  double delta = 0;          // control deflection to export at; must be a node of the static polars' delta axis
+  PolarExtension extension;  // past the data: linear margin, then Viterna / flat plate
+  void validate() const;     // throws Error naming the field (c81_options_table, polar_extension_options_table)
 };
 /// The options table of C81Options (aerorom/options.hpp), its `extension` excepted.
 const OptionTable<C81Options>& c81_options_table();
@@ -39,7 +39,7 @@ const OptionTable<C81Options>& c81_options_table();
 /// The Machs and alphas of the C81 tables (Mach 0 column first when the data start above 0).
 struct C81Layout {
   std::vector<double> mach, alpha_deg;
-  double step_deg = 5;        // alpha spacing outside the data (the finest of 5, 10, 15, 30 within 99 rows)
+  double step_deg = 5;  // alpha spacing outside the data (the finest of 5, 10, 15, 30 within 99 rows)
 };
 C81Layout c81_layout(const ModelData& m, const C81Options& o);
 
@@ -53,9 +53,9 @@ ExportSummary export_c81(const ModelData& m, const std::string& path, const C81O
 /// which AeroDyn models by itself).
 struct IndicialFit {
   double A1 = 0, g1 = 0, A2 = 0, g2 = 0, c1 = 0;
-  double max_error = 0;       // max over the fitted k of |fit - Q| / |C0|
-  bool at_bound = false;      // a pole within 0.1 % of its bound
-  cplx lag(double k) const;   // 1 - A1 ik/(ik + g1) - A2 ik/(ik + g2)
+  double max_error = 0;      // max over the fitted k of |fit - Q| / |C0|
+  bool at_bound = false;     // a pole within 0.1 % of its bound
+  cplx lag(double k) const;  // 1 - A1 ik/(ik + g1) - A2 ik/(ik + g2)
   cplx eval(double k, double C0) const;
 };
 /// Least-squares fit of that form to Q(ik_i) with C0 given and poles in [gmin, gmax].
@@ -66,7 +66,7 @@ IndicialFit fit_indicial_lags(const std::vector<double>& k, const std::vector<cp
 struct UaFitReport {
   bool done = false;
   double mach = 0, alpha_deg = 0, k_lo = 0, k_hi = 0, C0 = 0, c1 = 0, g1 = 0, g2 = 0, max_error = 0;
-  cplx lag_model, lag_fit;    // lag function at k_hi: the model's (Q - c1 ik C0) / C0 and the 2-lag form's
+  cplx lag_model, lag_fit;  // lag function at k_hi: the model's (Q - c1 ik C0) / C0 and the 2-lag form's
 };
 
 /// Beddoes-Leishman unsteady-aero parameters of an AeroDyn airfoil table, with where each came from.
@@ -80,17 +80,18 @@ struct UaParameters {
   double k0 = 0, k1 = 0, k2 = 0, k3 = 0, k1_hat = 0, x_cp_bar = 0.2;
   double UACutout = 45.0, filtCutOff = 0.5;
   std::vector<std::pair<std::string, std::string>> sources;  // (name, "fit: ..." | "static polar: ..." | "default")
-  UaFitReport fit;                    // the 2-lag fit behind A1, b1, A2, b2
+  UaFitReport fit;                                           // the 2-lag fit behind A1, b1, A2, b2
   std::vector<std::string> warnings;  // e.g. the fit's indicial response not of Beddoes-Leishman shape
 };
 
 struct OpenFastOptions {
-  double mach = -1;             // required: Mach of the exported table (PCHIP-interpolated between grid Machs)
-  double delta = 0;             // control deflection to export at (a node of the delta axis)
-  double reynolds_millions = 0; // 0 = the model table's (else estimated from chord, Mach and sea-level air, with a warning)
-  PolarExtension extension;     // past the data: linear margin, then Viterna / flat plate (cd_max 2: a 2-D plate)
-  double step_deg = 5.0;        // alpha spacing of the extended part outside the data and margin; divides 90
-  void validate() const;        // throws Error naming the field (openfast_options_table, polar_extension_options_table)
+  double mach = -1;  // required: Mach of the exported table (PCHIP-interpolated between grid Machs)
+  double delta = 0;  // control deflection to export at (a node of the delta axis)
+  double reynolds_millions =
+      0;  // 0 = the model table's (else estimated from chord, Mach and sea-level air, with a warning)
+  PolarExtension extension;  // past the data: linear margin, then Viterna / flat plate (cd_max 2: a 2-D plate)
+  double step_deg = 5.0;     // alpha spacing of the extended part outside the data and margin; divides 90
+  void validate() const;     // throws Error naming the field (openfast_options_table, polar_extension_options_table)
 };
 /// The options table of OpenFastOptions (aerorom/options.hpp), its `extension` excepted.
 const OptionTable<OpenFastOptions>& openfast_options_table();
@@ -108,6 +109,5 @@ PolarTable full_range_polar(const ModelData& m, const OpenFastOptions& o);
 UaParameters ua_parameters(const ModelData& m, const OpenFastOptions& o);
 std::string format_openfast(const ModelData& m, const OpenFastOptions& o);
 ExportSummary export_openfast(const ModelData& m, const std::string& path, const OpenFastOptions& o);
-
 
 }  // namespace aerorom

@@ -22,7 +22,7 @@ struct IngestOptions {
   int threads = 0;
   // Largest acceptable condition number of the motion matrix at a grid point.
   double max_condition = 1e6;
-  ProgressFn progress;  // may be empty
+  ProgressFn progress;    // may be empty
   void validate() const;  // throws Error naming the field (ingest_options_table)
 };
 

@@ -5,9 +5,9 @@
 namespace aerorom {
 
 struct InspectReport {
-  std::string format;    // e.g. "aerorom-spectra/1"
-  std::string text;      // readable summary
-  std::string json;      // same content, machine-readable: compact JSON text
+  std::string format;  // e.g. "aerorom-spectra/1"
+  std::string text;    // readable summary
+  std::string json;    // same content, machine-readable: compact JSON text
 };
 
 /// Root `format` attribute of an aerorom HDF5 file (InputError if not an aerorom file).

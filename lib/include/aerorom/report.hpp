@@ -29,7 +29,7 @@ struct LoadMetrics {
   double max_error = 0;                       // max |ROM - CFD|
   double cfd_mean = 0, rom_mean = 0, cfd_p2p = 0;
   std::optional<double> cfd_amplitude, rom_amplitude;  // |X| of the fundamental
-  std::string json() const;  // compact JSON text
+  std::string json() const;                            // compact JSON text
 };
 /// omega = 0: no fundamental (steady or aperiodic runs). `min_p2p`: below this CFD peak-to-peak
 /// the percentages are not formed (steady runs: they would divide noise by noise).
@@ -62,17 +62,17 @@ void run_gnuplot_all(const std::string& gnuplot, const std::string& dir, const s
 
 struct ValidateOptions {
   std::string output_dir = "report";  // created if missing; metrics.json, plots/, data/, index.html
-  int cycles = 2;                 // compare over the last N whole cycles of each oscillatory run
-  double skip_fraction = 0.25;    // runs without k: skip this leading fraction (ROM start-up)
-  int bode_points = 4;            // grid points with Bode plots (worst-fit point first, then spread)
-  int bode_samples = 200;         // k samples of Q~ per Bode curve (log-spaced over the data band)
-  bool plots = true;              // false: metrics.json + the HTML pages (no images), no gnuplot needed
-  int plot_runs = 20;             // runs with time-history / loop plots, worst NRMSE first; -1: every run
-  bool svg = false;               // every plot as SVG instead of PNG
+  int cycles = 2;                     // compare over the last N whole cycles of each oscillatory run
+  double skip_fraction = 0.25;        // runs without k: skip this leading fraction (ROM start-up)
+  int bode_points = 4;                // grid points with Bode plots (worst-fit point first, then spread)
+  int bode_samples = 200;             // k samples of Q~ per Bode curve (log-spaced over the data band)
+  bool plots = true;                  // false: metrics.json + the HTML pages (no images), no gnuplot needed
+  int plot_runs = 20;                 // runs with time-history / loop plots, worst NRMSE first; -1: every run
+  bool svg = false;                   // every plot as SVG instead of PNG
   std::string gnuplot = "gnuplot";
-  double warn_nrmse_pct = 5.0;    // status warning when any load's NRMSE exceeds this
-  SectionRom::Options rom;        // runtime options (static form, out-of-grid policy, ...)
-  void validate() const;          // throws InputError naming the option
+  double warn_nrmse_pct = 5.0;  // status warning when any load's NRMSE exceeds this
+  SectionRom::Options rom;      // runtime options (static form, out-of-grid policy, ...)
+  void validate() const;        // throws InputError naming the option
 };
 
 struct RunReport {
@@ -82,7 +82,7 @@ struct RunReport {
   int cycles_compared = 0;
   std::size_t samples = 0, out_of_grid_samples = 0;
   std::vector<std::string> loads;
-  std::vector<LoadMetrics> metrics;   // per loads[i]
+  std::vector<LoadMetrics> metrics;  // per loads[i]
   // The quasi-steady baseline per loads[i]: the static polar at the instantaneous effective angle
   // W0/U (alpha for pitch about c/4) and delta, at the instantaneous Mach; absent when the model's
   // polars lack the load.
@@ -91,7 +91,7 @@ struct RunReport {
   bool rom_loses(std::size_t i) const;
   /// Largest NRMSE over the loads (nullopt when no load has one: steady runs).
   std::optional<double> worst_nrmse_pct() const;
-  std::vector<std::string> plots;     // relative paths (without extension) of this run's plots
+  std::vector<std::string> plots;  // relative paths (without extension) of this run's plots
 };
 
 struct ValidateReport {
@@ -99,20 +99,20 @@ struct ValidateReport {
   std::string message;
   std::string output_dir;
   std::vector<RunReport> runs;
-  std::vector<std::string> plots;     // every plot, relative to output_dir, without extension
+  std::vector<std::string> plots;  // every plot, relative to output_dir, without extension
   double worst_nrmse_pct = 0;
   std::string worst_run, worst_load;
-  std::size_t rom_loses = 0;          // run loads where the ROM is worse than the quasi-steady baseline
-  std::vector<std::string> warnings;  // each reason for a warning status, one sentence each
+  std::size_t rom_loses = 0;               // run loads where the ROM is worse than the quasi-steady baseline
+  std::vector<std::string> warnings;       // each reason for a warning status, one sentence each
   std::optional<SigmaErrorMap> fit_sigma;  // the model's fit error in data sigmas (stored spectra)
-  std::string json() const;  // compact JSON text: the content of metrics.json
+  std::string json() const;                // compact JSON text: the content of metrics.json
 };
 
 /// Simulate the ROM through every run of `c` and compare it with the CFD loads; write the report.
 ValidateReport validate(const ModelData& model, const Case& c, const ValidateOptions& o,
                         const ProgressFn& progress = {});
 /// Same from files (read_model + load_case).
-ValidateReport validate_files(const std::string& model_path, const std::string& case_path,
-                              const ValidateOptions& o, const ProgressFn& progress = {});
+ValidateReport validate_files(const std::string& model_path, const std::string& case_path, const ValidateOptions& o,
+                              const ProgressFn& progress = {});
 
 }  // namespace aerorom

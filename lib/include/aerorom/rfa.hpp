@@ -128,8 +128,8 @@ struct FitOptions {
   int threads = 2;
   // Keep the spectra in ModelData::spectra (written into the model table).
   bool keep_spectra = true;
-  ProgressFn progress;  // may be empty
-  void validate() const;  // throws Error naming the bad setting
+  ProgressFn progress;       // may be empty
+  void validate() const;     // throws Error naming the bad setting
   std::string json() const;  // compact JSON text
 };
 
@@ -144,9 +144,9 @@ struct FitWorst {
 struct FitSummary {
   Status status = Status::ok;
   std::string message;
-  std::string termination;     // Ceres termination type (or "fixed poles")
-  int iterations = 0;          // Ceres iterations (summed over pole sets)
-  int n_poles = 0;              // pole count used
+  std::string termination;  // Ceres termination type (or "fixed poles")
+  int iterations = 0;       // Ceres iterations (summed over pole sets)
+  int n_poles = 0;          // pole count used
   bool auto_order = false;
   double gamma_min = 0, gamma_max = 0;  // pole bounds used (automatic ones resolved)
   // Automatic choices, requested next to used (Ceres style): nullopt = automatic (the default
@@ -159,9 +159,9 @@ struct FitSummary {
     double within_2sigma = 0;  // share of the entries with an uncertainty within 2 sigma (0: none)
   };
   std::vector<OrderTrial> order_trials;  // automatic order: the pole counts tried
-  double initial_cost = 0;     // 0.5 sum (weighted residual)^2 with the initial (Bode) poles
-  double final_cost = 0;       // same with the final poles (never above initial_cost)
-  double initial_max_rel_error = 0;  // with the initial poles
+  double initial_cost = 0;               // 0.5 sum (weighted residual)^2 with the initial (Bode) poles
+  double final_cost = 0;                 // same with the final poles (never above initial_cost)
+  double initial_max_rel_error = 0;      // with the initial poles
   double final_max_rel_error = 0;
   std::vector<std::vector<double>> initial_poles;  // per pole set (grid sharing: one set)
   std::vector<std::vector<double>> final_poles;
@@ -179,8 +179,8 @@ struct FitSummary {
   // (Q~ - C0 - C1 ik; error = that ratio; > 3 is a warning: a fit that holds the data but not its
   // continuation, typically a pole pair with large opposite residues).
   FitWorst extrapolation;
-  double within_2sigma = 0;         // fraction of those entries with |Q~ - Q| <= 2 sigma
-  std::size_t sigma_entries = 0;    // how many entries carried an uncertainty
+  double within_2sigma = 0;       // fraction of those entries with |Q~ - Q| <= 2 sigma
+  std::size_t sigma_entries = 0;  // how many entries carried an uncertainty
   // Entries without a response above their noise ("load/motion", grid points): they did not steer
   // the poles (FitOptions::noise_only_fixed_poles).
   std::vector<std::pair<std::string, std::size_t>> noise_only;

@@ -102,7 +102,8 @@ class SafeOutput {
 
 /// The checks of SafeOutput's constructor without creating anything: call it before long work so
 /// that a bad output name fails at once.
-void check_output(const std::string& target, SafeOutput::Kind kind = SafeOutput::Kind::file, const std::string& marker = "");
+void check_output(const std::string& target, SafeOutput::Kind kind = SafeOutput::Kind::file,
+                  const std::string& marker = "");
 
 /// Writes `text` to `path` through SafeOutput (refusing inputs, atomic, nothing left on error).
 void write_text_safely(const std::string& path, std::string_view text);

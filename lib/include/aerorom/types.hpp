@@ -57,9 +57,13 @@ struct NdArray {
     return off;
   }
   template <class... I>
-  T& operator()(I... idx) { return data[index(idx...)]; }
+  T& operator()(I... idx) {
+    return data[index(idx...)];
+  }
   template <class... I>
-  const T& operator()(I... idx) const { return data[index(idx...)]; }
+  const T& operator()(I... idx) const {
+    return data[index(idx...)];
+  }
   bool operator==(const NdArray&) const = default;
 };
 

@@ -6,8 +6,8 @@
 namespace aerorom {
 namespace {
 
-constexpr std::size_t kLineCap = 400;     // bytes of one listed problem
-constexpr std::size_t kListBudget = 3600; // bytes of all listed problems (what() stays under 4 KiB)
+constexpr std::size_t kLineCap = 400;      // bytes of one listed problem
+constexpr std::size_t kListBudget = 3600;  // bytes of all listed problems (what() stays under 4 KiB)
 
 // One problem as a list entry: capped, continuation lines indented under it.
 std::string entry(const std::string& p) {
@@ -29,7 +29,9 @@ std::string compose(const std::vector<std::string>& problems) {
     if (listed > 0 && body.size() + e.size() > kListBudget) break;
     body += e;
   }
-  std::string head = n == 1 ? "1 problem:\n" : fmt::format("{} problems{}:\n", n, listed < n ? fmt::format(" (the first {} listed)", listed) : "");
+  std::string head = n == 1 ? "1 problem:\n"
+                            : fmt::format("{} problems{}:\n", n,
+                                          listed < n ? fmt::format(" (the first {} listed)", listed) : "");
   std::string tail = listed < n ? fmt::format("  ... and {} more ({} problems in all)", n - listed, n) : "";
   if (tail.empty() && !body.empty()) body.pop_back();  // no trailing line break
   return head + body + tail;

@@ -108,7 +108,11 @@ TEST(ParallelFor, GathersTheFailureOfEveryItem) {
 
 TEST(ParallelFor, OneFailureKeepsItsTypeAndInternalErrorsWin) {
   EXPECT_THROW(detail::parallel_for(
-                   4, 2, [](std::size_t i) { if (i == 2) throw NumericError("x"); }, [](std::size_t, std::size_t) {}),
+                   4, 2,
+                   [](std::size_t i) {
+                     if (i == 2) throw NumericError("x");
+                   },
+                   [](std::size_t, std::size_t) {}),
                NumericError);
   EXPECT_THROW(detail::parallel_for(
                    4, 2,

@@ -74,7 +74,8 @@ Handle open_read(const std::string& path) {
   note_input(path);
   htri_t is = H5Fis_hdf5(path.c_str());
   if (is <= 0)
-    throw InputError(path, "", "not an HDF5 file, or truncated/corrupt (its HDF5 signature or superblock is unreadable)");
+    throw InputError(path, "",
+                     "not an HDF5 file, or truncated/corrupt (its HDF5 signature or superblock is unreadable)");
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw InputError(path, "", "cannot open as HDF5: the file is truncated or corrupt");
   Handle file(f);
@@ -102,7 +103,8 @@ bool exists(hid_t loc, const std::string& path) {
 }
 
 Handle open_group(hid_t loc, const std::string& name, const std::string& file) {
-  if (!exists(loc, name)) throw InputError(file, "group /" + name, "missing group (the file is incomplete or not of this format)");
+  if (!exists(loc, name))
+    throw InputError(file, "group /" + name, "missing group (the file is incomplete or not of this format)");
   return Handle(checkid(H5Gopen2(loc, name.c_str(), H5P_DEFAULT), "open group " + name));
 }
 
@@ -126,7 +128,8 @@ void write_attr(hid_t obj, const std::string& name, const std::string& value) {
 }
 void write_attr(hid_t obj, const std::string& name, double value) {
   Handle space(H5Screate(H5S_SCALAR));
-  Handle a(checkid(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT), "attr " + name));
+  Handle a(
+      checkid(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT), "attr " + name));
   check(H5Awrite(a.id(), H5T_NATIVE_DOUBLE, &value), "write attr " + name);
 }
 void write_attr(hid_t obj, const std::string& name, long long value) {
@@ -214,7 +217,8 @@ void write(hid_t loc, const std::string& name, const NdArray<cplx>& a, const std
   std::vector<hsize_t> dims(a.shape.begin(), a.shape.end());
   dims.push_back(2);
   write_raw(loc, name, dims, reinterpret_cast<const double*>(a.data.data()), units,
-            description.empty() ? "complex: trailing dimension is (re, im)" : description + "; trailing dimension is (re, im)");
+            description.empty() ? "complex: trailing dimension is (re, im)"
+                                : description + "; trailing dimension is (re, im)");
 }
 void write(hid_t loc, const std::string& name, const std::vector<std::string>& v, const std::string& description) {
   Handle type(H5Tcopy(H5T_C_S1));
@@ -235,7 +239,8 @@ void write(hid_t loc, const std::string& name, const std::vector<std::string>& v
 
 static Handle open_dataset(hid_t loc, const std::string& name, const std::string& file) {
   if (!exists(loc, name))
-    throw InputError(file, "dataset " + name, "missing dataset (the file is incomplete or was written by another tool)");
+    throw InputError(file, "dataset " + name,
+                     "missing dataset (the file is incomplete or was written by another tool)");
   hid_t d = H5Dopen2(loc, name.c_str(), H5P_DEFAULT);
   if (d < 0) throw InputError(file, "dataset " + name, "cannot open dataset (file corrupt?)");
   return Handle(d);
@@ -275,8 +280,9 @@ static std::vector<hsize_t> checked_dims(hid_t d, hid_t space, const std::string
   }
   const hsize_t stored = H5Dget_storage_size(d);
   if (n > 0 && stored < n * element_bytes)
-    throw InputError(file, "dataset " + name,
-                     fmt::format("declares {} values but the file stores only {} bytes of them (file corrupt)", n, stored));
+    throw InputError(
+        file, "dataset " + name,
+        fmt::format("declares {} values but the file stores only {} bytes of them (file corrupt)", n, stored));
   return dims;
 }
 
@@ -286,7 +292,8 @@ NdArray<double> read_doubles(hid_t loc, const std::string& name, const std::stri
   Handle type(H5Dget_type(d.id()));
   if (H5Tget_class(type.id()) != H5T_FLOAT && H5Tget_class(type.id()) != H5T_INTEGER)
     throw InputError(file, "dataset " + name, "expected numbers, found another type");
-  const std::vector<hsize_t> dims = checked_dims(d.id(), space.id(), name, file, std::min<std::size_t>(H5Tget_size(type.id()), 8));
+  const std::vector<hsize_t> dims = checked_dims(d.id(), space.id(), name, file,
+                                                 std::min<std::size_t>(H5Tget_size(type.id()), 8));
   const int rank = static_cast<int>(dims.size());
   if (expected_rank >= 0 && rank != expected_rank)
     throw InputError(file, "dataset " + name, fmt::format("expected rank {}, found rank {}", expected_rank, rank));
@@ -297,7 +304,8 @@ NdArray<double> read_doubles(hid_t loc, const std::string& name, const std::stri
     if (!std::isfinite(a.data[i]))
       throw InputError(file, "dataset " + name,
                        fmt::format("value {} is NaN or infinite; aerorom never writes them (file corrupt or written by "
-                                   "another tool)", i));
+                                   "another tool)",
+                                   i));
   return a;
 }
 
@@ -357,21 +365,23 @@ std::vector<std::string> read_strings(hid_t loc, const std::string& name, const 
 void check_format(hid_t file, const std::string& path, const std::string& family, int supported_major) {
   auto f = read_attr_string(file, "format");
   if (!f)
-    throw InputError(path, "root attribute 'format'",
-                     fmt::format("missing: this is not an {} file (expected format = \"{}/{}\")", family, family, supported_major));
+    throw InputError(
+        path, "root attribute 'format'",
+        fmt::format("missing: this is not an {} file (expected format = \"{}/{}\")", family, family, supported_major));
   auto slash = f->find('/');
   std::string fam = f->substr(0, slash);
   if (fam != family)
-    throw InputError(path, "root attribute 'format'",
-                     fmt::format("is {}, expected an {} file; pass the right file to this command", aerorom::quoted(*f), family));
+    throw InputError(
+        path, "root attribute 'format'",
+        fmt::format("is {}, expected an {} file; pass the right file to this command", aerorom::quoted(*f), family));
   // "<major>" or "<major>.<minor>", digits only: "1garbage" is not version 1
   static const std::regex version(R"(([0-9]{1,6})(\.[0-9]{1,6})?)");
   std::smatch v;
   const std::string tail = slash == std::string::npos ? "" : f->substr(slash + 1);
   if (!std::regex_match(tail, v, version))
     throw InputError(path, "root attribute 'format'",
-                     fmt::format("{} has no valid version; expected \"{}/{}\" or \"{}/{}.<minor>\"", aerorom::quoted(*f), family,
-                                 supported_major, family, supported_major));
+                     fmt::format("{} has no valid version; expected \"{}/{}\" or \"{}/{}.<minor>\"",
+                                 aerorom::quoted(*f), family, supported_major, family, supported_major));
   const int major = std::stoi(v[1].str());
   if (major != supported_major)
     throw InputError(path, "root attribute 'format'",

@@ -65,8 +65,7 @@ void write(hid_t loc, const std::string& name, const std::vector<double>& v, con
            const std::string& description = "");
 void write(hid_t loc, const std::string& name, const NdArray<cplx>& a, const std::string& units,
            const std::string& description = "");
-void write(hid_t loc, const std::string& name, const std::vector<std::string>& v,
-           const std::string& description = "");
+void write(hid_t loc, const std::string& name, const std::vector<std::string>& v, const std::string& description = "");
 
 /// Readers check that the dataset exists (else InputError "missing dataset NAME ... ") and,
 /// when expected_rank >= 0, its rank.

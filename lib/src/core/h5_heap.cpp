@@ -23,10 +23,10 @@ constexpr char kSignature[4] = {'G', 'C', 'O', 'L'};
 constexpr std::uint64_t kMaxCollection = std::uint64_t{1} << 30;  // bytes; far above any heap aerorom reads
 
 struct Sizes {
-  unsigned addr = 8;          // "size of offsets" of the superblock
-  unsigned len = 8;           // "size of lengths"
-  std::uint64_t base = 0;     // base address: the user block size
-  std::uint64_t file = 0;     // file size in bytes
+  unsigned addr = 8;       // "size of offsets" of the superblock
+  unsigned len = 8;        // "size of lengths"
+  std::uint64_t base = 0;  // base address: the user block size
+  std::uint64_t file = 0;  // file size in bytes
 };
 
 std::uint64_t decode(const unsigned char* p, unsigned n) {  // little-endian, as HDF5 stores it
@@ -124,7 +124,8 @@ void check_vlen_references(hid_t dataset, std::uint64_t n, const std::string& na
   Handle file(H5Iget_file_id(dataset));
   std::string disk(4096, '\0');  // the file libhdf5 reads; `path` only names it in messages
   const ssize_t name_len = file ? H5Fget_name(file.id(), disk.data(), disk.size()) : -1;
-  if (name_len <= 0 || static_cast<std::size_t>(name_len) >= disk.size()) throw InputError(path, "dataset " + name, "file name unreadable");
+  if (name_len <= 0 || static_cast<std::size_t>(name_len) >= disk.size())
+    throw InputError(path, "dataset " + name, "file name unreadable");
   disk.resize(static_cast<std::size_t>(name_len));
   const Sizes s = sizes_of(file.id(), path, disk);
   const std::uint64_t entry = 4 + s.addr + 4, offset = H5Dget_offset(dataset);
@@ -139,14 +140,15 @@ void check_vlen_references(hid_t dataset, std::uint64_t n, const std::string& na
     const std::uint64_t len = decode(u, 4), addr = decode(u + 4, s.addr);
     const auto idx = static_cast<unsigned>(decode(u + 4 + s.addr, 4));
     if (addr == 0 && len == 0) continue;  // an empty string
-    if (addr > s.file - s.base) corrupt(path, addr, fmt::format("string {} of dataset {} points past the file", i, name));
+    if (addr > s.file - s.base)
+      corrupt(path, addr, fmt::format("string {} of dataset {} points past the file", i, name));
     auto it = seen.find(addr);
     if (it == seen.end()) it = seen.emplace(addr, walk_collection(in, s, s.base + addr, path)).first;
     const auto obj = it->second.find(idx);
     if (obj == it->second.end() || obj->second != len)
       corrupt(path, s.base + addr,
-              fmt::format("string {} of dataset {} refers to object {} of {} bytes, which the collection does not hold", i,
-                          name, idx, len));
+              fmt::format("string {} of dataset {} refers to object {} of {} bytes, which the collection does not hold",
+                          i, name, idx, len));
   }
 }
 

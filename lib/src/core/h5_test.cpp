@@ -39,12 +39,14 @@ TEST(H5, RoundTripArraysStringsAndAttributes) {
 }
 
 TEST(H5, UncommittedFileLeavesNothingBehind) {
-  auto path = (std::filesystem::temp_directory_path() / fmt::format("aerorom_h5_uncommitted_{}.h5", ::getpid())).string();
+  auto path =
+      (std::filesystem::temp_directory_path() / fmt::format("aerorom_h5_uncommitted_{}.h5", ::getpid())).string();
   std::filesystem::remove(path);
   { h5::AtomicFile f(path); }
   EXPECT_FALSE(std::filesystem::exists(path));
   for (auto& e : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
-    EXPECT_EQ(e.path().filename().string().rfind(std::filesystem::path(path).filename().string() + ".tmp", 0), std::string::npos);
+    EXPECT_EQ(e.path().filename().string().rfind(std::filesystem::path(path).filename().string() + ".tmp", 0),
+              std::string::npos);
 }
 
 TEST(H5, TruncatedFileIsAClearError) {
@@ -125,7 +127,8 @@ TEST(H5, VersionsAreParsedStrictlyAndUtf8AttributesRead) {
 namespace {
 // A file holding one variable-length string list, and the byte offset of its global heap.
 std::string heap_file(const std::string& tag, std::size_t* gcol) {
-  auto path = (std::filesystem::temp_directory_path() / fmt::format("aerorom_h5_heap_{}_{}.h5", tag, ::getpid())).string();
+  auto path =
+      (std::filesystem::temp_directory_path() / fmt::format("aerorom_h5_heap_{}_{}.h5", tag, ::getpid())).string();
   {
     h5::AtomicFile f(path);
     h5::write(f.id(), "names", std::vector<std::string>{"cl", "cm", "cd"});

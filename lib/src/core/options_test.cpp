@@ -17,7 +17,7 @@ struct Demo {
   double tolerance = 0.02;  // in (0, 1)
   int cycles = 2;           // >= 2
   bool fast = true;
-  std::string mode = "grid";  // grid | point
+  std::string mode = "grid";     // grid | point
   std::optional<double> target;  // unset: automatic
 };
 

@@ -55,10 +55,8 @@ std::string sanitized(std::string_view s, std::size_t cap) {
   while (i < n) {
     const auto c = static_cast<unsigned char>(s[i]);
     if (c < 0x80) {
-      if (c < 0x20 || c == 0x7F || c == '"' || c == '\'' || c == '\\')
-        append_escaped(out, c);
-      else
-        out.push_back(static_cast<char>(c));
+      if (c < 0x20 || c == 0x7F || c == '"' || c == '\'' || c == '\\') append_escaped(out, c);
+      else out.push_back(static_cast<char>(c));
       ++i;
       continue;
     }
@@ -232,8 +230,7 @@ SafeOutput::SafeOutput(std::string target, Kind kind, std::string marker) : targ
   if (kind_ == Kind::file) {
     const int fd = ::mkstemp(tmpl.data());
     if (fd < 0)
-      throw InputError(target_, "",
-                       fmt::format("cannot create a temporary file beside it ({})", std::strerror(errno)));
+      throw InputError(target_, "", fmt::format("cannot create a temporary file beside it ({})", std::strerror(errno)));
     const mode_t mask = ::umask(022);
     ::umask(mask);
     ::fchmod(fd, 0666 & ~mask);
@@ -260,8 +257,7 @@ void SafeOutput::commit() {
     const int err = errno;
     fs::remove_all(temp_, ec);
     temp_.clear();
-    throw InputError(target_, "",
-                     fmt::format("cannot move the finished output into place ({})", std::strerror(err)));
+    throw InputError(target_, "", fmt::format("cannot move the finished output into place ({})", std::strerror(err)));
   }
   if (swap) fs::remove_all(temp_, ec);  // the previous output, now under the temporary name
   committed_ = true;
@@ -287,7 +283,8 @@ std::string open_error_text(const std::string& path, int err) {
   struct stat st {};
   switch (err) {
     case ENOENT:
-      if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) return "dangling symbolic link (its target is missing)";
+      if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode))
+        return "dangling symbolic link (its target is missing)";
       return "file not found";
     case ELOOP: return "symbolic link loop";
     case EISDIR: return "is a directory, expected a file";

@@ -56,7 +56,7 @@ TEST(Sanitise, EscapesControlCharactersQuotesAndBadUtf8) {
   EXPECT_EQ(sanitized("it's"), "it\\'s");
   EXPECT_EQ(sanitized("\xff\xfe"), "\\xff\\xfe");
   EXPECT_EQ(sanitized("Mach \xc3\xa9t\xc3\xa9"), "Mach \xc3\xa9t\xc3\xa9");  // valid UTF-8 kept
-  EXPECT_EQ(sanitized("\x1b[31mred"), "\\x1b[31mred");                      // no terminal escapes
+  EXPECT_EQ(sanitized("\x1b[31mred"), "\\x1b[31mred");                       // no terminal escapes
 }
 
 TEST(Sanitise, CapsLongValuesAndCountsTheirBytes) {
@@ -81,8 +81,9 @@ TEST(RangeCheck, NamesFieldValueAndRange) {
   const std::string m = message_of([] { check_range(1.5, Range::closed(0, 0.99), "command line", "--mach"); });
   EXPECT_NE(m.find("--mach"), std::string::npos);
   EXPECT_NE(m.find("1.5 is outside [0, 0.99]"), std::string::npos);
-  const std::string n = message_of(
-      [] { check_range(std::numeric_limits<double>::quiet_NaN(), Range::positive(), "case.json", "chord_m", "a length"); });
+  const std::string n = message_of([] {
+    check_range(std::numeric_limits<double>::quiet_NaN(), Range::positive(), "case.json", "chord_m", "a length");
+  });
   EXPECT_NE(n.find("nan is not a finite number"), std::string::npos);
   EXPECT_NE(n.find("(0, 1e+300]; a length"), std::string::npos);
   EXPECT_THROW(check_range(0.0, Range::positive(), "x", "k"), InputError);
@@ -179,8 +180,9 @@ TEST(SafeOutput, DirectoryOutputsAreSwappedWholeAndGuarded) {
   EXPECT_THROW(SafeOutput(other.string(), SafeOutput::Kind::directory, "index.html"), InputError);
   spit(rep / "case.json", "{}");
   note_input((rep / "case.json").string());
-  EXPECT_NE(message_of([&] { SafeOutput o(s.dir.string() + "/report", SafeOutput::Kind::directory, "index.html"); })
-                .find("holds the input"),
+  EXPECT_NE(message_of([&] {
+              SafeOutput o(s.dir.string() + "/report", SafeOutput::Kind::directory, "index.html");
+            }).find("holds the input"),
             std::string::npos);
   EXPECT_EQ(s.entries(), 2u);
 }
@@ -198,8 +200,9 @@ TEST(ReadTextFile, SizeCapKindsOfFailureAndBom) {
             std::string::npos);
   fs::create_symlink(s.dir / "loop1", s.dir / "loop2");
   fs::create_symlink(s.dir / "loop2", s.dir / "loop1");
-  EXPECT_NE(message_of([&] { read_text_file((s.dir / "loop1").string(), 100, "case manifest"); }).find("symbolic link loop"),
-            std::string::npos);
+  EXPECT_NE(
+      message_of([&] { read_text_file((s.dir / "loop1").string(), 100, "case manifest"); }).find("symbolic link loop"),
+      std::string::npos);
   EXPECT_NE(message_of([&] { read_text_file("/dev/zero", 100, "case manifest"); }).find("not a regular file"),
             std::string::npos);
 }

@@ -44,10 +44,8 @@ static std::string compose(const std::string& file, const std::string& where, co
   std::string out;
   for (char ch : m + problem) {
     const auto c = static_cast<unsigned char>(ch);
-    if ((c < 0x20 && c != '\n') || c == 0x7F)
-      out += fmt::format("\\x{:02x}", c);
-    else
-      out.push_back(ch);
+    if ((c < 0x20 && c != '\n') || c == 0x7F) out += fmt::format("\\x{:02x}", c);
+    else out.push_back(ch);
   }
   if (out.size() > 2000) out = out.substr(0, 1980) + fmt::format("...({} bytes)", out.size());
   return out;

@@ -19,7 +19,9 @@ std::string now_utc_iso8601() {
 }
 
 std::string delta_units(ControlSurfaceType control_surface) {
-  return control_surface == ControlSurfaceType::plain_flap ? "deg" : control_surface == ControlSurfaceType::microflap ? "c" : "1";
+  return control_surface == ControlSurfaceType::plain_flap  ? "deg"
+         : control_surface == ControlSurfaceType::microflap ? "c"
+                                                            : "1";
 }
 
 ControlSurfaceType read_control_surface(hid_t root, const std::string& path) {

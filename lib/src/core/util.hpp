@@ -34,10 +34,8 @@ std::vector<std::string> names_of(const std::vector<E>& v) {
 /// Spectra. A Case names its case `name`; the others `case_name`.
 template <class From, class To>
 void copy_case_identity(const From& from, To& to) {
-  if constexpr (requires { from.case_name; })
-    to.case_name = from.case_name;
-  else
-    to.case_name = from.name;
+  if constexpr (requires { from.case_name; }) to.case_name = from.case_name;
+  else to.case_name = from.name;
   to.airfoil = from.airfoil;
   to.control_surface = from.control_surface;
   to.control_x_c = from.control_x_c;

@@ -26,10 +26,9 @@ namespace aerorom {
 
 namespace {
 
-constexpr std::array<std::string_view, 5> kFormatNames{"csv", "openfoam", "openfoam_foundation", "su2",
-                                                       "polar"};
-constexpr std::array<std::string_view, 10> kMotionKindNames{
-    "steady", "pitch", "plunge", "flap", "microflap", "W0", "W1", "D0", "D1", "general"};
+constexpr std::array<std::string_view, 5> kFormatNames{"csv", "openfoam", "openfoam_foundation", "su2", "polar"};
+constexpr std::array<std::string_view, 10> kMotionKindNames{"steady", "pitch", "plunge", "flap", "microflap",
+                                                            "W0",     "W1",    "D0",     "D1",   "general"};
 
 template <std::size_t N>
 std::string join(const std::array<std::string_view, N>& a) {
@@ -37,7 +36,6 @@ std::string join(const std::array<std::string_view, N>& a) {
   for (auto v : a) s += (s.empty() ? "" : ", ") + std::string(v);
   return s;
 }
-
 
 }  // namespace
 
@@ -128,7 +126,8 @@ void parse_control_surface(const Ctx& cx, const json& j, Case& c) {
   const std::string type = cx.string(cs, "control_surface.type", "type");
   const auto parsed = aerorom::parse_control_surface(type);
   if (!parsed)
-    cx.fail("control_surface.type", fmt::format("unknown control surface '{}'; expected none, plain_flap or microflap", type));
+    cx.fail("control_surface.type",
+            fmt::format("unknown control surface '{}'; expected none, plain_flap or microflap", type));
   c.control_surface = *parsed;
   if (c.control_surface != ControlSurfaceType::none) {
     if (!cs.contains("x_c"))
@@ -157,7 +156,8 @@ void parse_loads(const Ctx& cx, const json& j, Case& c) {
       if (!load) cx.fail(w, fmt::format("unknown load '{}'; expected one of cl, cm, cd, chm", s));
       for (const auto prev : c.loads)
         if (prev == *load) cx.fail(w, fmt::format("load '{}' listed twice", s));
-      if (*load == Load::chm && !has_cs) cx.fail(w, "hinge moment 'chm' needs a control_surface (plain_flap or microflap)");
+      if (*load == Load::chm && !has_cs)
+        cx.fail(w, "hinge moment 'chm' needs a control_surface (plain_flap or microflap)");
       c.loads.push_back(*load);
     }
   } else {
@@ -169,8 +169,8 @@ void parse_loads(const Ctx& cx, const json& j, Case& c) {
 // range-checked; the file is resolved and the run compared with the others by the caller.
 void parse_run_fields(const Ctx& cx, const json& rj, const std::string& w, CaseRun& r) {
   cx.check_keys(rj, w,
-                {"file", "format", "mach", "alpha_deg", "k", "motion", "pitch_axis_c", "amplitude_deg",
-                 "amplitude_c", "phase_deg", "delta_mean", "moment_ref_c", "t0_s", "time_step_s"},
+                {"file", "format", "mach", "alpha_deg", "k", "motion", "pitch_axis_c", "amplitude_deg", "amplitude_c",
+                 "phase_deg", "delta_mean", "moment_ref_c", "t0_s", "time_step_s"},
                 {"file", "mach"});
   r.file = cx.string(rj, field(w, "file"), "file");
   if (r.file.empty()) cx.fail(field(w, "file"), "empty file name");
@@ -183,10 +183,11 @@ void parse_run_fields(const Ctx& cx, const json& rj, const std::string& w, CaseR
   const bool polar = r.format == RunFormat::polar;
   r.mach = cx.number(rj, field(w, "mach"), "mach");
   if (!(r.mach > 0 && r.mach < 1))
-    cx.fail(field(w, "mach"), fmt::format("Mach {} is outside (0, 1); expected a subsonic freestream Mach number", r.mach));
+    cx.fail(field(w, "mach"),
+            fmt::format("Mach {} is outside (0, 1); expected a subsonic freestream Mach number", r.mach));
   if (rj.contains("alpha_deg")) {
-    r.alpha_deg = check_range(cx.number(rj, field(w, "alpha_deg"), "alpha_deg"), Range::closed(-180, 180),
-                              cx.file, field(w, "alpha_deg"), "mean angle of attack, deg");
+    r.alpha_deg = check_range(cx.number(rj, field(w, "alpha_deg"), "alpha_deg"), Range::closed(-180, 180), cx.file,
+                              field(w, "alpha_deg"), "mean angle of attack, deg");
   } else if (!polar) {
     cx.fail(field(w, "alpha_deg"), "missing required field 'alpha_deg' (mean angle of attack, deg)");
   }
@@ -197,7 +198,8 @@ void parse_run_fields(const Ctx& cx, const json& rj, const std::string& w, CaseR
       cx.fail(field(w, "motion"), fmt::format("unknown motion '{}'; expected one of {}", s, join(kMotionKindNames)));
     r.motion = *m;
   } else if (!polar) {
-    cx.fail(field(w, "motion"), fmt::format("missing required field 'motion'; expected one of {}", join(kMotionKindNames)));
+    cx.fail(field(w, "motion"),
+            fmt::format("missing required field 'motion'; expected one of {}", join(kMotionKindNames)));
   }
   if (polar && r.motion != MotionKind::steady)
     cx.fail(field(w, "motion"), "a polar file holds static data: motion must be \"steady\"");
@@ -229,9 +231,11 @@ void parse_run_fields(const Ctx& cx, const json& rj, const std::string& w, CaseR
   num("t0_s", r.t0_s);
   opt("time_step_s", r.time_step_s);
   if (r.amplitude_deg && !(*r.amplitude_deg > 0))
-    cx.fail(field(w, "amplitude_deg"), fmt::format("amplitude {} deg; expected > 0 (use phase_deg for sign)", *r.amplitude_deg));
+    cx.fail(field(w, "amplitude_deg"),
+            fmt::format("amplitude {} deg; expected > 0 (use phase_deg for sign)", *r.amplitude_deg));
   if (r.amplitude_c && !(*r.amplitude_c > 0))
-    cx.fail(field(w, "amplitude_c"), fmt::format("amplitude {} c; expected > 0 (use phase_deg for sign)", *r.amplitude_c));
+    cx.fail(field(w, "amplitude_c"),
+            fmt::format("amplitude {} c; expected > 0 (use phase_deg for sign)", *r.amplitude_c));
   if (r.time_step_s && !(*r.time_step_s > 0))
     cx.fail(field(w, "time_step_s"), fmt::format("time step {} s; expected > 0", *r.time_step_s));
   if (r.time_step_s && r.format != RunFormat::su2)
@@ -243,13 +247,16 @@ void check_run_control_surface(const Ctx& cx, const std::string& w, const CaseRu
   const bool has_cs = c.control_surface != ControlSurfaceType::none;
   const auto cs = name(c.control_surface);
   if (r.motion == MotionKind::flap && c.control_surface != ControlSurfaceType::plain_flap)
-    cx.fail(field(w, "motion"), fmt::format("motion 'flap' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
+    cx.fail(field(w, "motion"),
+            fmt::format("motion 'flap' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
   if (r.motion == MotionKind::microflap && c.control_surface != ControlSurfaceType::microflap)
-    cx.fail(field(w, "motion"), fmt::format("motion 'microflap' needs control_surface.type \"microflap\" (case has '{}')", cs));
+    cx.fail(field(w, "motion"),
+            fmt::format("motion 'microflap' needs control_surface.type \"microflap\" (case has '{}')", cs));
   if (r.motion == MotionKind::D0 && !has_cs)
     cx.fail(field(w, "motion"), "motion 'D0' needs a control_surface (plain_flap or microflap)");
   if (r.motion == MotionKind::D1 && c.control_surface != ControlSurfaceType::plain_flap)
-    cx.fail(field(w, "motion"), fmt::format("motion 'D1' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
+    cx.fail(field(w, "motion"),
+            fmt::format("motion 'D1' needs control_surface.type \"plain_flap\" (case has '{}')", cs));
   if (r.delta_mean != 0 && !has_cs)
     cx.fail(field(w, "delta_mean"), "delta_mean given but the case has no control_surface");
 }
@@ -265,20 +272,23 @@ void check_foreign_motion(const Ctx& cx, const std::string& w, const CaseRun& r)
       if (!r.amplitude_deg)
         cx.fail(field(w, "amplitude_deg"),
                 fmt::format("missing amplitude_deg: format '{}' has no motion columns, so a {} run must give its "
-                            "amplitude (deg)", name(r.format), name(r.motion)));
+                            "amplitude (deg)",
+                            name(r.format), name(r.motion)));
       break;
     case MotionKind::plunge:
     case MotionKind::microflap:
       if (!r.amplitude_c)
         cx.fail(field(w, "amplitude_c"),
                 fmt::format("missing amplitude_c: format '{}' has no motion columns, so a {} run must give its "
-                            "amplitude (fraction of chord)", name(r.format), name(r.motion)));
+                            "amplitude (fraction of chord)",
+                            name(r.format), name(r.motion)));
       break;
     case MotionKind::steady: break;
     default:
       cx.fail(field(w, "motion"),
               fmt::format("motion '{}' needs recorded motion columns; format '{}' has none (use pitch, plunge, flap, "
-                          "microflap or steady, or convert the run to our csv format)", name(r.motion), name(r.format)));
+                          "microflap or steady, or convert the run to our csv format)",
+                          name(r.motion), name(r.format)));
   }
 }
 
@@ -313,8 +323,15 @@ CaseRun resolve_run(const Ctx& cx, const json& rj, std::size_t i, const Case& c,
   }
   // k and amplitudes are > 0 when given: -1 stands for "none" in the key.
   const bool described = r.motion == MotionKind::steady || r.amplitude_deg || r.amplitude_c;
-  const RunKey key{r.mach, r.alpha_deg, r.k.value_or(-1.0), static_cast<int>(r.motion), r.delta_mean, polar,
-                   r.amplitude_deg.value_or(-1.0), r.amplitude_c.value_or(-1.0), r.phase_deg.value_or(0.0)};
+  const RunKey key{r.mach,
+                   r.alpha_deg,
+                   r.k.value_or(-1.0),
+                   static_cast<int>(r.motion),
+                   r.delta_mean,
+                   polar,
+                   r.amplitude_deg.value_or(-1.0),
+                   r.amplitude_c.value_or(-1.0),
+                   r.phase_deg.value_or(0.0)};
   if (const auto same = seen_file.find(r.path); same != seen_file.end())
     cx.fail(w, fmt::format("duplicate of runs[{}] (the same file {}); expected each run once", same->second, r.file));
   if (const auto dup = described ? seen.find(key) : seen.end(); dup != seen.end())
@@ -362,8 +379,12 @@ Case parse_case(const std::string& json_text, const std::string& manifest_path, 
   if (!top.empty()) top.throw_if_any();  // a required field is missing: nothing else can be read
 
   top.attempt([&] { c.name = cx.string(j, "name", "name"); });
-  top.attempt([&] { if (j.contains("airfoil")) c.airfoil = cx.string(j, "airfoil", "airfoil"); });
-  top.attempt([&] { if (j.contains("description")) (void)cx.string(j, "description", "description"); });
+  top.attempt([&] {
+    if (j.contains("airfoil")) c.airfoil = cx.string(j, "airfoil", "airfoil");
+  });
+  top.attempt([&] {
+    if (j.contains("description")) (void)cx.string(j, "description", "description");
+  });
   top.attempt([&] {
     c.chord_m = cx.number(j, "chord_m", "chord_m");
     if (!(c.chord_m > 0)) cx.fail("chord_m", fmt::format("chord {} m; expected a length > 0", c.chord_m));
@@ -383,7 +404,9 @@ Case parse_case(const std::string& json_text, const std::string& manifest_path, 
   const bool surface_ok = top.attempt([&] { parse_control_surface(cx, j, c); });
   top.attempt([&] { parse_loads(cx, j, c); });
   const json& runs = j["runs"];
-  top.attempt([&] { if (!runs.is_array() || runs.empty()) cx.fail("runs", "expected a non-empty array of runs"); });
+  top.attempt([&] {
+    if (!runs.is_array() || runs.empty()) cx.fail("runs", "expected a non-empty array of runs");
+  });
   if (!surface_ok || !runs.is_array()) top.throw_if_any();  // the runs cannot be checked against the case
 
   // Run problems go to the caller's collector (the bad runs left out) when it gave one and the

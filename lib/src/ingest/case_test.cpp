@@ -19,8 +19,9 @@ const std::string kData = std::string(AEROROM_SOURCE_DIR) + "/tests/data";
 struct Scratch {
   fs::path dir;
   Scratch() {
-    dir = fs::temp_directory_path() / ("aerorom_case_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                                       "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir = fs::temp_directory_path() /
+          ("aerorom_case_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir);
     fs::create_directories(dir);
     std::ofstream(dir / "a.csv") << "time_s,alpha_deg,plunge_c,cl,cm,cd\n";
@@ -56,8 +57,7 @@ TEST(IngestCase, Sha256KnownVectors) {
   EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");  // 56 bytes: two-block pad
-  EXPECT_EQ(sha256_hex(std::string(1000000, 'a')),
-            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  EXPECT_EQ(sha256_hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
 TEST(IngestCase, LoadsRepoManifest) {
@@ -108,9 +108,11 @@ TEST(IngestCase, RejectsBadManifests) {
        "runs[0].amp", "unknown field \"amp\""},
       {with_runs(R"({"file": "a.csv", "alpha_deg": 2, "k": 0.1, "motion": "pitch"})"), "runs[0].mach",
        "missing required field"},
-      {with_runs(std::string(kPitch) + R"(, {"file": "a.csv", "mach": 1.2, "alpha_deg": 2, "k": 0.2, "motion": "pitch"})"),
+      {with_runs(std::string(kPitch) +
+                 R"(, {"file": "a.csv", "mach": 1.2, "alpha_deg": 2, "k": 0.2, "motion": "pitch"})"),
        "runs[1].mach", "outside (0, 1)"},
-      {with_runs(R"({"file": "a.csv", "mach": 0, "alpha_deg": 2, "motion": "steady"})"), "runs[0].mach", "outside (0, 1)"},
+      {with_runs(R"({"file": "a.csv", "mach": 0, "alpha_deg": 2, "motion": "steady"})"), "runs[0].mach",
+       "outside (0, 1)"},
       {with_runs(R"({"file": "a.csv", "mach": 0.5, "alpha_deg": 2, "k": 0.1, "motion": "twist"})"), "runs[0].motion",
        "unknown motion 'twist'"},
       {with_runs(R"({"file": "a.csv", "mach": 0.5, "alpha_deg": 2, "motion": "plunge"})"), "runs[0].k",
@@ -133,7 +135,8 @@ TEST(IngestCase, RejectsBadManifests) {
        "unknown control surface"},
       {with_runs(kPitch, R"( "control_surface": {"type": "plain_flap"},)"), "control_surface.x_c", "missing"},
       {with_runs(kPitch, R"( "loads": ["cl", "cx"],)"), "loads[1]", "unknown load 'cx'"},
-      {with_runs(R"({"file": "b.dat", "format": "openfoam", "mach": 0.5, "alpha_deg": 2, "k": 0.1, "motion": "pitch"})"),
+      {with_runs(
+           R"({"file": "b.dat", "format": "openfoam", "mach": 0.5, "alpha_deg": 2, "k": 0.1, "motion": "pitch"})"),
        "runs[0].amplitude_deg", "missing amplitude_deg"},
       {with_runs(R"({"file": "b.dat", "format": "su2", "mach": 0.5, "alpha_deg": 2, "k": 0.1, "motion": "plunge"})"),
        "runs[0].amplitude_c", "missing amplitude_c"},
@@ -162,9 +165,7 @@ TEST(IngestCase, DuplicateMessageNamesBothRuns) {
   EXPECT_NE(e.problem().find("runs[0]"), std::string::npos);
 }
 
-TEST(IngestCase, MissingManifestFile) {
-  EXPECT_THROW(load_case("/nonexistent/dir/case.json"), InputError);
-}
+TEST(IngestCase, MissingManifestFile) { EXPECT_THROW(load_case("/nonexistent/dir/case.json"), InputError); }
 
 // Duplicates are only true ones: the same file, or the same described motion (amplitude and
 // phase) at one condition. Several recorded general motions, or pitch runs at two amplitudes, at
@@ -177,9 +178,10 @@ TEST(IngestCase, DuplicateRunsAreOnlyTrueDuplicates) {
   const std::string g2 = R"({"file": "c.csv", "mach": 0.5, "alpha_deg": 2, "k": 0.1, "motion": "general"})";
   EXPECT_EQ(parse_case(with_runs(g1 + ", " + g2), s.manifest()).runs.size(), 2u);
   const auto foam = [](const char* file, double amp, double phase) {
-    return fmt::format(R"({{"file": "{}", "format": "openfoam", "mach": 0.5, "alpha_deg": 2, "k": 0.1, "motion": "pitch", )"
-                       R"("amplitude_deg": {}, "phase_deg": {}}})",
-                       file, amp, phase);
+    return fmt::format(
+        R"({{"file": "{}", "format": "openfoam", "mach": 0.5, "alpha_deg": 2, "k": 0.1, "motion": "pitch", )"
+        R"("amplitude_deg": {}, "phase_deg": {}}})",
+        file, amp, phase);
   };
   EXPECT_EQ(parse_case(with_runs(foam("b.dat", 1, 0) + ", " + foam("d.dat", 2, 0)), s.manifest()).runs.size(), 2u);
   const InputError same_motion = error_of(with_runs(foam("b.dat", 1, 0) + ", " + foam("d.dat", 1, 0)), s);
@@ -190,7 +192,8 @@ TEST(IngestCase, DuplicateRunsAreOnlyTrueDuplicates) {
   // two steady runs at one condition are the same static point
   const std::string st = R"({"file": "a.csv", "mach": 0.5, "alpha_deg": 0, "motion": "steady"})";
   const std::string st2 = R"({"file": "c.csv", "mach": 0.5, "alpha_deg": 0, "motion": "steady"})";
-  EXPECT_NE(std::string(error_of(with_runs(st + ", " + st2), s).what()).find("duplicate of runs[0]"), std::string::npos);
+  EXPECT_NE(std::string(error_of(with_runs(st + ", " + st2), s).what()).find("duplicate of runs[0]"),
+            std::string::npos);
 }
 
 // Every problem of a manifest is found before any is reported (each run's first one); with a
@@ -230,6 +233,9 @@ TEST(IngestCase, EveryProblemAtOnce) {
   EXPECT_TRUE(more.empty());
   // one problem keeps its type
   EXPECT_NE(error_of(with_runs(std::string(kPitch) + R"(, {"file": "none1.csv", "mach": 0.5, "alpha_deg": 3,
-                                                           "k": 0.1, "motion": "pitch"})"), s).where().find("runs[1].file"),
+                                                           "k": 0.1, "motion": "pitch"})"),
+                     s)
+                .where()
+                .find("runs[1].file"),
             std::string::npos);
 }

@@ -51,7 +51,7 @@ std::string_view read_file(const std::string& path) {
   note_input(path);
   const auto size = static_cast<std::size_t>(std::max<off_t>(st.st_size, 0));
   constexpr std::size_t kLineCap = 1u << 16;  // no header or data line is longer than 64 KiB
-  if (size > kLineCap) {  // refuse a file without line breaks before reading all of it
+  if (size > kLineCap) {                      // refuse a file without line breaks before reading all of it
     char head[kLineCap];
     const ssize_t r = ::pread(f.fd, head, kLineCap, 0);
     if (r > 0 && std::memchr(head, '\n', static_cast<std::size_t>(r)) == nullptr)
@@ -258,7 +258,10 @@ void parse_rows(const std::string& file, Lines& ln, bool whitespace, bool skip_h
       t.cols[col].push_back(v);
       p = after;
       if (!whitespace) {
-        if (p == end) { ++col; break; }
+        if (p == end) {
+          ++col;
+          break;
+        }
         ++p;  // the comma
       }
     }
@@ -278,7 +281,8 @@ void require_increasing(const std::string& file, const Table& t, std::size_t tc)
     if (!(tv[i] > tv[i - 1]))
       throw InputError(file, fmt::format("line {}, column {}", t.lines[i], t.names[tc]),
                        fmt::format("time {} does not increase (previous row, line {}, has {}); expected strictly "
-                                   "increasing time", tv[i], t.lines[i - 1], tv[i - 1]));
+                                   "increasing time",
+                                   tv[i], t.lines[i - 1], tv[i - 1]));
 }
 
 // Restarted runs write overlapping times: a row whose time is not above the previous one starts
@@ -337,8 +341,8 @@ TimeHistory read_csv_history(const std::string& path, ControlSurfaceType control
   const std::string expected = "time_s, alpha_deg, plunge_c, [flap_deg | microflap_c], cl, cm, cd[, chm][, mach]";
   for (std::size_t i = 0; i < t.names.size(); ++i) {
     const auto& n = t.names[i];
-    static constexpr std::array<std::string_view, 11> known{"time_s", "alpha_deg", "plunge_c", "flap_deg",
-                                                            "microflap_c", "cl", "cm", "cd", "chm", "mach", ""};
+    static constexpr std::array<std::string_view, 11> known{
+        "time_s", "alpha_deg", "plunge_c", "flap_deg", "microflap_c", "cl", "cm", "cd", "chm", "mach", ""};
     if (n.empty() || std::find(known.begin(), known.end() - 1, n) == known.end() - 1)
       throw InputError(path, fmt::format("line {}, column {}", ln.line, i + 1),
                        fmt::format("unknown column {}; expected {}", aerorom::quoted(n), expected));
@@ -352,14 +356,19 @@ TimeHistory read_csv_history(const std::string& path, ControlSurfaceType control
   std::size_t cd = Table::npos;
   const bool has_flap = t.find("flap_deg") != Table::npos, has_micro = t.find("microflap_c") != Table::npos;
   if (control_surface == ControlSurfaceType::plain_flap) {
-    if (has_micro) throw InputError(path, "header", "column 'microflap_c' but the case's control surface is a plain_flap; expected 'flap_deg'");
+    if (has_micro)
+      throw InputError(path, "header",
+                       "column 'microflap_c' but the case's control surface is a plain_flap; expected 'flap_deg'");
     cd = need(path, t, "flap_deg", expected + " (flap_deg for a plain flap)");
   } else if (control_surface == ControlSurfaceType::microflap) {
-    if (has_flap) throw InputError(path, "header", "column 'flap_deg' but the case's control surface is a microflap; expected 'microflap_c'");
+    if (has_flap)
+      throw InputError(path, "header",
+                       "column 'flap_deg' but the case's control surface is a microflap; expected 'microflap_c'");
     cd = need(path, t, "microflap_c", expected + " (microflap_c for a microflap)");
   } else if (has_flap || has_micro) {
-    throw InputError(path, "header", fmt::format("column '{}' but the case has no control surface",
-                                                 has_flap ? "flap_deg" : "microflap_c"));
+    throw InputError(
+        path, "header",
+        fmt::format("column '{}' but the case has no control surface", has_flap ? "flap_deg" : "microflap_c"));
   }
   parse_rows(path, ln, false, true, t);
   require_increasing(path, t, ct);
@@ -461,8 +470,9 @@ TimeHistory read_openfoam(const std::string& path) {
     }
   }
   if (last_hash_line == 0)
-    throw InputError(path, "", "no '#' header; expected an OpenFOAM forceCoeffs file ('# Time Cd Cs Cl CmRoll CmPitch ...' "
-                               "or '# Time Cm Cd Cl ...')");
+    throw InputError(path, "",
+                     "no '#' header; expected an OpenFOAM forceCoeffs file ('# Time Cd Cs Cl CmRoll CmPitch ...' "
+                     "or '# Time Cm Cd Cl ...')");
   Table t;
   t.names = split_header(last_hash, true);
   const char* expected = "Time, Cl, Cd and CmPitch (ESI coefficient.dat) or Cm (Foundation forceCoeffs.dat)";
@@ -474,9 +484,12 @@ TimeHistory read_openfoam(const std::string& path) {
   std::size_t ccm = t.find("CmPitch");
   if (ccm == Table::npos) ccm = need(path, t, "Cm", expected);
   if (!lift || !drag || !pitch)
-    throw InputError(path, "header", "missing liftDir / dragDir / pitchAxis lines; they fix the moment sign "
-                                     "(expected '# liftDir : (x y z)' etc., as forceCoeffs writes them)");
-  auto cross = [](V3 a, V3 b) { return V3{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; };
+    throw InputError(path, "header",
+                     "missing liftDir / dragDir / pitchAxis lines; they fix the moment sign "
+                     "(expected '# liftDir : (x y z)' etc., as forceCoeffs writes them)");
+  auto cross = [](V3 a, V3 b) {
+    return V3{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  };
   auto dot = [](V3 a, V3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
   auto unit = [&](V3 a, const char* key) {
     double n = std::sqrt(dot(a, a));
@@ -537,7 +550,8 @@ TimeHistory read_su2_history(const std::string& path, std::optional<double> time
   if (!got) throw InputError(path, "", "empty file; expected an SU2 history header");
   Table t;
   t.names = split_header(l, false);
-  const char* expected = "SU2 history columns \"Time_Iter\", \"CL\", \"CD\", \"CMz\" (and \"Cur_Time\" or a time_step_s)";
+  const char* expected =
+      "SU2 history columns \"Time_Iter\", \"CL\", \"CD\", \"CMz\" (and \"Cur_Time\" or a time_step_s)";
   const std::size_t cti = need(path, t, "Time_Iter", expected);
   const std::size_t ccl = need(path, t, "CL", expected), ccd = need(path, t, "CD", expected),
                     ccm = need(path, t, "CMz", expected);
@@ -606,10 +620,11 @@ Polar read_polar_csv(const std::string& path) {
   if (n >= 2 && var > 0) {
     const double slope = (sac - sa * sc / n) / var;
     if (!(slope > 0))
-      throw InputError(path, "column cl",
-                       fmt::format("lift slope dcl/dalpha = {:.3g} per deg over the attached angles |alpha_deg| <= {:g}; "
-                                   "expected a positive slope (is the sign of cl or of alpha_deg reversed?)",
-                                   slope, kAttachedDeg));
+      throw InputError(
+          path, "column cl",
+          fmt::format("lift slope dcl/dalpha = {:.3g} per deg over the attached angles |alpha_deg| <= {:g}; "
+                      "expected a positive slope (is the sign of cl or of alpha_deg reversed?)",
+                      slope, kAttachedDeg));
   }
   Polar p;
   p.file = path;
@@ -633,13 +648,17 @@ void check_plausible(const TimeHistory& th, const std::string& path, double alph
   };
   const double cd = mean_abs(th.of(Load::cd), false);
   if (!(cd > 0))
-    throw InputError(path, "column cd", fmt::format("mean drag coefficient {:.4g} <= 0; expected cd > 0 (are the cl / cd "
-                                                    "columns swapped or the drag direction reversed?)", cd));
+    throw InputError(path, "column cd",
+                     fmt::format("mean drag coefficient {:.4g} <= 0; expected cd > 0 (are the cl / cd "
+                                 "columns swapped or the drag direction reversed?)",
+                                 cd));
   if (!th.has(Load::cl) || std::abs(alpha_deg) > 8) return;
   const double cl = mean_abs(th.of(Load::cl), true);
   if (cl > 0.1 && cd > cl)
-    throw InputError(path, "column cd", fmt::format("mean cd {:.4g} exceeds mean |cl| {:.4g} at alpha {:g} deg, an attached "
-                                                    "angle; are the cl / cd columns swapped?", cd, cl, alpha_deg));
+    throw InputError(path, "column cd",
+                     fmt::format("mean cd {:.4g} exceeds mean |cl| {:.4g} at alpha {:g} deg, an attached "
+                                 "angle; are the cl / cd columns swapped?",
+                                 cd, cl, alpha_deg));
 }
 
 // A recorded oscillatory motion must move by more than its own noise, at the frequency its k
@@ -710,11 +729,13 @@ TimeHistory read_run(const CaseRun& run, const Case& c) {
   if (th.header_lref_m && std::abs(*th.header_lref_m / c.chord_m - 1) > kRefRelTol)
     throw InputError(run.path, "header lRef",
                      fmt::format("lRef {} m differs from the case's chord_m {} m; expected forceCoeffs lRef = chord "
-                                 "(the coefficients would be normalised by another length)", *th.header_lref_m, c.chord_m));
+                                 "(the coefficients would be normalised by another length)",
+                                 *th.header_lref_m, c.chord_m));
   if (th.header_uinf_mps && std::abs(*th.header_uinf_mps / U - 1) > kRefRelTol)
     throw InputError(run.path, "header magUInf",
                      fmt::format("magUInf {} m/s differs from mach * speed_of_sound = {} m/s (runs[{}]); expected "
-                                 "forceCoeffs magUInf = freestream speed", *th.header_uinf_mps, U, run.index));
+                                 "forceCoeffs magUInf = freestream speed",
+                                 *th.header_uinf_mps, U, run.index));
 
   if (foreign) {
     // Analytic motion: signal = mean + A sin(omega (t - t0) + phase), omega = 2 k U / c; before t0
@@ -754,7 +775,8 @@ TimeHistory read_run(const CaseRun& run, const Case& c) {
   if (run.moment_ref_c_given) x_ref = run.moment_ref_c;
   else if (th.header_cofr_x_m) x_ref = *th.header_cofr_x_m / c.chord_m;  // leading edge at the origin
   const bool fixed_ref = run.format == RunFormat::openfoam || run.format == RunFormat::openfoam_foundation;
-  const bool moves = fixed_ref && (run.motion == MotionKind::plunge || (run.motion == MotionKind::pitch && run.pitch_axis_c != 0.25));
+  const bool moves = fixed_ref && (run.motion == MotionKind::plunge ||
+                                   (run.motion == MotionKind::pitch && run.pitch_axis_c != 0.25));
   if ((x_ref != 0.25 || moves) && th.has(Load::cm)) {
     if (!th.has(Load::cl) || !th.has(Load::cd))
       throw InputError(run.path, fmt::format("runs[{}].moment_ref_c", run.index),

@@ -24,9 +24,8 @@ constexpr double kOmega = 68.0;
 struct TempDir {
   fs::path dir;
   TempDir() {
-    dir = fs::temp_directory_path() /
-          (std::string("aerorom_readers_test_") + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir = fs::temp_directory_path() / (std::string("aerorom_readers_test_") + std::to_string(::getpid()) + "_" +
+                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir);
     fs::create_directories(dir);
   }
@@ -89,9 +88,9 @@ TEST(IngestReaders, OpenFoamEsiWithRestart) {
   // Steps 1-30 then a restart rewriting steps 25-80: the last occurrence of each time wins.
   ASSERT_EQ(th.time_s.size(), 80u);
   for (std::size_t i = 1; i < th.time_s.size(); ++i) ASSERT_GT(th.time_s[i], th.time_s[i - 1]);
-  EXPECT_NEAR(th.of(Load::cl)[9], 0.5, kPrintTol);   // step 10: first segment
-  EXPECT_NEAR(th.of(Load::cm)[9], 0.03, kPrintTol);  // CmPitch about +y, nose up already
-  EXPECT_NEAR(th.of(Load::cm)[26], 0.02, kPrintTol); // step 27: restart segment
+  EXPECT_NEAR(th.of(Load::cl)[9], 0.5, kPrintTol);    // step 10: first segment
+  EXPECT_NEAR(th.of(Load::cm)[9], 0.03, kPrintTol);   // CmPitch about +y, nose up already
+  EXPECT_NEAR(th.of(Load::cm)[26], 0.02, kPrintTol);  // step 27: restart segment
   EXPECT_NEAR(th.of(Load::cd)[26], 0.01, kPrintTol);
   EXPECT_NEAR(*th.header_lref_m, 0.5, 1e-12);
   EXPECT_NEAR(*th.header_uinf_mps, 170, 1e-9);
@@ -190,8 +189,9 @@ TEST(IngestReaders, BadCsvInputs) {
     EXPECT_NE(e.problem().find(bad[i].says), std::string::npos) << e.what();
   }
   // Spaces around commas and CRLF line ends are fine.
-  auto ok = read_csv_history(d.write("ok.csv", "time_s ,alpha_deg,plunge_c,cl,cm,cd\r\n 0 , 1 ,0,0.1,0,0.01\r\n0.5,2,0,1,2,3\r\n"),
-                             ControlSurfaceType::none);
+  auto ok = read_csv_history(
+      d.write("ok.csv", "time_s ,alpha_deg,plunge_c,cl,cm,cd\r\n 0 , 1 ,0,0.1,0,0.01\r\n0.5,2,0,1,2,3\r\n"),
+      ControlSurfaceType::none);
   EXPECT_EQ(ok.alpha_deg, (std::vector<double>{1, 2}));
 }
 

@@ -64,8 +64,9 @@ void check_delta(const StaticPolars& s, double delta) {
     if (std::abs(d - delta) <= 1e-9 * std::max(1.0, std::abs(delta))) return;
   std::string avail;
   for (double d : s.delta) avail += fmt::format("{}{:g}", avail.empty() ? "" : ", ", d);
-  throw InputError("model", "statics/delta",
-                   fmt::format("delta {:g} is not a node of the static polars' delta axis (available: {})", delta, avail));
+  throw InputError(
+      "model", "statics/delta",
+      fmt::format("delta {:g} is not a node of the static polars' delta axis (available: {})", delta, avail));
 }
 
 void check_statics(const StaticPolars& s) {
@@ -131,7 +132,7 @@ std::string field(double v, int width, const char* what) {
     std::string s = fmt::format("{:.{}f}", v, d);
     if (s.find_first_not_of("-0.") == std::string::npos) s = fmt::format("{:.{}f}", 0.0, d);  // no "-0.000"
     if (s.rfind("0.", 0) == 0 && s.size() > 2) s.erase(0, 1);                                 // 0.4712 -> .4712
-    else if (s.rfind("-0.", 0) == 0) s.erase(1, 1);                                          // -0.4712 -> -.4712
+    else if (s.rfind("-0.", 0) == 0) s.erase(1, 1);                                           // -0.4712 -> -.4712
     if (static_cast<int>(s.size()) <= width - 1) return fmt::format("{:>{}}", s, width);
   }
   throw InputError("model", what, fmt::format("value {:g} does not fit a {}-character C81 field", v, width));
@@ -156,8 +157,12 @@ std::string utf8_prefix(const std::string& s, std::size_t n) {
 }  // namespace
 
 std::string ExportSummary::json() const {
-  nlohmann::json j{{"status", std::string(name(status))}, {"message", message}, {"file", file},
-                   {"format", format}, {"n_mach", n_mach}, {"n_alpha", n_alpha}};
+  nlohmann::json j{{"status", std::string(name(status))},
+                   {"message", message},
+                   {"file", file},
+                   {"format", format},
+                   {"n_mach", n_mach},
+                   {"n_alpha", n_alpha}};
   if (!details.empty()) j["details"] = nlohmann::json::parse(details);
   j["warnings"] = warnings;
   return j.dump();
@@ -205,7 +210,8 @@ std::string format_c81(const ModelData& m, const C81Options& o) {
   const std::size_t nM = L.mach.size(), nA = L.alpha_deg.size();
   std::vector<Static1D> cols;
   for (double M : L.mach) cols.push_back(polar_on(t, M, o.delta, L.alpha_deg));
-  std::string nm = utf8_prefix(o.airfoil_name.empty() ? (m.airfoil.empty() ? m.case_name : m.airfoil) : o.airfoil_name, 30);
+  std::string nm = utf8_prefix(o.airfoil_name.empty() ? (m.airfoil.empty() ? m.case_name : m.airfoil) : o.airfoil_name,
+                               30);
   std::string out = nm + std::string(30 - nm.size(), ' ');  // A30 counts bytes
   for (int k = 0; k < 3; ++k) out += fmt::format("{:>2}{:>2}", nM, nA);
   out += '\n';
@@ -213,7 +219,8 @@ std::string format_c81(const ModelData& m, const C81Options& o) {
     c81_row(out, "       ", L.mach, "statics/mach");
     std::vector<double> row(nM);
     for (std::size_t a = 0; a < nA; ++a) {
-      for (std::size_t i = 0; i < nM; ++i) row[i] = table == 0 ? cols[i].cl[a] : table == 1 ? cols[i].cd[a] : cols[i].cm[a];
+      for (std::size_t i = 0; i < nM; ++i)
+        row[i] = table == 0 ? cols[i].cl[a] : table == 1 ? cols[i].cd[a] : cols[i].cm[a];
       c81_row(out, field(L.alpha_deg[a], 7, "statics/alpha_deg"), row, "statics/values");
     }
   }
@@ -231,17 +238,19 @@ ExportSummary export_c81(const ModelData& m, const std::string& path, const C81O
   r.n_alpha = L.alpha_deg.size();
   const std::size_t n_data = s.alpha_deg.size();
   r.details = nlohmann::json{{"mach", L.mach},
-               {"mach0_column", s.mach.front() > 0},
-               {"alpha_data_deg", {s.alpha_deg.front(), s.alpha_deg.back()}},
-               {"alpha_rows_data", n_data},
-               {"alpha_rows_extended", r.n_alpha - n_data},
-               {"alpha_step_deg", L.step_deg},
-               {"margin_deg", o.extension.margin_deg},
-               {"cd_max", o.extension.cd_max}}.dump();
-  r.message = fmt::format("wrote {}: cl, cd, cm over {} Machs{} x {} alphas -180..180 deg (C81; {} from the data "
-                          "{:g}..{:g} deg, {} from the polar extension, {:g} deg steps)",
-                          path, r.n_mach, s.mach.front() > 0 ? " (Mach 0 column = lowest Mach)" : "", r.n_alpha, n_data,
-                          s.alpha_deg.front(), s.alpha_deg.back(), r.n_alpha - n_data, L.step_deg);
+                             {"mach0_column", s.mach.front() > 0},
+                             {"alpha_data_deg", {s.alpha_deg.front(), s.alpha_deg.back()}},
+                             {"alpha_rows_data", n_data},
+                             {"alpha_rows_extended", r.n_alpha - n_data},
+                             {"alpha_step_deg", L.step_deg},
+                             {"margin_deg", o.extension.margin_deg},
+                             {"cd_max", o.extension.cd_max}}
+                  .dump();
+  r.message = fmt::format(
+      "wrote {}: cl, cd, cm over {} Machs{} x {} alphas -180..180 deg (C81; {} from the data "
+      "{:g}..{:g} deg, {} from the polar extension, {:g} deg steps)",
+      path, r.n_mach, s.mach.front() > 0 ? " (Mach 0 column = lowest Mach)" : "", r.n_alpha, n_data,
+      s.alpha_deg.front(), s.alpha_deg.back(), r.n_alpha - n_data, L.step_deg);
   return r;
 }
 
@@ -263,7 +272,8 @@ const OptionTable<OpenFastOptions>& openfast_options_table() {
 void OpenFastOptions::validate() const {
   validate_options(openfast_options_table(), *this, "openfast options");
   if (std::abs(std::remainder(90.0, step_deg)) > 1e-9)
-    throw InputError("openfast options", "step_deg", fmt::format("= {:g} must divide 90 deg (e.g. 1, 2.5, 5, 10)", step_deg));
+    throw InputError("openfast options", "step_deg",
+                     fmt::format("= {:g} must divide 90 deg (e.g. 1, 2.5, 5, 10)", step_deg));
   extension.validate();
 }
 
@@ -272,7 +282,8 @@ PolarTable full_range_polar(const ModelData& m, const OpenFastOptions& o) {
   check_statics(m.statics);
   check_delta(m.statics, o.delta);
   const ModelTable t = polar_table(m, o.extension);
-  const Static1D p = polar_on(t, o.mach, o.delta, full_alpha_grid(m.statics.alpha_deg, o.extension.margin_deg, o.step_deg));
+  const Static1D p = polar_on(t, o.mach, o.delta,
+                              full_alpha_grid(m.statics.alpha_deg, o.extension.margin_deg, o.step_deg));
   PolarTable r{p.alpha, p.cl, p.cd, p.cm};
   r.n_data = m.statics.alpha_deg.size();
   r.n_linear = p.n_linear;
@@ -333,7 +344,8 @@ IndicialFit fit_indicial_lags(const std::vector<double>& k, const std::vector<cp
   f.g1 = std::exp(u1), f.g2 = std::exp(u2);
   lag_solve(k, q, C0, f.g1, f.g2, x);
   f.A1 = x(0), f.A2 = x(1), f.c1 = x(2);
-  for (std::size_t i = 0; i < k.size(); ++i) f.max_error = std::max(f.max_error, std::abs(f.eval(k[i], C0) - q[i]) / std::abs(C0));
+  for (std::size_t i = 0; i < k.size(); ++i)
+    f.max_error = std::max(f.max_error, std::abs(f.eval(k[i], C0) - q[i]) / std::abs(C0));
   f.at_bound = f.g1 <= gmin * (1 + 1e-3) || f.g2 >= gmax * (1 - 1e-3);
   return f;
 }
@@ -399,7 +411,9 @@ double lin(const std::vector<double>& x, const std::vector<double>& y, double q)
 // First angle from alpha0 towards `dir` (+1 / -1, within 90 deg) where f falls to kFCritical, and
 // cn there; false when it does not within 90 deg.
 bool critical_angle(const PolarTable& t, double a0, double cna, int dir, double& alpha, double& cn) {
-  auto cn_at = [&](std::size_t i) { return t.cl[i] * std::cos(t.alpha_deg[i] * kDeg) + t.cd[i] * std::sin(t.alpha_deg[i] * kDeg); };
+  auto cn_at = [&](std::size_t i) {
+    return t.cl[i] * std::cos(t.alpha_deg[i] * kDeg) + t.cd[i] * std::sin(t.alpha_deg[i] * kDeg);
+  };
   auto f_at = [&](std::size_t i) {
     const double d = (t.alpha_deg[i] - a0) * kDeg, r = cna * d != 0 ? cn_at(i) / (cna * d) : 1.0;
     const double sf = std::clamp(2 * std::sqrt(std::max(r, 0.0)) - 1, 0.0, 1.0);
@@ -430,7 +444,8 @@ void ua_from_polar(const ModelData& m, const OpenFastOptions& o, UaParameters& u
   const auto nA = p.alpha.size();
   const double beta = std::sqrt(1 - o.mach * o.mach);
   std::vector<double> cn(nA);
-  for (std::size_t i = 0; i < nA; ++i) cn[i] = p.cl[i] * std::cos(p.alpha[i] * kDeg) + p.cd[i] * std::sin(p.alpha[i] * kDeg);
+  for (std::size_t i = 0; i < nA; ++i)
+    cn[i] = p.cl[i] * std::cos(p.alpha[i] * kDeg) + p.cd[i] * std::sin(p.alpha[i] * kDeg);
   u.alpha0 = zero_lift_angle(p);
   src("alpha0", "static polar: zero-lift angle");
   u.Cd0 = lin(p.alpha, p.cd, u.alpha0);
@@ -439,13 +454,15 @@ void ua_from_polar(const ModelData& m, const OpenFastOptions& o, UaParameters& u
   src("Cm0", "static polar: cm at alpha0");
   double cna = 0;
   if (nA >= 2) {
-    std::size_t i = static_cast<std::size_t>(std::upper_bound(p.alpha.begin(), p.alpha.end(), u.alpha0) - p.alpha.begin());
+    std::size_t i = static_cast<std::size_t>(std::upper_bound(p.alpha.begin(), p.alpha.end(), u.alpha0) -
+                                             p.alpha.begin());
     i = std::clamp<std::size_t>(i, 1, nA - 1) - 1;
     cna = (cn[i + 1] - cn[i]) / ((p.alpha[i + 1] - p.alpha[i]) * kDeg);
     u.C_nalpha = beta * cna;
     const double dcl = p.cl[i + 1] - p.cl[i];
     if (dcl != 0) u.k0 = -(p.cm[i + 1] - p.cm[i]) / dcl;
-    src("C_nalpha", fmt::format("static polar: beta x dcn/dalpha at alpha0 (per rad; slope {:.5g}, beta {:.5g})", cna, beta));
+    src("C_nalpha",
+        fmt::format("static polar: beta x dcn/dalpha at alpha0 (per rad; slope {:.5g}, beta {:.5g})", cna, beta));
     src("k0", "static polar: x_ac - 0.25 = -dcm/dcl at alpha0");
   }
   const PolarTable full = full_range_polar(m, o);
@@ -457,12 +474,15 @@ void ua_from_polar(const ModelData& m, const OpenFastOptions& o, UaParameters& u
     const char* cnn = dir > 0 ? "Cn1" : "Cn2";
     if (!found) {
       a = dir > 0 ? ahi : alo, c = lin(p.alpha, cn, a);
-      u.warnings.push_back(fmt::format("{}: the separation function does not fall to 0.7 within 90 deg of alpha0; the "
-                                       "data end ({:g} deg) written", an, a));
+      u.warnings.push_back(
+          fmt::format("{}: the separation function does not fall to 0.7 within 90 deg of alpha0; the "
+                      "data end ({:g} deg) written",
+                      an, a));
     } else if (a > ahi || a < alo) {
-      u.warnings.push_back(fmt::format("{} = {:.4g} deg lies beyond the steady data ({:g}..{:g} deg): it and {} come from "
-                                       "the polar extension (linear margin {:g} deg, then Viterna)",
-                                       an, a, alo, ahi, cnn, o.extension.margin_deg));
+      u.warnings.push_back(
+          fmt::format("{} = {:.4g} deg lies beyond the steady data ({:g}..{:g} deg): it and {} come from "
+                      "the polar extension (linear margin {:g} deg, then Viterna)",
+                      an, a, alo, ahi, cnn, o.extension.margin_deg));
     }
     (dir > 0 ? u.alpha1 : u.alpha2) = a;
     (dir > 0 ? u.Cn1 : u.Cn2) = c;
@@ -504,13 +524,16 @@ void ua_from_fit(const ModelData& m, const OpenFastOptions& o, UaParameters& u) 
   r.g1 = f.g1, r.g2 = f.g2, r.max_error = f.max_error;
   r.lag_model = (q.back() - cplx(0.0, f.c1 * khi) * C0) / C0;
   r.lag_fit = f.lag(khi);
-  const std::string where = fmt::format("fit: AeroDyn 2-lag form to cl/W0 at M {:g}, alpha {:g} deg over k {:g}..{:g} "
-                                        "(max error {:.2g} of C0)", o.mach, m.alpha_deg[ia], klo, khi, f.max_error);
+  const std::string where = fmt::format(
+      "fit: AeroDyn 2-lag form to cl/W0 at M {:g}, alpha {:g} deg over k {:g}..{:g} "
+      "(max error {:.2g} of C0)",
+      o.mach, m.alpha_deg[ia], klo, khi, f.max_error);
   if (!(f.A1 > 0 && f.A2 > 0 && f.A1 + f.A2 <= kUaMaxDeficit) || f.at_bound) {
-    u.warnings.push_back(fmt::format(
-        "the 2-lag fit of cl/W0 at M {:g}, alpha {:g} deg is not of Beddoes-Leishman shape (A1 {:.3g}, beta^2 b1 {:.3g}, "
-        "A2 {:.3g}, beta^2 b2 {:.3g}{}): AeroDyn's default A1, b1, A2, b2 written",
-        o.mach, m.alpha_deg[ia], f.A1, f.g1, f.A2, f.g2, f.at_bound ? "; a pole at its bound" : ""));
+    u.warnings.push_back(
+        fmt::format("the 2-lag fit of cl/W0 at M {:g}, alpha {:g} deg is not of Beddoes-Leishman shape (A1 {:.3g}, "
+                    "beta^2 b1 {:.3g}, "
+                    "A2 {:.3g}, beta^2 b2 {:.3g}{}): AeroDyn's default A1, b1, A2, b2 written",
+                    o.mach, m.alpha_deg[ia], f.A1, f.g1, f.A2, f.g2, f.at_bound ? "; a pole at its bound" : ""));
     for (const char* n : {"A1", "b1", "A2", "b2"}) src(n, "default (the 2-lag fit is not of BL shape)");
     return;
   }
@@ -522,15 +545,19 @@ void ua_from_fit(const ModelData& m, const OpenFastOptions& o, UaParameters& u) 
 }
 
 // Re in millions: the user's, else the table's, else a sea-level estimate (with a warning).
-double reynolds_millions(const ModelData& m, const OpenFastOptions& o, std::string& source, std::vector<std::string>& warn) {
+double reynolds_millions(const ModelData& m, const OpenFastOptions& o, std::string& source,
+                         std::vector<std::string>& warn) {
   if (o.reynolds_millions > 0) return source = "user", o.reynolds_millions;
   if (m.reynolds) return source = "model table", *m.reynolds / 1e6;
   if (!(m.chord_m > 0 && m.speed_of_sound_mps > 0))
-    throw InputError("model", "reynolds", "the table stores no Reynolds number and no chord / speed of sound: give one");
+    throw InputError("model", "reynolds",
+                     "the table stores no Reynolds number and no chord / speed of sound: give one");
   source = "estimate (sea-level air)";
   const double re = o.mach * m.speed_of_sound_mps * m.chord_m / kNuSeaLevel / 1e6;
-  warn.push_back(fmt::format("the model table stores no Reynolds number (add \"reynolds\" to the case manifest): Re "
-                             "{:.3g} M estimated from chord, Mach and sea-level air", re));
+  warn.push_back(
+      fmt::format("the model table stores no Reynolds number (add \"reynolds\" to the case manifest): Re "
+                  "{:.3g} M estimated from chord, Mach and sea-level air",
+                  re));
   return re;
 }
 }  // namespace
@@ -580,28 +607,36 @@ OpenFastFile openfast_file(const ModelData& m, const OpenFastOptions& o) {
   s += fmt::format("! {} ({}) static polar at Mach {:g}, control deflection {:g}; written by aerorom {}\n",
                    utf8_prefix(m.airfoil.empty() ? m.case_name : m.airfoil, 60), utf8_prefix(m.case_name, 60), o.mach,
                    o.delta, AEROROM_VERSION);
-  s += fmt::format("! Data {:g}..{:g} deg; beyond: linear for {:g} deg, then Viterna-Corrigan to +-90 deg, flat plate "
-                   "(cd_max {:g}) past it.\n", m.statics.alpha_deg.front(), m.statics.alpha_deg.back(), o.extension.margin_deg, o.extension.cd_max);
+  s += fmt::format(
+      "! Data {:g}..{:g} deg; beyond: linear for {:g} deg, then Viterna-Corrigan to +-90 deg, flat plate "
+      "(cd_max {:g}) past it.\n",
+      m.statics.alpha_deg.front(), m.statics.alpha_deg.back(), o.extension.margin_deg, o.extension.cd_max);
   s += "! b1, b2 for AeroDyn's BL models (decay beta^2 b per semichord); C_nalpha = beta x the table's slope.\n";
   s += "! ------------------------------------------------------------------------------\n";
-  kv("DEFAULT", "InterpOrd", "Interpolation order to use for quasi-steady table lookup {1=linear; 3=cubic spline; \"default\"} [default=1]");
+  kv("DEFAULT", "InterpOrd",
+     "Interpolation order to use for quasi-steady table lookup {1=linear; 3=cubic spline; \"default\"} [default=1]");
   kv("1", "NonDimArea", "The non-dimensional area of the airfoil (area/chord^2) (set to 1.0 if unsure or unneeded)");
   kv("0", "NumCoords", "The number of coordinates in the airfoil shape file. Set to zero if coordinates not included.");
-  kv("\"unused\"", "BL_file", "The file name including the boundary layer characteristics of the profile. Ignored if the aeroacoustic module is not called.");
+  kv("\"unused\"", "BL_file",
+     "The file name including the boundary layer characteristics of the profile. Ignored if the aeroacoustic module is "
+     "not called.");
   kv("1", "NumTabs", "Number of airfoil tables in this file.  Each table must have lines for Re and UserProp.");
   s += "! ------------------------------------------------------------------------------\n";
   s += "! data for table 1\n";
   s += "! ------------------------------------------------------------------------------\n";
   kd(F.re, "Re", fmt::format("Reynolds number in millions [{}]", F.re_source));
   kv("0", "UserProp", "User property (control) setting");
-  kv("True", "InclUAdata", "Is unsteady aerodynamics data included in this table? If TRUE, then include 30 UA coefficients below this line");
+  kv("True", "InclUAdata",
+     "Is unsteady aerodynamics data included in this table? If TRUE, then include 30 UA coefficients below this line");
   s += "!........................................\n";
   auto from = [&](const char* n) -> std::string {
     for (auto& [k, v] : u.sources)
       if (k == n) return v;
     return "default";
   };
-  auto ua = [&](double v, const char* key, const char* comment) { kd(v, key, fmt::format("{} [{}]", comment, from(key))); };
+  auto ua = [&](double v, const char* key, const char* comment) {
+    kd(v, key, fmt::format("{} [{}]", comment, from(key)));
+  };
   ua(u.alpha0, "alpha0", "0-lift angle of attack, depends on airfoil (deg)");
   ua(u.alpha1, "alpha1", "Angle of attack at f=0.7, (approximately the stall angle) for AOA>alpha0 (deg)");
   ua(u.alpha2, "alpha2", "Angle of attack at f=0.7, (approximately the stall angle) for AOA<alpha0 (deg)");
@@ -621,7 +656,9 @@ OpenFastFile openfast_file(const ModelData& m, const OpenFastOptions& o) {
   ua(u.S2, "S2", "Constant in the f curve best-fit for AOA> alpha1");
   ua(u.S3, "S3", "Constant in the f curve best-fit for alpha2<=AOA< alpha0");
   ua(u.S4, "S4", "Constant in the f curve best-fit for AOA< alpha2");
-  ua(u.Cn1, "Cn1", "Critical value of C0n at leading edge separation. It should be extracted from airfoil data at a given Mach and Reynolds number");
+  ua(u.Cn1, "Cn1",
+     "Critical value of C0n at leading edge separation. It should be extracted from airfoil data at a given Mach and "
+     "Reynolds number");
   ua(u.Cn2, "Cn2", "As Cn1 for negative AOAs");
   ua(u.St_sh, "St_sh", "Strouhal's shedding frequency constant");
   ua(u.Cd0, "Cd0", "2D drag coefficient value at 0-lift");
@@ -661,27 +698,48 @@ ExportSummary export_openfast(const ModelData& m, const std::string& path, const
   nlohmann::json fit = nullptr;
   if (u.fit.done)
     fit = {{"form", "Q_cl,W0 = C0 [1 - A1 ik/(ik + beta^2 b1) - A2 ik/(ik + beta^2 b2)] + c1 ik"},
-           {"mach", u.fit.mach}, {"alpha_deg", u.fit.alpha_deg}, {"k_band", {u.fit.k_lo, u.fit.k_hi}},
-           {"C0", u.fit.C0}, {"c1", u.fit.c1}, {"poles", {u.fit.g1, u.fit.g2}},
+           {"mach", u.fit.mach},
+           {"alpha_deg", u.fit.alpha_deg},
+           {"k_band", {u.fit.k_lo, u.fit.k_hi}},
+           {"C0", u.fit.C0},
+           {"c1", u.fit.c1},
+           {"poles", {u.fit.g1, u.fit.g2}},
            {"max_error_rel_C0", u.fit.max_error},
            {"aerodyn_noncirculatory_c1", aerodyn_noncirculatory_c1(o.mach, u)},
-           {"lag_at_k_hi", {{"model", {u.fit.lag_model.real(), u.fit.lag_model.imag()}},
-                            {"fit", {u.fit.lag_fit.real(), u.fit.lag_fit.imag()}}}}};
-  r.details = nlohmann::json{{"mach", o.mach}, {"beta", std::sqrt(1 - o.mach * o.mach)}, {"reynolds_millions", F.re},
-               {"reynolds_source", F.re_source}, {"alpha0", u.alpha0}, {"alpha1", u.alpha1}, {"alpha2", u.alpha2},
-               {"Cn1", u.Cn1}, {"Cn2", u.Cn2}, {"C_nalpha", u.C_nalpha}, {"A1", u.A1}, {"b1", u.b1}, {"A2", u.A2},
-               {"b2", u.b2}, {"fit", fit}, {"rows", {{"data", F.polar.n_data}, {"linear", F.polar.n_linear},
-               {"post_stall", F.polar.n_post_stall}}}, {"sources", src}}.dump();
+           {"lag_at_k_hi",
+            {{"model", {u.fit.lag_model.real(), u.fit.lag_model.imag()}},
+             {"fit", {u.fit.lag_fit.real(), u.fit.lag_fit.imag()}}}}};
+  r.details = nlohmann::json{
+      {"mach", o.mach},
+      {"beta", std::sqrt(1 - o.mach * o.mach)},
+      {"reynolds_millions", F.re},
+      {"reynolds_source", F.re_source},
+      {"alpha0", u.alpha0},
+      {"alpha1", u.alpha1},
+      {"alpha2", u.alpha2},
+      {"Cn1", u.Cn1},
+      {"Cn2", u.Cn2},
+      {"C_nalpha", u.C_nalpha},
+      {"A1", u.A1},
+      {"b1", u.b1},
+      {"A2", u.A2},
+      {"b2", u.b2},
+      {"fit", fit},
+      {"rows", {{"data", F.polar.n_data}, {"linear", F.polar.n_linear}, {"post_stall", F.polar.n_post_stall}}},
+      {"sources",
+       src}}.dump();
   r.warnings = F.warnings;
   if (!r.warnings.empty()) r.status = Status::warning;
-  r.message = fmt::format("wrote {}: AeroDyn airfoil table at Mach {:g}, {} alphas over -180..180 deg, Re {:.4g} M ({}), "
-                          "UA block (A1 {:.4g}, b1 {:.4g}, A2 {:.4g}, b2 {:.4g}; alpha1 {:.4g}, alpha2 {:.4g} deg)",
-                          path, o.mach, r.n_alpha, F.re, F.re_source, u.A1, u.b1, u.A2, u.b2, u.alpha1, u.alpha2);
+  r.message = fmt::format(
+      "wrote {}: AeroDyn airfoil table at Mach {:g}, {} alphas over -180..180 deg, Re {:.4g} M ({}), "
+      "UA block (A1 {:.4g}, b1 {:.4g}, A2 {:.4g}, b2 {:.4g}; alpha1 {:.4g}, alpha2 {:.4g} deg)",
+      path, o.mach, r.n_alpha, F.re, F.re_source, u.A1, u.b1, u.A2, u.b2, u.alpha1, u.alpha2);
   if (u.fit.done)
-    r.message += fmt::format("; 2-lag fit of cl/W0 over k {:g}..{:g}: max error {:.2g} of C0 (lag function at k {:g}: "
-                             "model {:.4f}{:+.4f}i, fit {:.4f}{:+.4f}i)",
-                             u.fit.k_lo, u.fit.k_hi, u.fit.max_error, u.fit.k_hi, u.fit.lag_model.real(),
-                             u.fit.lag_model.imag(), u.fit.lag_fit.real(), u.fit.lag_fit.imag());
+    r.message += fmt::format(
+        "; 2-lag fit of cl/W0 over k {:g}..{:g}: max error {:.2g} of C0 (lag function at k {:g}: "
+        "model {:.4f}{:+.4f}i, fit {:.4f}{:+.4f}i)",
+        u.fit.k_lo, u.fit.k_hi, u.fit.max_error, u.fit.k_hi, u.fit.lag_model.real(), u.fit.lag_model.imag(),
+        u.fit.lag_fit.real(), u.fit.lag_fit.imag());
   return r;
 }
 

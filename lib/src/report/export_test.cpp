@@ -32,7 +32,8 @@ ModelData make_model(std::size_t nM) {
   m.airfoil = "NACA 0012 with a very long name that is cut";
   m.chord_m = 0.27;
   m.speed_of_sound_mps = 340.3;
-  for (std::size_t i = 0; i < nM; ++i) m.mach.push_back(0.3 + 0.4 * double(i) / double(std::max<std::size_t>(1, nM - 1)));
+  for (std::size_t i = 0; i < nM; ++i)
+    m.mach.push_back(0.3 + 0.4 * double(i) / double(std::max<std::size_t>(1, nM - 1)));
   m.alpha_deg = {-4, -2, 0, 2, 4, 6, 8, 10};
   m.loads = {Load::cl, Load::cm, Load::cd};
   m.motions = {Motion::W0, Motion::W1};
@@ -205,7 +206,7 @@ TEST(ReportExport, OpenFastUaFromFitAndStatics) {
   EXPECT_NEAR(u.A2, 0.335, kTwoPoleTol * 0.335);
   ASSERT_TRUE(u.fit.done);
   EXPECT_LT(u.fit.max_error, 5e-3);
-  EXPECT_NEAR(u.Cd0, cd_of(0.5, -1) , 1e-4);  // linear interpolation of a quadratic over 2 deg: 1e-4
+  EXPECT_NEAR(u.Cd0, cd_of(0.5, -1), 1e-4);  // linear interpolation of a quadratic over 2 deg: 1e-4
   EXPECT_NEAR(u.Cm0, cm_of(0.5, -1), kExact);
   // cm = -0.01 - 0.002 a M, cl slope per deg 2 pi^2/180/beta: k0 = -dcm/dcl = 0.002 M / (that).
   EXPECT_NEAR(u.k0, 0.002 * 0.5 / (2 * kPi * kPi / 180 / beta), 1e-12);
@@ -299,7 +300,8 @@ TEST(ReportExport, OpenFastUaFallsBackToDefaultsWithAWarning) {
   const ExportSummary s = export_openfast(m, path, o);
   std::remove(path.c_str());
   EXPECT_EQ(s.status, Status::warning);
-  EXPECT_EQ(nlohmann::json::parse(s.json())["warnings"].size(), u.warnings.size() + 1);  // + no Reynolds number in the table
+  EXPECT_EQ(nlohmann::json::parse(s.json())["warnings"].size(),
+            u.warnings.size() + 1);  // + no Reynolds number in the table
 }
 
 TEST(ReportExport, OpenFastFullRangeIsContinuousAndBounded) {
@@ -347,12 +349,16 @@ TEST(ReportExport, OpenFastFileValuesAtGridMach) {
   std::size_t i = 0, numalf = 0;
   bool ua = false;
   for (; i < L.size(); ++i) {
-    if (L[i].empty() || L[i].find_first_not_of(' ') == std::string::npos || L[i][L[i].find_first_not_of(' ')] == '!') continue;
+    if (L[i].empty() || L[i].find_first_not_of(' ') == std::string::npos || L[i][L[i].find_first_not_of(' ')] == '!')
+      continue;
     std::istringstream is(L[i]);
     std::string v, k;
     is >> v >> k;
     if (k == "InclUAdata") ua = v == "True";
-    if (k == "NumAlf") { numalf = std::stoul(v); break; }
+    if (k == "NumAlf") {
+      numalf = std::stoul(v);
+      break;
+    }
   }
   EXPECT_TRUE(ua);
   ASSERT_GT(numalf, 0u);

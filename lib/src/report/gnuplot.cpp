@@ -58,30 +58,31 @@ bool forbid_processes() {
 #endif
   constexpr unsigned kNr = offsetof(struct seccomp_data, nr), kArchOff = offsetof(struct seccomp_data, arch);
   constexpr unsigned kArg0 = offsetof(struct seccomp_data, args);  // low word of args[0] (little endian)
-  constexpr unsigned kAllow = SECCOMP_RET_ALLOW, kEperm = SECCOMP_RET_ERRNO | EPERM, kEnosys = SECCOMP_RET_ERRNO | ENOSYS;
+  constexpr unsigned kAllow = SECCOMP_RET_ALLOW, kEperm = SECCOMP_RET_ERRNO | EPERM,
+                     kEnosys = SECCOMP_RET_ERRNO | ENOSYS;
   struct sock_filter f[] = {
-      BPF_STMT(BPF_LD | BPF_W | BPF_ABS, kArchOff),
-      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, kArch, 1, 0),
-      BPF_STMT(BPF_RET | BPF_K, kAllow),  // another ABI: not filtered
-      BPF_STMT(BPF_LD | BPF_W | BPF_ABS, kNr),
+    BPF_STMT(BPF_LD | BPF_W | BPF_ABS, kArchOff),
+    BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, kArch, 1, 0),
+    BPF_STMT(BPF_RET | BPF_K, kAllow),  // another ABI: not filtered
+    BPF_STMT(BPF_LD | BPF_W | BPF_ABS, kNr),
 #if defined(__NR_fork)
-      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, __NR_fork, 0, 1),
-      BPF_STMT(BPF_RET | BPF_K, kEperm),
+    BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, __NR_fork, 0, 1),
+    BPF_STMT(BPF_RET | BPF_K, kEperm),
 #endif
 #if defined(__NR_vfork)
-      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, __NR_vfork, 0, 1),
-      BPF_STMT(BPF_RET | BPF_K, kEperm),
+    BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, __NR_vfork, 0, 1),
+    BPF_STMT(BPF_RET | BPF_K, kEperm),
 #endif
 #if defined(__NR_clone3)
-      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, __NR_clone3, 0, 1),
-      BPF_STMT(BPF_RET | BPF_K, kEnosys),
+    BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, __NR_clone3, 0, 1),
+    BPF_STMT(BPF_RET | BPF_K, kEnosys),
 #endif
-      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, __NR_clone, 1, 0),
-      BPF_STMT(BPF_RET | BPF_K, kAllow),
-      BPF_STMT(BPF_LD | BPF_W | BPF_ABS, kArg0),
-      BPF_JUMP(BPF_JMP | BPF_JSET | BPF_K, CLONE_THREAD, 0, 1),
-      BPF_STMT(BPF_RET | BPF_K, kAllow),  // a thread
-      BPF_STMT(BPF_RET | BPF_K, kEperm),  // a process
+    BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, __NR_clone, 1, 0),
+    BPF_STMT(BPF_RET | BPF_K, kAllow),
+    BPF_STMT(BPF_LD | BPF_W | BPF_ABS, kArg0),
+    BPF_JUMP(BPF_JMP | BPF_JSET | BPF_K, CLONE_THREAD, 0, 1),
+    BPF_STMT(BPF_RET | BPF_K, kAllow),  // a thread
+    BPF_STMT(BPF_RET | BPF_K, kEperm),  // a process
   };
   struct sock_fprog prog = {static_cast<unsigned short>(sizeof f / sizeof f[0]), f};
   if (::prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) != 0) return false;

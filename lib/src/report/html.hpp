@@ -72,13 +72,15 @@ struct PlotScript {
   }
   void add(const std::string& name, int w, int h, const std::string& body) {
     if (svg)
-      chunks.push_back(fmt::format("reset\nset terminal svg size {},{} dynamic noenhanced font 'Helvetica,12' background rgb 'white'\n"
-                          "set output 'plots/{}.svg'\n{}\nunset multiplot\nset output\n",
-                          w, h, name, body));
+      chunks.push_back(fmt::format(
+          "reset\nset terminal svg size {},{} dynamic noenhanced font 'Helvetica,12' background rgb 'white'\n"
+          "set output 'plots/{}.svg'\n{}\nunset multiplot\nset output\n",
+          w, h, name, body));
     else
-      chunks.push_back(fmt::format("reset\nset terminal pngcairo size {},{} noenhanced font 'Helvetica,10' background rgb 'white'\n"
-                          "set output 'plots/{}.png'\n{}\nunset multiplot\nset output\n",
-                          w, h, name, body));
+      chunks.push_back(
+          fmt::format("reset\nset terminal pngcairo size {},{} noenhanced font 'Helvetica,10' background rgb 'white'\n"
+                      "set output 'plots/{}.png'\n{}\nunset multiplot\nset output\n",
+                      w, h, name, body));
   }
 };
 
@@ -145,9 +147,10 @@ class StagedReport {
 
 /// A linked, lazily loaded figure of plot `p` (relative, without extension) with caption `cap`.
 inline void html_figure(std::string& h, const std::string& p, const std::string& ext, const std::string& cap, int w) {
-  h += fmt::format("<figure><a href=\"{0}{1}\"><img src=\"{0}{1}\" loading=\"lazy\" width=\"{3}\" alt=\"{2}\"></a>"
-                   "<figcaption>{2}</figcaption></figure>\n",
-                   html_escape(p), ext, html_escape(cap), w);
+  h += fmt::format(
+      "<figure><a href=\"{0}{1}\"><img src=\"{0}{1}\" loading=\"lazy\" width=\"{3}\" alt=\"{2}\"></a>"
+      "<figcaption>{2}</figcaption></figure>\n",
+      html_escape(p), ext, html_escape(cap), w);
 }
 
 /// The page head (title escaped, the report's inline CSS) and foot (version, time) of a report page.

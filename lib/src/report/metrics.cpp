@@ -13,15 +13,16 @@ namespace aerorom {
 std::string LoadMetrics::json() const {
   auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   return nlohmann::json{{"mean_error", mean_error},
-          {"amplitude_error_pct", opt(amplitude_error_pct)},
-          {"phase_error_deg", opt(phase_error_deg)},
-          {"nrmse_pct", opt(nrmse_pct)},
-          {"max_error", max_error},
-          {"cfd_mean", cfd_mean},
-          {"rom_mean", rom_mean},
-          {"cfd_peak_to_peak", cfd_p2p},
-          {"cfd_amplitude", opt(cfd_amplitude)},
-          {"rom_amplitude", opt(rom_amplitude)}}.dump();
+                        {"amplitude_error_pct", opt(amplitude_error_pct)},
+                        {"phase_error_deg", opt(phase_error_deg)},
+                        {"nrmse_pct", opt(nrmse_pct)},
+                        {"max_error", max_error},
+                        {"cfd_mean", cfd_mean},
+                        {"rom_mean", rom_mean},
+                        {"cfd_peak_to_peak", cfd_p2p},
+                        {"cfd_amplitude", opt(cfd_amplitude)},
+                        {"rom_amplitude", opt(rom_amplitude)}}
+      .dump();
 }
 
 LoadMetrics compare_signals(std::span<const double> t, std::span<const double> cfd, std::span<const double> rom,

@@ -54,8 +54,6 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // undamped over the record and started at rest (x = r / (1 - Phi) would be ill-conditioned).
 constexpr double kMinDecayPerPeriod = 1e-9;
 
-
-
 using report::gnuplot_label;
 using report::html_escape;
 using report::PlotScript;
@@ -66,7 +64,6 @@ void write_file(const fs::path& p, const std::string& text) { write_text_safely(
 std::string fnum(double v) { return fmt::format("{:.10g}", v); }
 std::string pnum(double v) { return std::isfinite(v) ? fmt::format("{:.7g}", v) : std::string("NaN"); }  // plot data
 
-
 bool is_delta_motion(MotionKind m) {
   return m == MotionKind::flap || m == MotionKind::microflap || m == MotionKind::D0 || m == MotionKind::D1;
 }
@@ -76,8 +73,6 @@ std::optional<std::size_t> find_node(const std::vector<double>& axis, double v) 
     if (std::abs(axis[i] - v) <= 1e-9 * std::max(1.0, std::abs(v))) return i;
   return std::nullopt;
 }
-
-
 
 }  // namespace
 
@@ -114,8 +109,9 @@ std::string ValidateReport::json() const {
       auto lj = nlohmann::json::parse(r.metrics[i].json());
       const bool qs = i < r.quasi_steady.size() && r.quasi_steady[i];
       lj["quasi_steady"] = qs ? nlohmann::json::parse(r.quasi_steady[i]->json()) : nlohmann::json(nullptr);
-      lj["rom_beats_quasi_steady"] =
-          qs && r.metrics[i].nrmse_pct && r.quasi_steady[i]->nrmse_pct ? nlohmann::json(!r.rom_loses(i)) : nlohmann::json(nullptr);
+      lj["rom_beats_quasi_steady"] = qs && r.metrics[i].nrmse_pct && r.quasi_steady[i]->nrmse_pct
+                                         ? nlohmann::json(!r.rom_loses(i))
+                                         : nlohmann::json(nullptr);
       loads_j[r.loads[i]] = lj;
     }
     runs_j.push_back({{"file", r.file},
@@ -140,30 +136,35 @@ std::string ValidateReport::json() const {
       };
       const auto& m = r.metrics[i];
       upd("max_abs_mean_error", std::abs(m.mean_error));
-      upd("max_abs_amplitude_error_pct", m.amplitude_error_pct ? std::optional<double>(std::abs(*m.amplitude_error_pct)) : std::nullopt);
-      upd("max_abs_phase_error_deg", m.phase_error_deg ? std::optional<double>(std::abs(*m.phase_error_deg)) : std::nullopt);
+      upd("max_abs_amplitude_error_pct",
+          m.amplitude_error_pct ? std::optional<double>(std::abs(*m.amplitude_error_pct)) : std::nullopt);
+      upd("max_abs_phase_error_deg",
+          m.phase_error_deg ? std::optional<double>(std::abs(*m.phase_error_deg)) : std::nullopt);
       upd("max_nrmse_pct", m.nrmse_pct);
       upd("max_error", m.max_error);
-      if (i < r.quasi_steady.size() && r.quasi_steady[i]) upd("max_quasi_steady_nrmse_pct", r.quasi_steady[i]->nrmse_pct);
+      if (i < r.quasi_steady.size() && r.quasi_steady[i])
+        upd("max_quasi_steady_nrmse_pct", r.quasi_steady[i]->nrmse_pct);
       if (!s.contains("rom_loses_to_quasi_steady")) s["rom_loses_to_quasi_steady"] = 0;
       if (r.rom_loses(i)) s["rom_loses_to_quasi_steady"] = s["rom_loses_to_quasi_steady"].get<int>() + 1;
     }
-  return nlohmann::json{{"format", "aerorom-validate/1"},
-          {"status", std::string(name(status))},
-          {"message", message},
-          {"warnings", warnings},
-          {"output_dir", output_dir},
-          {"runs", runs_j},
-          {"plots", plots},
-          {"summary",
-           {{"runs", runs.size()},
-            {"worst_nrmse_pct", worst_nrmse_pct},
-            {"worst_run", worst_run},
-            {"worst_load", worst_load},
-            {"rom_loses_to_quasi_steady", rom_loses},
-            {"per_load", per_load},
-            {"fit_within_2sigma", fit_sigma ? nlohmann::json(fit_sigma->within_2sigma()) : nlohmann::json(nullptr)},
-            {"fit_sigma_entries", fit_sigma ? fit_sigma->entries : 0}}}}.dump();
+  return nlohmann::json{
+      {"format", "aerorom-validate/1"},
+      {"status", std::string(name(status))},
+      {"message", message},
+      {"warnings", warnings},
+      {"output_dir", output_dir},
+      {"runs", runs_j},
+      {"plots", plots},
+      {"summary",
+       {{"runs", runs.size()},
+        {"worst_nrmse_pct", worst_nrmse_pct},
+        {"worst_run", worst_run},
+        {"worst_load", worst_load},
+        {"rom_loses_to_quasi_steady", rom_loses},
+        {"per_load", per_load},
+        {"fit_within_2sigma", fit_sigma ? nlohmann::json(fit_sigma->within_2sigma()) : nlohmann::json(nullptr)},
+        {"fit_sigma_entries", fit_sigma ? fit_sigma->entries : 0}}}}
+      .dump();
 }
 
 namespace {
@@ -175,10 +176,10 @@ struct RunSim {
   TimeHistory th;
   GeneralizedMotions g;
   const std::vector<double>* W0 = nullptr;
-  std::vector<Load> loads;                  // compared: recorded by the run and in the model
-  std::vector<std::vector<double>> rom_f;   // per loads[l], per sample
-  std::vector<std::vector<double>> qs_f;    // quasi-steady baseline per loads[l] (empty: polar lacks it)
-  double omega = 0;                         // rad/s; 0 without a fundamental
+  std::vector<Load> loads;                 // compared: recorded by the run and in the model
+  std::vector<std::vector<double>> rom_f;  // per loads[l], per sample
+  std::vector<std::vector<double>> qs_f;   // quasi-steady baseline per loads[l] (empty: polar lacks it)
+  double omega = 0;                        // rad/s; 0 without a fundamental
   std::size_t out_of_grid_samples = 0;
 };
 
@@ -189,7 +190,8 @@ struct RunSim {
 // + s_i(t)), so over the first period p: x(T) = Phi x(0) + r with diagonal Phi; two passes
 // (from x = 0 and x = 1) give r and Phi, and x(0) = r / (1 - Phi) is the periodic state.
 template <class Inputs>
-std::vector<double> periodic_start(SectionRom& rom, const std::vector<double>& time, double omega, const Inputs& inputs) {
+std::vector<double> periodic_start(SectionRom& rom, const std::vector<double>& time, double omega,
+                                   const Inputs& inputs) {
   std::vector<double> x0(rom.n_states(), 0.0);
   const std::size_t n = time.size();
   if (!(omega > 0) || x0.empty()) return x0;
@@ -229,7 +231,8 @@ void quasi_steady(RunSim& s, const Case& c, const ModelData& model, const ModelT
   s.qs_f.assign(s.loads.size(), {});
   for (std::size_t l = 0; l < s.loads.size(); ++l)
     if (idx[l]) s.qs_f[l].resize(n);
-  const bool has_delta = c.control_surface != ControlSurfaceType::none && model.control_surface != ControlSurfaceType::none && s.th.delta.size() == n;
+  const bool has_delta = c.control_surface != ControlSurfaceType::none &&
+                         model.control_surface != ControlSurfaceType::none && s.th.delta.size() == n;
   std::vector<double> fs(rm.static_count());
   for (std::size_t i = 0; i < n; ++i) {
     const double U = s.g.U[i];
@@ -315,7 +318,9 @@ RunReport compare_run(const CaseRun& run, const RunSim& s, const ValidateOptions
   w = last_cycles(s.th.time_s, omega > 0 ? 2 * std::numbers::pi / omega : 0, o.cycles, o.skip_fraction);
   rr.cycles_compared = w.cycles;
   const auto t = std::span<const double>(s.th.time_s).subspan(w.begin, w.end - w.begin);
-  const auto win = [&](const std::vector<double>& v) { return std::span<const double>(v).subspan(w.begin, w.end - w.begin); };
+  const auto win = [&](const std::vector<double>& v) {
+    return std::span<const double>(v).subspan(w.begin, w.end - w.begin);
+  };
   const double w_fund = omega > 0 && w.cycles > 0 ? omega : 0;
   // steady runs: the CFD only moves by noise, percentages of it are meaningless
   const double min_p2p = run.motion == MotionKind::steady ? HUGE_VAL : 1e-9;
@@ -342,7 +347,8 @@ void add_run_plots(std::size_t ir, const CaseRun& run, const Case& c, const RunS
   const bool dmot = is_delta_motion(run.motion);
   const bool plunge = run.motion == MotionKind::plunge;
   const std::string xl = dmot ? (c.control_surface == ControlSurfaceType::plain_flap ? "delta (deg)" : "delta (h/c)")
-                              : plunge ? "effective alpha W0/U (deg)" : "alpha (deg)";
+                         : plunge ? "effective alpha W0/U (deg)"
+                                  : "alpha (deg)";
   std::string d = "# t_s alpha_deg x";
   for (auto l : loads) d += fmt::format(" cfd_{0} rom_{0} quasi_steady_{0}", name(l));
   d += '\n';
@@ -364,10 +370,10 @@ void add_run_plots(std::size_t ir, const CaseRun& run, const Case& c, const RunS
   for (std::size_t l = 0; l < loads.size(); ++l) {
     const bool qs = l < s.qs_f.size() && !s.qs_f[l].empty();
     const auto curves = [&](int xcol, bool key) {
-      std::string p = fmt::format("plot '{0}' using {1}:{2} with lines lw 2 lc rgb '#1f77b4' {3}, '{0}' using {1}:{4} "
-                                  "with lines lw 2 dt 2 lc rgb '#d62728' {5}",
-                                  dat, xcol, 4 + 3 * l, key ? "title 'CFD'" : "notitle", 5 + 3 * l,
-                                  key ? "title 'ROM'" : "notitle");
+      std::string p = fmt::format(
+          "plot '{0}' using {1}:{2} with lines lw 2 lc rgb '#1f77b4' {3}, '{0}' using {1}:{4} "
+          "with lines lw 2 dt 2 lc rgb '#d62728' {5}",
+          dat, xcol, 4 + 3 * l, key ? "title 'CFD'" : "notitle", 5 + 3 * l, key ? "title 'ROM'" : "notitle");
       if (qs)
         p += fmt::format(", '{}' using {}:{} with lines lw 1.5 dt 3 lc rgb '#2ca02c' {}", dat, xcol, 6 + 3 * l,
                          key ? "title 'quasi-steady'" : "notitle");
@@ -395,7 +401,8 @@ struct PointError {
     double e = 0;
     if (!have) return e;
     for (std::size_t l = 0; l < model.max_rel_error.shape[2]; ++l)
-      for (std::size_t mo = 0; mo < model.max_rel_error.shape[3]; ++mo) e = std::max(e, model.max_rel_error(i, a, l, mo));
+      for (std::size_t mo = 0; mo < model.max_rel_error.shape[3]; ++mo)
+        e = std::max(e, model.max_rel_error(i, a, l, mo));
     return e;
   }
 };
@@ -413,7 +420,10 @@ std::vector<std::pair<std::size_t, std::size_t>> bode_grid_points(const ModelDat
     std::size_t bi = 0, ba = 0;
     for (std::size_t i = 0; i < nM; ++i)
       for (std::size_t a = 0; a < nA; ++a)
-        if (point_err(i, a) > point_err(bi, ba)) { bi = i; ba = a; }
+        if (point_err(i, a) > point_err(bi, ba)) {
+          bi = i;
+          ba = a;
+        }
     add(bi, ba);
   }
   add(nM / 2, nA / 2);
@@ -439,7 +449,10 @@ bool write_bode_data(const ModelData& model, std::size_t sM, std::size_t sA, std
     dd += fnum(sp.k[ik]);
     for (std::size_t W = 0; W < model.motions.size(); ++W) {
       const auto sw = std::find(sp.motions.begin(), sp.motions.end(), model.motions[W]);
-      if (sw == sp.motions.end()) { dd += " NaN NaN"; continue; }
+      if (sw == sp.motions.end()) {
+        dd += " NaN NaN";
+        continue;
+      }
       const cplx q = sp.Q(sM, sA, ik, SL, std::size_t(sw - sp.motions.begin()));
       dd += ' ' + fnum(std::abs(q)) + ' ' + fnum(std::arg(q) / kDeg);
     }
@@ -531,16 +544,17 @@ void add_error_map(const ModelData& model, const PointError& point_err, const fs
       "set autoscale xfix\nset autoscale yfix\nset format cb '%.1e'\n";
   if (emin > 0 && emax > 10 * emin) body += "set logscale cb\n";
   if (nM >= 2 && nA >= 2)
-    body += "set view map\nset pm3d map interpolate 1,1\nsplot 'data/error_map.dat' using 1:2:3 with pm3d notitle, "
-            "'data/error_map.dat' using 1:2:3 with points pt 5 ps 0.6 lc rgb 'black' nogrid notitle\n";
-  else
-    body += "plot 'data/error_map.dat' using 1:2:3 with points pt 5 ps 4 palette notitle\n";
+    body +=
+        "set view map\nset pm3d map interpolate 1,1\nsplot 'data/error_map.dat' using 1:2:3 with pm3d notitle, "
+        "'data/error_map.dat' using 1:2:3 with points pt 5 ps 0.6 lc rgb 'black' nogrid notitle\n";
+  else body += "plot 'data/error_map.dat' using 1:2:3 with points pt 5 ps 4 palette notitle\n";
   ps.add("error_map", 800, 560, body);
   global_plots.push_back("plots/error_map");
 }
 
 // Status, warnings and message from the metrics.
-void set_status(ValidateReport& rep, const ModelData& model, const Case& c, const ValidateOptions& o, const fs::path& out) {
+void set_status(ValidateReport& rep, const ModelData& model, const Case& c, const ValidateOptions& o,
+                const fs::path& out) {
   std::size_t over = 0, oog = 0;
   std::string lose_example;
   rep.rom_loses = 0;
@@ -559,18 +573,21 @@ void set_status(ValidateReport& rep, const ModelData& model, const Case& c, cons
   if (c.chord_m > 0 && model.chord_m > 0 && std::abs(c.chord_m - model.chord_m) > 1e-6 * model.chord_m)
     rep.warnings.push_back(fmt::format(
         "the case chord ({:g} m) differs from the model's chord ({:g} m): the ROM's reduced time and frequencies "
-        "use the model's semichord, so the errors include that mismatch; validate with the chord the model was built for",
+        "use the model's semichord, so the errors include that mismatch; validate with the chord the model was built "
+        "for",
         c.chord_m, model.chord_m));
   const double a_rom = o.rom.speed_of_sound_mps > 0 ? o.rom.speed_of_sound_mps : model.speed_of_sound_mps;
   if (c.speed_of_sound_mps > 0 && a_rom > 0 && std::abs(c.speed_of_sound_mps - a_rom) > 1e-6 * a_rom)
-    rep.warnings.push_back(fmt::format("the case speed of sound ({:g} m/s) differs from the ROM's ({:g} m/s): the ROM "
-                                       "sees other Mach numbers than the CFD ran at",
-                                       c.speed_of_sound_mps, a_rom));
+    rep.warnings.push_back(
+        fmt::format("the case speed of sound ({:g} m/s) differs from the ROM's ({:g} m/s): the ROM "
+                    "sees other Mach numbers than the CFD ran at",
+                    c.speed_of_sound_mps, a_rom));
   if (over) rep.warnings.push_back(fmt::format("{} load(s) above {:g} % NRMSE", over, o.warn_nrmse_pct));
   if (rep.rom_loses)
-    rep.warnings.push_back(fmt::format("the ROM is worse than the quasi-steady baseline (static polar at the "
-                                       "instantaneous angle) on {} run load(s), e.g. {}",
-                                       rep.rom_loses, lose_example));
+    rep.warnings.push_back(
+        fmt::format("the ROM is worse than the quasi-steady baseline (static polar at the "
+                    "instantaneous angle) on {} run load(s), e.g. {}",
+                    rep.rom_loses, lose_example));
   if (oog) rep.warnings.push_back(fmt::format("{} run(s) left the model grid (clamped)", oog));
   rep.status = rep.warnings.empty() ? Status::ok : Status::warning;
   std::string w;
@@ -600,10 +617,12 @@ constexpr const char* kCss =
     "table.map td{min-width:2.6em}table.map td a{color:#000;text-decoration:none}td.lose{outline:2px solid #7a0000;"
     "outline-offset:-2px}\n#metrics th{cursor:pointer}#metrics th[data-dir=asc]::after{content:' \\25B2'}"
     "#metrics th[data-dir=desc]::after{content:' \\25BC'}\n"
-    "figure{display:inline-block;margin:0.4em;vertical-align:top}img{max-width:100%;height:auto;border:1px solid #ddd}\n"
+    "figure{display:inline-block;margin:0.4em;vertical-align:top}img{max-width:100%;height:auto;border:1px solid "
+    "#ddd}\n"
     "#summary{background:#f6f6f6;border:1px solid #ccc;padding:0.5em 1em}#summary p{margin:0.3em 0}"
     "#summary ul{margin:0.2em 0}.maps{display:flex;flex-wrap:wrap;gap:0 2em}\n"
-    ".spark svg{border:1px solid #ddd;margin:2px;font-size:10px}\n.ok{color:#176317}.warning{color:#a05a00}nav a{margin-right:1em}\n";
+    ".spark svg{border:1px solid #ddd;margin:2px;font-size:10px}\n.ok{color:#176317}.warning{color:#a05a00}nav "
+    "a{margin-right:1em}\n";
 
 // Filter (every word must occur in the row) and sort (click a header; numbers by data-v) of #metrics.
 constexpr const char* kTableJs = R"JS(
@@ -662,9 +681,10 @@ using report::html_figure;
 void html_summary(std::string& h, const ModelData& model, const Case& c, const ValidateReport& rep) {
   h += "<div id=\"summary\">\n";
   h += fmt::format("<h1>Validation: {} ({})</h1>\n", html_escape(c.name), html_escape(c.airfoil));
-  h += fmt::format("<p>Status: <b class=\"{0}\">{0}</b> &mdash; {1} runs, model {2} Mach &times; {3} alpha, {4} "
-                   "poles; metrics over the last whole cycles, in % of the CFD peak-to-peak.</p>\n",
-                   name(rep.status), rep.runs.size(), model.mach.size(), model.alpha_deg.size(), model.n_poles);
+  h += fmt::format(
+      "<p>Status: <b class=\"{0}\">{0}</b> &mdash; {1} runs, model {2} Mach &times; {3} alpha, {4} "
+      "poles; metrics over the last whole cycles, in % of the CFD peak-to-peak.</p>\n",
+      name(rep.status), rep.runs.size(), model.mach.size(), model.alpha_deg.size(), model.n_poles);
   if (!rep.warnings.empty()) {
     h += "<ul>\n";
     for (const auto& w : rep.warnings) h += fmt::format("<li class=\"warning\">{}</li>\n", html_escape(w));
@@ -686,20 +706,25 @@ void html_summary(std::string& h, const ModelData& model, const Case& c, const V
         if (r.loads[i] != ln || !r.metrics[i].nrmse_pct) continue;
         const double e = *r.metrics[i].nrmse_pct;
         v.push_back(e);
-        if (e > wv) { wv = e; worst = ir; }
+        if (e > wv) {
+          wv = e;
+          worst = ir;
+        }
         if (r.quasi_steady[i] && r.quasi_steady[i]->nrmse_pct) ++compared;
         if (r.rom_loses(i)) ++loses;
       }
     }
     if (v.empty()) {
-      h += fmt::format("<tr><td class=\"l\">{}</td><td>0</td><td>&ndash;</td><td>&ndash;</td><td></td><td></td></tr>\n", ln);
+      h += fmt::format("<tr><td class=\"l\">{}</td><td>0</td><td>&ndash;</td><td>&ndash;</td><td></td><td></td></tr>\n",
+                       ln);
       continue;
     }
     std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
-    h += fmt::format("<tr{}><td class=\"l\">{}</td><td>{}</td><td>{:.3g}</td><td>{:.3g}</td><td class=\"l\"><a "
-                     "href=\"runs.html#{}\">{}</a></td><td>{} of {}</td></tr>\n",
-                     loses ? " class=\"warn\"" : "", ln, v.size(), v[v.size() / 2], wv, run_anchor(worst),
-                     html_escape(rep.runs[worst].file), loses, compared);
+    h += fmt::format(
+        "<tr{}><td class=\"l\">{}</td><td>{}</td><td>{:.3g}</td><td>{:.3g}</td><td class=\"l\"><a "
+        "href=\"runs.html#{}\">{}</a></td><td>{} of {}</td></tr>\n",
+        loses ? " class=\"warn\"" : "", ln, v.size(), v[v.size() / 2], wv, run_anchor(worst),
+        html_escape(rep.runs[worst].file), loses, compared);
   }
   h += "</table>\n<nav><a href=\"#maps\">error maps</a><a href=\"#worst\">worst runs</a><a href=\"#fit\">fit "
        "error</a><a href=\"#table\">all metrics</a><a href=\"runs.html\">every run</a><a "
@@ -744,13 +769,20 @@ void html_map(std::string& h, const ValidateReport& rep, const std::string& moti
             const auto& m = r.metrics[i];
             const auto x = metric == 0 ? m.nrmse_pct : metric == 1 ? m.amplitude_error_pct : m.phase_error_deg;
             lose = lose || r.rom_loses(i);
-            if (x && (!v || std::abs(*x) > std::abs(*v))) { v = x; at = ir; }
+            if (x && (!v || std::abs(*x) > std::abs(*v))) {
+              v = x;
+              at = ir;
+            }
           }
         }
-        if (!v) { h += "<td></td>"; continue; }
+        if (!v) {
+          h += "<td></td>";
+          continue;
+        }
         const double f = std::min(1.0, std::abs(*v) / scale);
-        h += fmt::format("<td style=\"background:hsl({:.0f},75%,78%)\"{}><a href=\"runs.html#{}\" title=\"{}\">{:.2g}</a></td>",
-                         120 * (1 - f), lose ? " class=\"lose\"" : "", run_anchor(at), html_escape(rep.runs[at].file), *v);
+        h += fmt::format(
+            "<td style=\"background:hsl({:.0f},75%,78%)\"{}><a href=\"runs.html#{}\" title=\"{}\">{:.2g}</a></td>",
+            120 * (1 - f), lose ? " class=\"lose\"" : "", run_anchor(at), html_escape(rep.runs[at].file), *v);
       }
       h += "</tr>\n";
     }
@@ -764,11 +796,12 @@ void html_maps(std::string& h, const ValidateReport& rep, const ValidateOptions&
     if (r.motion != "steady" && r.worst_nrmse_pct() &&
         std::find(motions.begin(), motions.end(), r.motion) == motions.end())
       motions.push_back(r.motion);
-  h += fmt::format("<h2 id=\"maps\">Error maps over (Mach, alpha)</h2>\n<p>Worst value over the runs at each "
-                   "condition (e.g. over k); green 0, red from {0:g} % (NRMSE, amplitude) or {1:g} deg (phase). "
-                   "An outlined cell holds a run where the ROM is worse than the quasi-steady baseline. Click a "
-                   "cell for its run.</p>\n",
-                   o.warn_nrmse_pct, kPhaseScaleDeg);
+  h += fmt::format(
+      "<h2 id=\"maps\">Error maps over (Mach, alpha)</h2>\n<p>Worst value over the runs at each "
+      "condition (e.g. over k); green 0, red from {0:g} % (NRMSE, amplitude) or {1:g} deg (phase). "
+      "An outlined cell holds a run where the ROM is worse than the quasi-steady baseline. Click a "
+      "cell for its run.</p>\n",
+      o.warn_nrmse_pct, kPhaseScaleDeg);
   if (motions.empty()) h += "<p>No run with a moving load.</p>\n";
   h += "<div class=\"maps\">\n";
   for (const auto& m : motions) {
@@ -798,10 +831,11 @@ std::string svg_sparklines(const RunSim& s, const Window& w) {
     for (const auto* c : curves)
       for (std::size_t i = w.begin; c && i < w.end; ++i) lo = std::min(lo, (*c)[i]), hi = std::max(hi, (*c)[i]);
     if (!(hi > lo)) hi = lo + 1e-12;
-    out += fmt::format("<svg width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" role=\"img\"><title>{2}: CFD (blue), "
-                       "ROM (red), quasi-steady (green) over the compared window</title><text x=\"2\" y=\"11\">{2} "
-                       "{3:.4g}..{4:.4g}</text>",
-                       kW, kH, name(s.loads[l]), lo, hi);
+    out += fmt::format(
+        "<svg width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" role=\"img\"><title>{2}: CFD (blue), "
+        "ROM (red), quasi-steady (green) over the compared window</title><text x=\"2\" y=\"11\">{2} "
+        "{3:.4g}..{4:.4g}</text>",
+        kW, kH, name(s.loads[l]), lo, hi);
     static const char* style[] = {"stroke:#1f77b4;stroke-width:1.5", "stroke:#d62728;stroke-dasharray:4 2",
                                   "stroke:#2ca02c;stroke-dasharray:1 2"};
     for (std::size_t k = 0; k < curves.size(); ++k) {
@@ -825,17 +859,18 @@ void html_load_rows(std::string& h, const RunReport& r) {
   for (std::size_t i = 0; i < r.loads.size(); ++i) {
     const auto& m = r.metrics[i];
     const auto& q = r.quasi_steady[i];
-    h += fmt::format("<tr{}><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3e}</td><td>{:.3e}</td>"
-                     "<td>{}</td><td>{}</td></tr>\n",
-                     r.rom_loses(i) ? " class=\"warn\"" : "", r.loads[i], opt_num(m.nrmse_pct, "{:.3f}"),
-                     opt_num(m.amplitude_error_pct, "{:.3f}"), opt_num(m.phase_error_deg, "{:.3f}"), m.mean_error,
-                     m.max_error, q ? opt_num(q->nrmse_pct, "{:.3f}") : "&ndash;",
-                     q ? opt_num(q->phase_error_deg, "{:.3f}") : "&ndash;");
+    h += fmt::format(
+        "<tr{}><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3e}</td><td>{:.3e}</td>"
+        "<td>{}</td><td>{}</td></tr>\n",
+        r.rom_loses(i) ? " class=\"warn\"" : "", r.loads[i], opt_num(m.nrmse_pct, "{:.3f}"),
+        opt_num(m.amplitude_error_pct, "{:.3f}"), opt_num(m.phase_error_deg, "{:.3f}"), m.mean_error, m.max_error,
+        q ? opt_num(q->nrmse_pct, "{:.3f}") : "&ndash;", q ? opt_num(q->phase_error_deg, "{:.3f}") : "&ndash;");
   }
   h += "</table>\n";
 }
 
-void html_worst(std::string& h, const ValidateReport& rep, const std::vector<std::size_t>& order, const std::string& ext) {
+void html_worst(std::string& h, const ValidateReport& rep, const std::vector<std::size_t>& order,
+                const std::string& ext) {
   constexpr std::size_t kWorst = 20;
   h += "<h2 id=\"worst\">The worst runs (largest NRMSE first)</h2>\n";
   std::size_t shown = 0;
@@ -843,7 +878,8 @@ void html_worst(std::string& h, const ValidateReport& rep, const std::vector<std
     const auto& r = rep.runs[ir];
     if (shown == kWorst || !r.worst_nrmse_pct()) break;
     ++shown;
-    h += fmt::format("<h3><a href=\"runs.html#{}\">{}. {}</a></h3>\n", run_anchor(ir), shown, html_escape(run_title(r)));
+    h += fmt::format("<h3><a href=\"runs.html#{}\">{}. {}</a></h3>\n", run_anchor(ir), shown,
+                     html_escape(run_title(r)));
     html_load_rows(h, r);
     for (const auto& p : r.plots) html_figure(h, p, ext, run_title(r), 1000);
   }
@@ -864,15 +900,17 @@ void html_metrics_table(std::string& h, const ValidateReport& rep, const Validat
       const auto qs = r.quasi_steady[i] ? r.quasi_steady[i]->nrmse_pct : std::nullopt;
       const bool warn = (m.nrmse_pct && *m.nrmse_pct > o.warn_nrmse_pct) || r.rom_loses(i);
       h += fmt::format(
-          "<tr{}><td class=\"l\"><a href=\"runs.html#{}\">{}</a></td><td class=\"l\">{}</td><td data-v=\"{:g}\">{:g}</td>"
+          "<tr{}><td class=\"l\"><a href=\"runs.html#{}\">{}</a></td><td class=\"l\">{}</td><td "
+          "data-v=\"{:g}\">{:g}</td>"
           "<td data-v=\"{:g}\">{:g}</td><td data-v=\"{}\">{}</td><td data-v=\"{}\">{}</td><td class=\"l\">{}</td>"
           "<td data-v=\"{:.6g}\">{:.3e}</td><td data-v=\"{}\">{}</td><td data-v=\"{}\">{}</td><td data-v=\"{}\">{}</td>"
           "<td data-v=\"{}\">{}</td><td data-v=\"{:.6g}\">{:.3e}</td></tr>\n",
           warn ? " class=\"warn\"" : "", run_anchor(ir), html_escape(r.file), r.motion, r.mach, r.mach, r.alpha_deg,
           r.alpha_deg, data_v(r.k), r.k ? fmt::format("{:g}", *r.k) : "&ndash;", r.cycles_compared, r.cycles_compared,
-          r.loads[i], m.mean_error, m.mean_error, data_v(m.amplitude_error_pct), opt_num(m.amplitude_error_pct, "{:.3f}"),
-          data_v(m.phase_error_deg), opt_num(m.phase_error_deg, "{:.3f}"), data_v(m.nrmse_pct),
-          opt_num(m.nrmse_pct, "{:.3f}"), data_v(qs), opt_num(qs, "{:.3f}"), m.max_error, m.max_error);
+          r.loads[i], m.mean_error, m.mean_error, data_v(m.amplitude_error_pct),
+          opt_num(m.amplitude_error_pct, "{:.3f}"), data_v(m.phase_error_deg), opt_num(m.phase_error_deg, "{:.3f}"),
+          data_v(m.nrmse_pct), opt_num(m.nrmse_pct, "{:.3f}"), data_v(qs), opt_num(qs, "{:.3f}"), m.max_error,
+          m.max_error);
     }
   }
   h += "</tbody></table>\n";
@@ -880,11 +918,12 @@ void html_metrics_table(std::string& h, const ValidateReport& rep, const Validat
 
 void html_fit_sigma(std::string& h, const ModelData& model, const SigmaErrorMap& z) {
   // the same error in units of the data's own uncertainty: noise-limited fits stay near 2
-  h += fmt::format("<p>{:.1f} % of the {} fitted entries (k &gt; 0) are within 2 sigma of the data{}. Largest "
-                   "|Q~ - Q| / sigma per grid point (green up to 2, red from 10):</p>\n<table class=\"map\"><tr><th>M "
-                   "\\ alpha</th>",
-                   100 * z.within_2sigma(), z.entries,
-                   z.within_2sigma() < 0.9 ? " (below 90 %: the model, not the data noise, limits the fit)" : "");
+  h += fmt::format(
+      "<p>{:.1f} % of the {} fitted entries (k &gt; 0) are within 2 sigma of the data{}. Largest "
+      "|Q~ - Q| / sigma per grid point (green up to 2, red from 10):</p>\n<table class=\"map\"><tr><th>M "
+      "\\ alpha</th>",
+      100 * z.within_2sigma(), z.entries,
+      z.within_2sigma() < 0.9 ? " (below 90 %: the model, not the data noise, limits the fit)" : "");
   for (double a : model.alpha_deg) h += fmt::format("<th>{:g}</th>", a);
   h += "</tr>\n";
   for (std::size_t i = 0; i < model.mach.size(); ++i) {
@@ -902,9 +941,10 @@ void html_fit_sigma(std::string& h, const ModelData& model, const SigmaErrorMap&
 }  // namespace
 
 std::string report::html_head(const std::string& title) {
-  return fmt::format("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" "
-                     "content=\"width=device-width\">\n<title>{}</title>\n<style>\n{}</style>\n</head>\n<body>\n",
-                     html_escape(title), kCss);
+  return fmt::format(
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" "
+      "content=\"width=device-width\">\n<title>{}</title>\n<style>\n{}</style>\n</head>\n<body>\n",
+      html_escape(title), kCss);
 }
 std::string report::html_foot() {
   const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -915,7 +955,6 @@ std::string report::html_foot() {
 namespace {
 using report::html_foot;
 using report::html_head;
-
 
 // index.html: self-contained (inline CSS and JS, relative image paths, images loaded lazily).
 std::string html_index(const ModelData& model, const Case& c, const ValidateReport& rep, const ValidateOptions& o,
@@ -946,18 +985,20 @@ std::string html_index(const ModelData& model, const Case& c, const ValidateRepo
 std::string html_runs(const Case& c, const ValidateReport& rep, const ValidateOptions& o, const std::string& ext,
                       const std::vector<std::string>& sparks) {
   std::string h = html_head("aerorom validation runs: " + c.name);
-  h += fmt::format("<h1>Every run: {}</h1>\n<p><a href=\"index.html\">summary</a> &mdash; quasi-steady: the static "
-                   "polar at the instantaneous effective angle W0/U and deflection.{}</p>\n",
-                   html_escape(c.name),
-                   o.plots ? fmt::format(" Plots are drawn for the {} runs with the largest NRMSE.",
-                                         o.plot_runs < 0 ? std::string("all") : std::to_string(o.plot_runs))
-                           : std::string());
+  h += fmt::format(
+      "<h1>Every run: {}</h1>\n<p><a href=\"index.html\">summary</a> &mdash; quasi-steady: the static "
+      "polar at the instantaneous effective angle W0/U and deflection.{}</p>\n",
+      html_escape(c.name),
+      o.plots ? fmt::format(" Plots are drawn for the {} runs with the largest NRMSE.",
+                            o.plot_runs < 0 ? std::string("all") : std::to_string(o.plot_runs))
+              : std::string());
   for (std::size_t ir = 0; ir < rep.runs.size(); ++ir) {
     const auto& r = rep.runs[ir];
     h += fmt::format("<h3 id=\"{}\">{}</h3>\n<p>{} samples, {} cycles compared{}</p>\n", run_anchor(ir),
                      html_escape(run_title(r)), r.samples, r.cycles_compared,
-                     r.out_of_grid_samples ? fmt::format(", {} samples outside the model grid (clamped)", r.out_of_grid_samples)
-                                           : std::string());
+                     r.out_of_grid_samples
+                         ? fmt::format(", {} samples outside the model grid (clamped)", r.out_of_grid_samples)
+                         : std::string());
     html_load_rows(h, r);
     if (ir < sparks.size()) h += sparks[ir];
     for (const auto& p : r.plots) html_figure(h, p, ext, run_title(r), 1000);
@@ -1031,11 +1072,11 @@ ValidateReport validate(const ModelData& model, const Case& c, const ValidateOpt
     const std::size_t parts = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 4);
     const std::vector<std::string> scripts = ps.write(out, parts);
     std::vector<std::string> logs;
-    for (const auto& sc : scripts) logs.push_back((fs::absolute(out) / fs::path(sc).replace_extension(".log")).string());
+    for (const auto& sc : scripts)
+      logs.push_back((fs::absolute(out) / fs::path(sc).replace_extension(".log")).string());
     run_gnuplot_all(gnuplot, fs::absolute(out).string(), scripts, logs);
     for (const auto& p : rep.plots)
-      if (!fs::exists(out / (p + ps.ext())))
-        throw Error(fmt::format("gnuplot did not write {}{}", p, ps.ext()));
+      if (!fs::exists(out / (p + ps.ext()))) throw Error(fmt::format("gnuplot did not write {}{}", p, ps.ext()));
   }
 
   set_status(rep, model, c, o, fs::path(o.output_dir));

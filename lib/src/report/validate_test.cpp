@@ -268,13 +268,15 @@ TEST(ReportValidate, RomMatchesExactResponseAndWritesReport) {
   const std::string runs_html((std::istreambuf_iterator<char>(rf)), std::istreambuf_iterator<char>());
   for (int i = 0; i < 4; ++i) EXPECT_NE(runs_html.find(fmt::format("id=\"run-{:03d}\"", i)), std::string::npos) << i;
   std::size_t polylines = 0;  // every run's picture: CFD, ROM and quasi-steady per load
-  for (auto at = runs_html.find("<polyline"); at != std::string::npos; at = runs_html.find("<polyline", at + 1)) ++polylines;
+  for (auto at = runs_html.find("<polyline"); at != std::string::npos; at = runs_html.find("<polyline", at + 1))
+    ++polylines;
   EXPECT_EQ(polylines, 4u * 3u * 3u);
   // the fit error in data sigmas: the stored spectra are the model's exact Q (sigma 1e-4)
   ASSERT_TRUE(r.fit_sigma.has_value());
   EXPECT_EQ(j["summary"]["fit_sigma_entries"], 3 * 4 * 3 * 3 * 2);  // points x k > 0 x loads x motions
   EXPECT_DOUBLE_EQ(j["summary"]["fit_within_2sigma"].get<double>(), 1.0);
-  EXPECT_NE(html.find("100.0 % of the 216 fitted entries (k &gt; 0) are within 2 sigma of the data."), std::string::npos);
+  EXPECT_NE(html.find("100.0 % of the 216 fitted entries (k &gt; 0) are within 2 sigma of the data."),
+            std::string::npos);
   if (!std::getenv("AEROROM_KEEP_TEST_REPORT")) fs::remove_all(dir);
 }
 
@@ -303,8 +305,8 @@ TEST(ReportValidate, SlowPoleStartsPeriodic) {
   // Started at rest the mean error would be ~ kA a_l |alpha(0) - mean| e^{-gamma s} ~ 1 % of the
   // peak-to-peak (measured before the periodic start: 0.5 % .. 3 %); the periodic start leaves
   // the O((omega dt)^2) stepping error only (as in RomMatchesExactResponseAndWritesReport).
-  constexpr double kPctTol = 0.01;       // NRMSE, % of peak-to-peak
-  constexpr double kMeanTol = 1e-4;      // mean error, fraction of peak-to-peak
+  constexpr double kPctTol = 0.01;   // NRMSE, % of peak-to-peak
+  constexpr double kMeanTol = 1e-4;  // mean error, fraction of peak-to-peak
   for (std::size_t l = 0; l < 3; ++l) {
     const auto& m = r.runs[0].metrics[l];
     ASSERT_TRUE(m.nrmse_pct);
@@ -318,9 +320,14 @@ TEST(ReportValidate, SlowPoleStartsPeriodic) {
 Case pitch_case(const fs::path& dir, const std::string& file, double chord = kChord) {
   fs::create_directories(dir / "runs");
   write_pitch_run(dir / "runs" / file, 0.5, 2.0, 0.1, {{1, 1.0}}, 4, 200);
-  nlohmann::json j = {{"format", "aerorom-case/1"}, {"name", "validate-case"}, {"airfoil", "flat"},
-                      {"chord_m", chord}, {"speed_of_sound_mps", kSound}, {"loads", {"cl", "cm", "cd"}},
-                      {"runs", {{{"file", "runs/" + file}, {"mach", 0.5}, {"alpha_deg", 2}, {"k", 0.1}, {"motion", "pitch"}}}}};
+  nlohmann::json j = {
+      {"format", "aerorom-case/1"},
+      {"name", "validate-case"},
+      {"airfoil", "flat"},
+      {"chord_m", chord},
+      {"speed_of_sound_mps", kSound},
+      {"loads", {"cl", "cm", "cd"}},
+      {"runs", {{{"file", "runs/" + file}, {"mach", 0.5}, {"alpha_deg", 2}, {"k", 0.1}, {"motion", "pitch"}}}}};
   std::ofstream(dir / "case.json") << j.dump();
   return load_case((dir / "case.json").string());
 }
@@ -377,7 +384,8 @@ TEST(ReportValidate, FailureKeepsPreviousReport) {
   const std::string index = slurp(dir / "report/index.html"), metrics = slurp(dir / "report/metrics.json");
   ASSERT_TRUE(fs::exists(dir / "report/plots/run_000.png"));
   std::ofstream(dir / "report/notes.txt") << "the user's own file\n";
-  std::ofstream(dir / "runs/pitch.csv") << "time_s, alpha_deg, plunge_c, cl, cm, cd\n0, 1, 0, x, 0, 0\n";  // now unreadable
+  std::ofstream(dir / "runs/pitch.csv")
+      << "time_s, alpha_deg, plunge_c, cl, cm, cd\n0, 1, 0, x, 0, 0\n";  // now unreadable
   EXPECT_THROW(validate(make_model(), c, o, nullptr), Error);
   EXPECT_EQ(slurp(dir / "report/index.html"), index);
   EXPECT_EQ(slurp(dir / "report/metrics.json"), metrics);

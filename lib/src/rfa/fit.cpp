@@ -36,10 +36,14 @@ constexpr double kExtrapolationWarn = 3.0;
 }  // namespace
 
 void FitOptions::validate() const {
-  auto bad = [](const std::string& field, const std::string& problem) { throw Error("fit options: " + field + ": " + problem); };
+  auto bad = [](const std::string& field, const std::string& problem) {
+    throw Error("fit options: " + field + ": " + problem);
+  };
   if (pole_list.empty() && target_error <= 0 && target_within_2sigma <= 0 && (n_poles < 0 || n_poles > 30))
-    bad("n_poles", fmt::format("must be in 1..30, or 0 for the default {} capped to the data (got {})", kDefaultPoles, n_poles));
-  if (!pole_list.empty() && target_error > 0) bad("pole_list", "cannot be combined with target_error (automatic order)");
+    bad("n_poles",
+        fmt::format("must be in 1..30, or 0 for the default {} capped to the data (got {})", kDefaultPoles, n_poles));
+  if (!pole_list.empty() && target_error > 0)
+    bad("pole_list", "cannot be combined with target_error (automatic order)");
   if (!(target_error >= 0) || !std::isfinite(target_error)) bad("target_error", "must be a finite number >= 0");
   if (!(target_within_2sigma >= 0 && target_within_2sigma <= 1))
     bad("target_within_2sigma", fmt::format("must be a share in [0, 1], e.g. 0.95 (got {:g})", target_within_2sigma));
@@ -54,38 +58,56 @@ void FitOptions::validate() const {
     bad("gamma_min/gamma_max", fmt::format("need gamma_min < gamma_max (got {:g}, {:g})", gamma_min, gamma_max));
   if (!(min_pole_ratio > 1)) bad("min_pole_ratio", "must be > 1");
   if (!(merge_pole_ratio == 0 || (merge_pole_ratio >= 1 && std::isfinite(merge_pole_ratio))))
-    bad("merge_pole_ratio", fmt::format("must be 0 (automatic, 1.1 x min_pole_ratio), 1 (never merge) or a finite ratio > 1 "
-                                        "(got {:g})",
-                                        merge_pole_ratio));
+    bad("merge_pole_ratio",
+        fmt::format("must be 0 (automatic, 1.1 x min_pole_ratio), 1 (never merge) or a finite ratio > 1 "
+                    "(got {:g})",
+                    merge_pole_ratio));
   if (!(merge_cost_factor >= 1) || !std::isfinite(merge_cost_factor))
     bad("merge_cost_factor", fmt::format("must be a finite factor >= 1 (got {:g})", merge_cost_factor));
   if (!(restart_cost_factor >= 1) || !std::isfinite(restart_cost_factor))
-    bad("restart_cost_factor", fmt::format("must be a finite factor >= 1, 1 = the lowest cost only (got {:g})",
-                                           restart_cost_factor));
+    bad("restart_cost_factor",
+        fmt::format("must be a finite factor >= 1, 1 = the lowest cost only (got {:g})", restart_cost_factor));
   if (!(noise_fraction >= 0 && noise_fraction < 1))
-    bad("noise_fraction", fmt::format("must be in [0, 1): a fraction of the entry scale, 0 = scale weights only (got {:g})",
-                                      noise_fraction));
+    bad("noise_fraction",
+        fmt::format("must be in [0, 1): a fraction of the entry scale, 0 = scale weights only (got {:g})",
+                    noise_fraction));
   for (double g : pole_list)
     if (!(g > 0) || !std::isfinite(g)) bad("pole_list", fmt::format("poles must be finite and > 0 (got {:g})", g));
   for (double k : constrain_k)
-    if (!(k > 0)) bad("constrain_k", fmt::format("constraint frequencies must be > 0 (k = 0 is always imposed); got {:g}", k));
+    if (!(k > 0))
+      bad("constrain_k", fmt::format("constraint frequencies must be > 0 (k = 0 is always imposed); got {:g}", k));
   if (max_iterations < 0) bad("max_iterations", "must be >= 0");
   if (threads < 1) bad("threads", "must be >= 1");
 }
 
 std::string FitOptions::json() const {
-  return nlohmann::json{{"n_poles", n_poles}, {"pole_list", pole_list},
-          {"pole_sharing", sharing == PoleSharing::grid ? "grid" : "point"},
-          {"target_error", target_error}, {"target_within_2sigma", target_within_2sigma}, {"max_auto_poles", max_auto_poles},
-          {"gamma_min", gamma_min}, {"gamma_max", gamma_max}, {"min_pole_ratio", min_pole_ratio},
-          {"refine", refine}, {"noise_fraction", noise_fraction}, {"use_uncertainty", use_uncertainty},
-          {"constrain_k", constrain_k},
-          {"reduce_poles", reduce_poles}, {"max_iterations", max_iterations},
-          {"free_rate_c0", free_rate_c0}, {"noise_only_fixed_poles", noise_only_fixed_poles}, {"restarts", restarts},
-          {"restart_cost_factor", restart_cost_factor},
-          {"merge_pole_ratio", merge_pole_ratio}, {"merge_cost_factor", merge_cost_factor},
-          {"function_tolerance", function_tolerance}, {"parameter_tolerance", parameter_tolerance},
-          {"gradient_tolerance", gradient_tolerance}, {"threads", threads}, {"keep_spectra", keep_spectra}}.dump();
+  return nlohmann::json{{"n_poles", n_poles},
+                        {"pole_list", pole_list},
+                        {"pole_sharing", sharing == PoleSharing::grid ? "grid" : "point"},
+                        {"target_error", target_error},
+                        {"target_within_2sigma", target_within_2sigma},
+                        {"max_auto_poles", max_auto_poles},
+                        {"gamma_min", gamma_min},
+                        {"gamma_max", gamma_max},
+                        {"min_pole_ratio", min_pole_ratio},
+                        {"refine", refine},
+                        {"noise_fraction", noise_fraction},
+                        {"use_uncertainty", use_uncertainty},
+                        {"constrain_k", constrain_k},
+                        {"reduce_poles", reduce_poles},
+                        {"max_iterations", max_iterations},
+                        {"free_rate_c0", free_rate_c0},
+                        {"noise_only_fixed_poles", noise_only_fixed_poles},
+                        {"restarts", restarts},
+                        {"restart_cost_factor", restart_cost_factor},
+                        {"merge_pole_ratio", merge_pole_ratio},
+                        {"merge_cost_factor", merge_cost_factor},
+                        {"function_tolerance", function_tolerance},
+                        {"parameter_tolerance", parameter_tolerance},
+                        {"gradient_tolerance", gradient_tolerance},
+                        {"threads", threads},
+                        {"keep_spectra", keep_spectra}}
+      .dump();
 }
 
 int max_poles_for(std::size_t n_data_frequencies) { return static_cast<int>(n_data_frequencies) - 1; }
@@ -138,7 +160,8 @@ Trial choose_order(const Setup& S, const Spectra& s, const FitOptions& o, FitSum
     if (sum.order_trials.empty()) throw NumericError(too_many(std::max(1, ncons - 1), S));
     if (!met && noise_default) {
       sum.warnings.push_back(fmt::format(
-          "default order: no fit with up to {} poles puts {:.0f} % of the entries within 2 sigma of the data (best {:.1f} % "
+          "default order: no fit with up to {} poles puts {:.0f} % of the entries within 2 sigma of the data (best "
+          "{:.1f} % "
           "with {}): the model, not the data noise, limits the fit{}",
           top, 100 * target_2s, 100 * sum.order_trials.back().within_2sigma, top,
           top < FitOptions::kDefaultPoles
@@ -151,17 +174,21 @@ Trial choose_order(const Setup& S, const Spectra& s, const FitOptions& o, FitSum
       if (target_2s > 0)
         what += fmt::format("{}{:.1f} % within 2 sigma (best {:.1f} %)", what.empty() ? "" : " and ", 100 * target_2s,
                             100 * last.within_2sigma);
-      sum.warnings.push_back(fmt::format("{} not met with up to {} poles; {}", what, top,
-                                         top < o.max_auto_poles ? "the data frequencies allow no more poles" : "raise max_auto_poles"));
+      sum.warnings.push_back(
+          fmt::format("{} not met with up to {} poles; {}", what, top,
+                      top < o.max_auto_poles ? "the data frequencies allow no more poles" : "raise max_auto_poles"));
     }
   } else {
-    int n = !o.pole_list.empty() ? static_cast<int>(o.pole_list.size()) : by_default ? FitOptions::kDefaultPoles : o.n_poles;
+    int n = !o.pole_list.empty() ? static_cast<int>(o.pole_list.size())
+            : by_default         ? FitOptions::kDefaultPoles
+                                 : o.n_poles;
     std::vector<double> start = o.pole_list;
     if (by_default && n > nmax) {
       if (nmax < 1) throw NumericError(too_many(1, S));
-      sum.warnings.push_back(fmt::format("default {} poles reduced to {}: the spectra have {} data frequencies (k > 0; "
-                                         "n poles need n + 1)",
-                                         n, nmax, S.k.size()));
+      sum.warnings.push_back(
+          fmt::format("default {} poles reduced to {}: the spectra have {} data frequencies (k > 0; "
+                      "n poles need n + 1)",
+                      n, nmax, S.k.size()));
       n = nmax;
     } else if (n > nmax) {
       if (!o.reduce_poles || nmax < 1) throw NumericError(too_many(n, S));
@@ -173,10 +200,10 @@ Trial choose_order(const Setup& S, const Spectra& s, const FitOptions& o, FitSum
     best = run_order(S, n, start, o);
   }
   if (best.termination.find("NO_CONVERGENCE") != std::string::npos)
-    best.warnings.push_back(fmt::format("the pole refinement stopped at the iteration limit (max_iterations = {}) before "
-                                        "converging: {}",
-                                        o.max_iterations,
-                                        best.stall.empty() ? "the poles improve on the start but may not be optimal" : best.stall));
+    best.warnings.push_back(fmt::format(
+        "the pole refinement stopped at the iteration limit (max_iterations = {}) before "
+        "converging: {}",
+        o.max_iterations, best.stall.empty() ? "the poles improve on the start but may not be optimal" : best.stall));
   for (std::size_t i = 0; i < S.points.size(); ++i)
     check_rank(S, S.points[i], best.point_poles[i], s.mach[S.points[i].iM], s.alpha_deg[S.points[i].iA]);
   return best;
@@ -215,7 +242,8 @@ void entry_metrics(const Setup& S, const Spectra& s, const Point& P, const std::
       within += z <= 2.0;
       auto& mz = sum.max_sigma_error(P.iM, P.iA, l, h);
       mz = std::max(mz, z);
-      if (z > sum.worst_sigma.error) sum.worst_sigma = {s.mach[P.iM], s.alpha_deg[P.iA], kq, s.loads[l], s.motions[h], z};
+      if (z > sum.worst_sigma.error)
+        sum.worst_sigma = {s.mach[P.iM], s.alpha_deg[P.iA], kq, s.loads[l], s.motions[h], z};
     }
   }
   // above the data band: the lag terms' sum (Q~ - C0 - C1 ik: the C1 term's linear growth is
@@ -227,7 +255,8 @@ void entry_metrics(const Setup& S, const Spectra& s, const Point& P, const std::
   for (int j = 1; j <= kExtrapolationPoints; ++j) {
     const double kx = kmax * std::pow(kExtrapolationSpan, static_cast<double>(j) / kExtrapolationPoints);
     const double gr = std::abs(roger_eval(kx, g, lag)) / P.wscale(e);
-    if (gr > sum.extrapolation.error) sum.extrapolation = {s.mach[P.iM], s.alpha_deg[P.iA], kx, s.loads[l], s.motions[h], gr};
+    if (gr > sum.extrapolation.error)
+      sum.extrapolation = {s.mach[P.iM], s.alpha_deg[P.iA], kx, s.loads[l], s.motions[h], gr};
   }
   m.max_rel_error(P.iM, P.iA, l, h) = mx;
   m.rms_rel_error(P.iM, P.iA, l, h) = std::sqrt(ss / static_cast<double>(K + 1));
@@ -288,7 +317,8 @@ ModelData coefficients_and_metrics(const Setup& S, const Spectra& s, const FitOp
       add_count(sum.quasi_steady, std::string(name(s.loads[l])));
     }
     for (std::size_t e = 0; e < nl * nh; ++e)
-      if (noise_only[e]) add_count(sum.noise_only, fmt::format("{}/{}", name(s.loads[e / nh]), name(s.motions[e % nh])));
+      if (noise_only[e])
+        add_count(sum.noise_only, fmt::format("{}/{}", name(s.loads[e / nh]), name(s.motions[e % nh])));
     for (std::size_t e = 0; e < nl * nh; ++e) entry_metrics(S, s, P, g, e / nh, e % nh, free_c0[e], m, sum, within);
   }
   m.statics = s.statics;
@@ -313,7 +343,8 @@ void summarise(const Trial& best, const ModelData& m, const FitOptions& o, FitSu
   sum.rms_rel_error = m.rms_rel_error;
   if (sum.extrapolation.error > kExtrapolationWarn)
     sum.warnings.push_back(fmt::format(
-        "above the data band the fit's lag terms reach {:.3g} x the largest data value (or noise) of {}/{} (M = {:g}, alpha = {:g} "
+        "above the data band the fit's lag terms reach {:.3g} x the largest data value (or noise) of {}/{} (M = {:g}, "
+        "alpha = {:g} "
         "deg, k = {:.3g}): pole pairs with large opposite residues fit the data and not beyond; fewer poles "
         "(--target-within-2sigma 0.95) or a lower --gamma-max extrapolate more safely",
         sum.extrapolation.error, name(sum.extrapolation.load), name(sum.extrapolation.motion), sum.extrapolation.mach,
@@ -325,14 +356,13 @@ void summarise(const Trial& best, const ModelData& m, const FitOptions& o, FitSu
   sum.restart_choice = best.restart_choice;
   sum.status = sum.warnings.empty() ? Status::ok : Status::warning;
   const auto merged = std::count_if(best.merges.begin(), best.merges.end(), [](const auto& pm) { return pm.merged; });
-  sum.message = fmt::format("{} poles{} ({} sharing), cost {:.4g} -> {:.4g}, max relative error {:.3g} -> {:.3g} "
-                            "(worst {}/{} at M = {:g}, alpha = {:g} deg, k = {:g})",
-                            best.n,
-                            merged ? fmt::format(" ({} before merging near-duplicates)", best.n + merged) : "",
-                            o.sharing == PoleSharing::grid ? "grid" : "point", sum.initial_cost, sum.final_cost,
-                            sum.initial_max_rel_error, sum.final_max_rel_error, name(sum.worst.load),
-                            name(sum.worst.motion), sum.worst.mach, sum.worst.alpha_deg, sum.worst.k);
-
+  sum.message = fmt::format(
+      "{} poles{} ({} sharing), cost {:.4g} -> {:.4g}, max relative error {:.3g} -> {:.3g} "
+      "(worst {}/{} at M = {:g}, alpha = {:g} deg, k = {:g})",
+      best.n, merged ? fmt::format(" ({} before merging near-duplicates)", best.n + merged) : "",
+      o.sharing == PoleSharing::grid ? "grid" : "point", sum.initial_cost, sum.final_cost, sum.initial_max_rel_error,
+      sum.final_max_rel_error, name(sum.worst.load), name(sum.worst.motion), sum.worst.mach, sum.worst.alpha_deg,
+      sum.worst.k);
 }
 
 // What the model table records of its making: software, source and the options as used.
@@ -347,13 +377,16 @@ void record_provenance(const Setup& S, const Spectra& s, const FitOptions& o, co
   used.gamma_min = S.gmin;
   used.gamma_max = S.gmax;
   nlohmann::json oj = nlohmann::json::parse(used.json());
-  oj["n_poles_requested"] = o.n_poles;  // 0: the default, capped to the data
+  oj["n_poles_requested"] = o.n_poles;      // 0: the default, capped to the data
   oj["gamma_min_requested"] = o.gamma_min;  // 0: automatic
   oj["gamma_max_requested"] = o.gamma_max;
   m.provenance["fit_options"] = oj.dump();
-  m.provenance["fit_summary"] = nlohmann::json{{"status", std::string(name(sum.status))}, {"message", sum.message},
-                                               {"termination", sum.termination}, {"iterations", sum.iterations},
-                                               {"initial_cost", sum.initial_cost}, {"final_cost", sum.final_cost}}
+  m.provenance["fit_summary"] = nlohmann::json{{"status", std::string(name(sum.status))},
+                                               {"message", sum.message},
+                                               {"termination", sum.termination},
+                                               {"iterations", sum.iterations},
+                                               {"initial_cost", sum.initial_cost},
+                                               {"final_cost", sum.final_cost}}
                                     .dump();
 }
 
@@ -375,10 +408,8 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
   FitSummary sum;
   sum.gamma_min = S.gmin;
   sum.gamma_max = S.gmax;
-  if (!o.pole_list.empty())
-    sum.n_poles_requested = static_cast<int>(o.pole_list.size());
-  else if (o.n_poles > 0 && o.target_error <= 0 && o.target_within_2sigma <= 0)
-    sum.n_poles_requested = o.n_poles;
+  if (!o.pole_list.empty()) sum.n_poles_requested = static_cast<int>(o.pole_list.size());
+  else if (o.n_poles > 0 && o.target_error <= 0 && o.target_within_2sigma <= 0) sum.n_poles_requested = o.n_poles;
   if (o.gamma_min > 0) sum.gamma_min_requested = o.gamma_min;
   if (o.gamma_max > 0) sum.gamma_max_requested = o.gamma_max;
   const Trial best = choose_order(S, s, o, sum);

@@ -17,7 +17,7 @@
 namespace aerorom::fitting {
 namespace {
 
-constexpr double kRankTol = 1e-11;          // relative column-pivoted-QR rank threshold (scaled columns)
+constexpr double kRankTol = 1e-11;  // relative column-pivoted-QR rank threshold (scaled columns)
 // Width of the distinctness penalty's smooth corner, as a share of log(min_pole_ratio).
 constexpr double kPenaltySoftness = 0.03;
 
@@ -81,8 +81,8 @@ class PointCostVP final : public ceres::CostFunction {
           if (J) J->middleRows(static_cast<Eigen::Index>(e) * m, m).setZero();
           continue;
         }
-        solve_block(w.asDiagonal() * A, w.asDiagonal() * dA, w.cwiseProduct(P_->Y.col(e)), Eigen::RowVectorXd::Ones(1), e,
-                    out, J ? &*J : nullptr);
+        solve_block(w.asDiagonal() * A, w.asDiagonal() * dA, w.cwiseProduct(P_->Y.col(e)), Eigen::RowVectorXd::Ones(1),
+                    e, out, J ? &*J : nullptr);
       }
     }
     if (!out.allFinite()) return false;
@@ -166,11 +166,11 @@ void check_rank(const Setup& S, const Point& P, const std::vector<double>& g, do
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
   qr.setThreshold(kRankTol);
   if (qr.rank() < A.cols())
-    throw NumericError(fmt::format(
-        "the least-squares matrix for {} poles ({}) is rank deficient (rank {} of {}) at M = {:g}, "
-        "alpha = {:g} deg: the poles are too close together or the data frequencies ({}) cannot "
-        "separate them; use fewer poles or a --pole-list with well-separated poles",
-        n, klist(g), qr.rank(), A.cols(), mach, alpha, klist(S.k)));
+    throw NumericError(
+        fmt::format("the least-squares matrix for {} poles ({}) is rank deficient (rank {} of {}) at M = {:g}, "
+                    "alpha = {:g} deg: the poles are too close together or the data frequencies ({}) cannot "
+                    "separate them; use fewer poles or a --pole-list with well-separated poles",
+                    n, klist(g), qr.rank(), A.cols(), mach, alpha, klist(S.k)));
 }
 
 /// Reports Ceres iterations of the grid refinement as progress (done = iteration, total = limit).

@@ -16,7 +16,7 @@
 namespace aerorom::fitting {
 namespace {
 
-constexpr double kPenaltyGain = 10.0;       // pole-distinctness penalty, x sqrt(2 initial cost)
+constexpr double kPenaltyGain = 10.0;  // pole-distinctness penalty, x sqrt(2 initial cost)
 // Starting parameters are kept within sigmoid(+-kStartParam) = 2 % .. 98 % of the log pole range.
 constexpr double kStartParam = 3.9;
 // Consecutive refined poles closer than this x min_pole_ratio are reported as pressed together.
@@ -54,7 +54,7 @@ struct TrackCallback final : ceres::IterationCallback {
   const Setup* S = nullptr;
   const std::vector<double>* p = nullptr;
   const std::vector<std::vector<double>>* optima = nullptr;  // log poles, sorted; may be null
-  std::vector<std::vector<double>> path;                      // log poles per iteration
+  std::vector<std::vector<double>> path;                     // log poles per iteration
   int joined = -1;
   ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
     std::vector<double> lg(p->size());
@@ -86,11 +86,13 @@ std::string stall_report(const ceres::Solver::Summary& sum, const std::vector<st
   std::size_t jm = 0;
   for (std::size_t j = 1; j < b.size(); ++j)
     if (std::abs(b[j] - a[j]) > std::abs(b[jm] - a[jm])) jm = j;
-  const std::string moved = fmt::format("pole {:.4g} moved most ({:.2g} %)", std::exp(b[jm]), 100 * std::expm1(std::abs(b[jm] - a[jm])));
+  const std::string moved = fmt::format("pole {:.4g} moved most ({:.2g} %)", std::exp(b[jm]),
+                                        100 * std::expm1(std::abs(b[jm] - a[jm])));
   if (drop < kStalledDrop)
-    return fmt::format("over its last {} iterations the cost fell by {:.2g} % only and {}: the cost is flat along that "
-                       "direction (the data hardly determine it), so more iterations change the fit little",
-                       tail, 100 * drop, moved);
+    return fmt::format(
+        "over its last {} iterations the cost fell by {:.2g} % only and {}: the cost is flat along that "
+        "direction (the data hardly determine it), so more iterations change the fit little",
+        tail, 100 * drop, moved);
   return fmt::format("over its last {} iterations the cost still fell by {:.2g} % and {}: raise max_iterations", tail,
                      100 * drop, moved);
 }
@@ -101,7 +103,7 @@ struct PoleSetResult {
   int iterations = 0;
   std::string termination;
   bool kept_start = false;
-  int joined = -1;  // index of the earlier restart whose optimum this one reached (stopped there)
+  int joined = -1;    // index of the earlier restart whose optimum this one reached (stopped there)
   std::string stall;  // at the iteration limit: why (stall_report)
 };
 
@@ -127,10 +129,13 @@ class PointsCost final : public ceres::CostFunction {
   bool Evaluate(double const* const* par, double* res, double** jac) const override {
     const int n = parameter_block_sizes()[0];
     std::vector<char> ok(parts_.size(), 0);
-    detail::parallel_for(parts_.size(), threads_, [&](std::size_t i) {
-      double* j[] = {jac && jac[0] ? jac[0] + static_cast<std::ptrdiff_t>(offset_[i]) * n : nullptr};
-      ok[i] = parts_[i]->Evaluate(par, res + offset_[i], jac ? j : nullptr);
-    }, [](std::size_t, std::size_t) {});
+    detail::parallel_for(
+        parts_.size(), threads_,
+        [&](std::size_t i) {
+          double* j[] = {jac && jac[0] ? jac[0] + static_cast<std::ptrdiff_t>(offset_[i]) * n : nullptr};
+          ok[i] = parts_[i]->Evaluate(par, res + offset_[i], jac ? j : nullptr);
+        },
+        [](std::size_t, std::size_t) {});
     return std::all_of(ok.begin(), ok.end(), [](char v) { return v != 0; });
   }
 
@@ -141,9 +146,8 @@ class PointsCost final : public ceres::CostFunction {
 };
 
 /// Refine one pole set over the given points (grid sharing: all points; point sharing: one).
-PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::vector<double> g0,
-                     const FitOptions& o, int threads, bool report = false,
-                     const std::vector<std::vector<double>>* optima = nullptr) {
+PoleSetResult refine(const Setup& S, const std::vector<const Point*>& pts, std::vector<double> g0, const FitOptions& o,
+                     int threads, bool report = false, const std::vector<std::vector<double>>* optima = nullptr) {
   PoleSetResult r;
   std::sort(g0.begin(), g0.end());
   for (auto* P : pts) r.initial_cost += data_cost(S, *P, g0);
@@ -216,16 +220,19 @@ double data_energy(const std::vector<const Point*>& pts) {
 }
 
 std::string merge_note(const FitSummary::PoleMerge& m, double tol, const FitOptions& o) {
-  const std::string pair = fmt::format("near-duplicate poles {:.4g} and {:.4g} (ratio {:.3f}, below merge_pole_ratio = {:g})",
-                                       m.pole_a, m.pole_b, m.ratio, tol);
+  const std::string pair = fmt::format(
+      "near-duplicate poles {:.4g} and {:.4g} (ratio {:.3f}, below merge_pole_ratio = {:g})", m.pole_a, m.pole_b,
+      m.ratio, tol);
   if (m.merged)
-    return fmt::format("{} merged into {:.4g}: {} -> {} poles, cost {:.6g} -> {:.6g} (within merge_cost_factor = {:g}); "
-                       "the pole count used is {}",
-                       pair, m.kept_pole, m.poles_before, m.poles_before - 1, m.cost_before, m.cost_after,
-                       o.merge_cost_factor, m.poles_before - 1);
-  return fmt::format("{} both kept: with one of them dropped (coefficients re-projected, poles refined) the cost rises "
-                     "{:.6g} -> {:.6g}, above merge_cost_factor = {:g} x; the data use both",
-                     pair, m.cost_before, m.cost_after, o.merge_cost_factor);
+    return fmt::format(
+        "{} merged into {:.4g}: {} -> {} poles, cost {:.6g} -> {:.6g} (within merge_cost_factor = {:g}); "
+        "the pole count used is {}",
+        pair, m.kept_pole, m.poles_before, m.poles_before - 1, m.cost_before, m.cost_after, o.merge_cost_factor,
+        m.poles_before - 1);
+  return fmt::format(
+      "{} both kept: with one of them dropped (coefficients re-projected, poles refined) the cost rises "
+      "{:.6g} -> {:.6g}, above merge_cost_factor = {:g} x; the data use both",
+      pair, m.cost_before, m.cost_after, o.merge_cost_factor);
 }
 
 // Near-duplicate poles of a refined set: the closest consecutive pair below the merge ratio loses
@@ -251,14 +258,17 @@ void merge_near_duplicates(const Setup& S, const std::vector<const Point*>& pts,
       c.erase(c.begin() + static_cast<std::ptrdiff_t>(drop));
       double cost = 0;
       for (auto* P : pts) cost += data_cost(S, *P, c);
-      if (std::isfinite(cost) && cost < projected) projected = cost, reduced = std::move(c), kept = g[drop == j ? j - 1 : j];
+      if (std::isfinite(cost) && cost < projected)
+        projected = cost, reduced = std::move(c), kept = g[drop == j ? j - 1 : j];
     }
     if (reduced.empty()) return;
     FitOptions brief = o;
     brief.max_iterations = std::min(o.max_iterations, kMergeIterations);
     const PoleSetResult rr = refine(S, pts, reduced, brief, std::max(1, o.threads));
-    FitSummary::PoleMerge m{g[j - 1], g[j], ratio, kept, r.final_cost, rr.final_cost, static_cast<int>(g.size()), false};
-    m.merged = rr.final_cost <= o.merge_cost_factor * r.final_cost + allowance && rr.final_cost <= r.initial_cost + allowance;
+    FitSummary::PoleMerge m{g[j - 1], g[j], ratio, kept, r.final_cost, rr.final_cost, static_cast<int>(g.size()),
+                            false};
+    m.merged = rr.final_cost <= o.merge_cost_factor * r.final_cost + allowance &&
+               rr.final_cost <= r.initial_cost + allowance;
     merges.push_back(m);
     notes.push_back(merge_note(m, tol, o));
     if (!m.merged) return;
@@ -273,7 +283,8 @@ void merge_near_duplicates(const Setup& S, const std::vector<const Point*>& pts,
 // Initial pole sets: the given list, or the Bode poles and, with restarts, the poles log-spaced
 // over the data band and over [kmin / 2, 2 kmax]; each clamped to the bounds and spread to the
 // minimum ratio.
-std::vector<std::vector<double>> start_sets(const Setup& S, int n, const std::vector<double>& given, const FitOptions& o) {
+std::vector<std::vector<double>> start_sets(const Setup& S, int n, const std::vector<double>& given,
+                                            const FitOptions& o) {
   const double kmin = S.k.front(), kmax = S.k.back();
   std::vector<std::vector<double>> sets;
   if (!given.empty()) {
@@ -283,7 +294,8 @@ std::vector<std::vector<double>> start_sets(const Setup& S, int n, const std::ve
     if (o.restarts && o.refine && n > 1)
       for (const auto& [lo, hi] : {std::pair{kmin, kmax}, std::pair{kmin / 2, 2 * kmax}}) {
         std::vector<double> g(static_cast<std::size_t>(n));
-        for (int j = 0; j < n; ++j) g[static_cast<std::size_t>(j)] = lo * std::pow(hi / lo, static_cast<double>(j) / (n - 1));
+        for (int j = 0; j < n; ++j)
+          g[static_cast<std::size_t>(j)] = lo * std::pow(hi / lo, static_cast<double>(j) / (n - 1));
         sets.push_back(std::move(g));
       }
   }
@@ -293,8 +305,9 @@ std::vector<std::vector<double>> start_sets(const Setup& S, int n, const std::ve
     for (std::size_t j = 1; j < g0.size(); ++j)
       if (g0[j] < g0[j - 1] * o.min_pole_ratio) {
         if (!given.empty())
-          throw Error(fmt::format("fit options: initial poles {} are closer than the minimum ratio {:g} (min_pole_ratio)",
-                                  klist(g0), o.min_pole_ratio));
+          throw Error(
+              fmt::format("fit options: initial poles {} are closer than the minimum ratio {:g} (min_pole_ratio)",
+                          klist(g0), o.min_pole_ratio));
         g0[j] = g0[j - 1] * o.min_pole_ratio;  // after clamping to a bound
       }
   }
@@ -318,20 +331,22 @@ std::size_t choose_restart(const std::vector<FitSummary::Restart>& rs, double al
   std::size_t chosen = lowest;
   const double limit = o.restart_cost_factor * rs[lowest].final_cost + allowance;
   for (std::size_t i = 0; i < rs.size(); ++i)
-    if (rs[i].joined < 0 && rs[i].final_cost <= limit && (rs[i].max_rel_error < rs[chosen].max_rel_error ||
-                                      (rs[i].max_rel_error == rs[chosen].max_rel_error && rs[i].final_cost < rs[chosen].final_cost)))
+    if (rs[i].joined < 0 && rs[i].final_cost <= limit &&
+        (rs[i].max_rel_error < rs[chosen].max_rel_error ||
+         (rs[i].max_rel_error == rs[chosen].max_rel_error && rs[i].final_cost < rs[chosen].final_cost)))
       chosen = i;
-  if (rs.size() == 1)
-    choice = "one start";
+  if (rs.size() == 1) choice = "one start";
   else if (chosen == lowest)
-    choice = fmt::format("start '{}': the lowest cost ({:.6g}); no other start within restart_cost_factor = {:g} x of it has a "
-                         "smaller max relative error",
-                         rs[chosen].start, rs[chosen].final_cost, o.restart_cost_factor);
+    choice = fmt::format(
+        "start '{}': the lowest cost ({:.6g}); no other start within restart_cost_factor = {:g} x of it has a "
+        "smaller max relative error",
+        rs[chosen].start, rs[chosen].final_cost, o.restart_cost_factor);
   else
-    choice = fmt::format("start '{}': max relative error {:.3g} against {:.3g} of the lowest-cost start '{}', at cost {:.6g} "
-                         "within restart_cost_factor = {:g} x its {:.6g}",
-                         rs[chosen].start, rs[chosen].max_rel_error, rs[lowest].max_rel_error, rs[lowest].start,
-                         rs[chosen].final_cost, o.restart_cost_factor, rs[lowest].final_cost);
+    choice = fmt::format(
+        "start '{}': max relative error {:.3g} against {:.3g} of the lowest-cost start '{}', at cost {:.6g} "
+        "within restart_cost_factor = {:g} x its {:.6g}",
+        rs[chosen].start, rs[chosen].max_rel_error, rs[lowest].max_rel_error, rs[lowest].start, rs[chosen].final_cost,
+        o.restart_cost_factor, rs[lowest].final_cost);
   return chosen;
 }
 
@@ -345,7 +360,7 @@ PoleSetResult refine_grid(const Setup& S, const std::vector<std::vector<double>>
   restarts.clear();
   int iterations = 0;
   std::vector<std::vector<double>> optima;  // log poles of the converged restarts
-  std::vector<std::size_t> optimum_of;       // their restart indices
+  std::vector<std::size_t> optimum_of;      // their restart indices
   for (std::size_t i = 0; i < sets.size(); ++i) {
     res.push_back(refine(S, pts, sets[i], o, std::max(1, o.threads), true, &optima));
     const PoleSetResult& r = res.back();
@@ -376,10 +391,11 @@ PoleSetResult refine_grid(const Setup& S, const std::vector<std::vector<double>>
 void report_pressed(const std::vector<double>& g, const FitOptions& o, std::vector<std::string>& notes) {
   for (std::size_t j = 1; j < g.size(); ++j)
     if (g[j] < g[j - 1] * o.min_pole_ratio * kPressedRatio) {
-      notes.push_back(fmt::format("refined poles {:.4g} and {:.4g} are pressed together (ratio {:.3f}, minimum "
-                                     "min_pole_ratio = {:g}): the data determine fewer distinct poles; fewer poles fit "
-                                     "about as well",
-                                     g[j - 1], g[j], g[j] / g[j - 1], o.min_pole_ratio));
+      notes.push_back(
+          fmt::format("refined poles {:.4g} and {:.4g} are pressed together (ratio {:.3f}, minimum "
+                      "min_pole_ratio = {:g}): the data determine fewer distinct poles; fewer poles fit "
+                      "about as well",
+                      g[j - 1], g[j], g[j] / g[j - 1], o.min_pole_ratio));
       return;
     }
 }
@@ -407,17 +423,20 @@ void report_at_bounds(const Setup& S, const std::vector<const Point*>& pts, cons
     const char* bound = lo ? "gamma_min" : "gamma_max";
     if (drop > kAskedDrop)
       notes.push_back(fmt::format(
-          "pole {:.4g} is pressed against {} = {:g}: the data ask for a {} lag (with it at {:.4g} the cost falls {:.2g} %); "
+          "pole {:.4g} is pressed against {} = {:g}: the data ask for a {} lag (with it at {:.4g} the cost falls "
+          "{:.2g} %); "
           "{}",
           g[j], bound, lo ? S.gmin : S.gmax, lo ? "slower" : "faster", beyond, 100 * drop,
-          lo ? fmt::format("a lower gamma_min frees it, at the price of a lag settling over ~1/gamma = {:.0f} semichords "
-                           "(slow poles with opposite residues act as a step between Q(0) and the lowest data k)",
-                           1 / beyond)
+          lo ? fmt::format(
+                   "a lower gamma_min frees it, at the price of a lag settling over ~1/gamma = {:.0f} semichords "
+                   "(slow poles with opposite residues act as a step between Q(0) and the lowest data k)",
+                   1 / beyond)
              : "a higher gamma_max frees it; above the data band such a pole acts as a second C1-like term"));
     else
-      notes.push_back(fmt::format("pole {:.4g} sits at {} = {:g} without the data pulling it there (moved to {:.4g} the "
-                                  "cost changes by {:.2g} %): the data do not determine it; fewer poles fit about as well",
-                                  g[j], bound, lo ? S.gmin : S.gmax, beyond, 100 * std::abs(drop)));
+      notes.push_back(
+          fmt::format("pole {:.4g} sits at {} = {:g} without the data pulling it there (moved to {:.4g} the "
+                      "cost changes by {:.2g} %): the data do not determine it; fewer poles fit about as well",
+                      g[j], bound, lo ? S.gmin : S.gmax, beyond, 100 * std::abs(drop)));
   }
 }
 
@@ -429,7 +448,9 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
   const std::size_t np = S.points.size();
   for (const auto& P : S.points) t.initial_max_error = std::max(t.initial_max_error, point_max_error(S, P, g0));
   PoleSetResult gr = refine_grid(S, sets, !start.empty(), o, t.restarts, t.restart_choice);
-  if (o.progress) o.progress(static_cast<std::size_t>(o.max_iterations), static_cast<std::size_t>(o.max_iterations), fmt::format("refining {} poles", n));
+  if (o.progress)
+    o.progress(static_cast<std::size_t>(o.max_iterations), static_cast<std::size_t>(o.max_iterations),
+               fmt::format("refining {} poles", n));
   if (o.sharing == PoleSharing::grid) {
     std::vector<const Point*> pts;
     for (const auto& P : S.points) pts.push_back(&P);
@@ -444,7 +465,8 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
     t.termination = gr.termination;
     t.stall = gr.stall;
     if (gr.kept_start) t.warnings.push_back("the refinement ended above the initial cost; the initial poles were kept");
-    if (t.merges.empty() || t.merges.back().merged) report_pressed(gr.poles, o, t.notes);  // else the merge note says why
+    if (t.merges.empty() || t.merges.back().merged)
+      report_pressed(gr.poles, o, t.notes);  // else the merge note says why
     report_at_bounds(S, pts, gr.poles, t.notes);
     return t;
   }
@@ -455,10 +477,11 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
   for (const auto& P : S.points) groups[P.grid].push_back(&P);
   const std::size_t ng = groups.size();
   std::vector<PoleSetResult> res(ng);
-  detail::parallel_for(ng, o.threads, [&](std::size_t i) { res[i] = refine(S, groups[i], gr.poles, o, 1); },
-                       [&](std::size_t, std::size_t d) {
-                         if (o.progress) o.progress(d, ng, fmt::format("refining {} poles per point", n));
-                       });
+  detail::parallel_for(
+      ng, o.threads, [&](std::size_t i) { res[i] = refine(S, groups[i], gr.poles, o, 1); },
+      [&](std::size_t, std::size_t d) {
+        if (o.progress) o.progress(d, ng, fmt::format("refining {} poles per point", n));
+      });
   std::vector<std::string> terms;
   int kept = 0;
   for (auto& r : res) {
@@ -474,7 +497,8 @@ Trial run_order(const Setup& S, int n, const std::vector<double>& start, const F
   t.iterations += gr.iterations;
   for (std::size_t i = 0; i < terms.size(); ++i) t.termination += (i ? "," : "") + terms[i];
   if (kept)
-    t.warnings.push_back(fmt::format("at {} grid point(s) the refinement ended above the initial cost; the initial poles were kept", kept));
+    t.warnings.push_back(fmt::format(
+        "at {} grid point(s) the refinement ended above the initial cost; the initial poles were kept", kept));
   return t;
 }
 

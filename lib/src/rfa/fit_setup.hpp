@@ -14,8 +14,8 @@ class CostFunction;
 
 namespace aerorom::fitting {
 
-constexpr int kStride = 6;                  // Jet width of the dynamic autodiff
-constexpr double kAtBoundRatio = 1.06;      // a pole within this ratio of a bound is "at" it (report)
+constexpr int kStride = 6;              // Jet width of the dynamic autodiff
+constexpr double kAtBoundRatio = 1.06;  // a pole within this ratio of a bound is "at" it (report)
 // Bound of the pole parameters in the refinement: sigmoid(-12) = 6e-6 of the log pole range, i.e.
 // a pole within 0.005 % of gamma_min / gamma_max (kept off the flat tail of the sigmoid).
 constexpr double kMaxParam = 12.0;
@@ -31,26 +31,26 @@ using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
 /// with C0 a free coefficient. Entries outside the group carry zero weights.
 struct Point {
   std::size_t iM = 0, iA = 0;
-  std::size_t grid = 0;   // index of the grid point (iM * n_alpha + iA): the groups of one point share poles
-  bool free_c0 = false;   // C0 a free coefficient (design column of ones on the Re rows)
-  std::vector<char> in;   // E: entry in this group
-  Eigen::MatrixXd Y;      // 2K x E targets: rows 0..K-1 Re Q - C0 (Re Q when free_c0), rows K..2K-1 Im Q
-  Eigen::MatrixXd W;      // 2K x E weights of the residual rows (the final coefficients and the metrics)
-  Eigen::MatrixXd Wr;     // 2K x E weights in the pole refinement: W, zero for the noise-only entries
-  Eigen::VectorXd C0;     // E
-  Eigen::VectorXd scale;  // E  max_k |Q_ij|
-  Eigen::VectorXd wscale; // E  the weight scale max(scale, kNoiseSigmas rms_k sigma_ij)
+  std::size_t grid = 0;          // index of the grid point (iM * n_alpha + iA): the groups of one point share poles
+  bool free_c0 = false;          // C0 a free coefficient (design column of ones on the Re rows)
+  std::vector<char> in;          // E: entry in this group
+  Eigen::MatrixXd Y;             // 2K x E targets: rows 0..K-1 Re Q - C0 (Re Q when free_c0), rows K..2K-1 Im Q
+  Eigen::MatrixXd W;             // 2K x E weights of the residual rows (the final coefficients and the metrics)
+  Eigen::MatrixXd Wr;            // 2K x E weights in the pole refinement: W, zero for the noise-only entries
+  Eigen::VectorXd C0;            // E
+  Eigen::VectorXd scale;         // E  max_k |Q_ij|
+  Eigen::VectorXd wscale;        // E  the weight scale max(scale, kNoiseSigmas rms_k sigma_ij)
   std::vector<char> noise_only;  // E: |Q| within kNoiseOnlySigmas sigma of zero at every k > 0
-  bool uniform = true;    // W(:, e) constant per column: one factorisation serves every entry
+  bool uniform = true;           // W(:, e) constant per column: one factorisation serves every entry
   int offset() const { return free_c0 ? 1 : 0; }  // design column of the C1 term
 };
 
 struct Setup {
-  std::vector<double> k;   // data k > 0
-  std::vector<int> cons;   // indices into k of the equality constraints
-  std::size_t E = 0;       // entries = loads x motions
-  std::vector<Point> points;   // groups of the grid points, in grid order
-  std::size_t n_grid = 0;      // grid points
+  std::vector<double> k;      // data k > 0
+  std::vector<int> cons;      // indices into k of the equality constraints
+  std::size_t E = 0;          // entries = loads x motions
+  std::vector<Point> points;  // groups of the grid points, in grid order
+  std::size_t n_grid = 0;     // grid points
   double gmin = 0, gmax = 0;  // pole bounds (automatic ones resolved from the data band)
   // Pole parameterisation: log gamma = lg_min + lg_span * sigmoid(p), so gamma_min < gamma <
   // gamma_max smoothly. The sigmoid is evaluated in its overflow-free form on either side of 0,

@@ -35,11 +35,13 @@ std::string FitSummary::json(const Spectra& s) const {
   j["gamma_min"] = gamma_min;
   j["gamma_max"] = gamma_max;
   auto given = [](const auto& v) { return v ? nlohmann::json(*v) : nlohmann::json("automatic"); };
-  j["requested"] = {{"n_poles", given(n_poles_requested)}, {"gamma_min", given(gamma_min_requested)},
+  j["requested"] = {{"n_poles", given(n_poles_requested)},
+                    {"gamma_min", given(gamma_min_requested)},
                     {"gamma_max", given(gamma_max_requested)}};
   auto trials = nlohmann::json::array();
   for (auto& tr : order_trials)
-    trials.push_back({{"n_poles", tr.n_poles}, {"max_rel_error", tr.max_rel_error}, {"within_2sigma", tr.within_2sigma}});
+    trials.push_back(
+        {{"n_poles", tr.n_poles}, {"max_rel_error", tr.max_rel_error}, {"within_2sigma", tr.within_2sigma}});
   j["order_trials"] = trials;
   j["initial_cost"] = initial_cost;
   j["final_cost"] = final_cost;
@@ -67,12 +69,15 @@ std::string FitSummary::json(const Spectra& s) const {
   if (max_rel_error.shape.size() == 4)
     for (std::size_t i = 0; i < nm; ++i)
       for (std::size_t a = 0; a < na; ++a) {
-        nlohmann::json p{{"mach", s.mach[i]}, {"alpha_deg", s.alpha_deg[a]}, {"max_rel_error", point_max_rel_error(i, a)}};
+        nlohmann::json p{
+            {"mach", s.mach[i]}, {"alpha_deg", s.alpha_deg[a]}, {"max_rel_error", point_max_rel_error(i, a)}};
         auto ent = nlohmann::json::array();
         for (std::size_t l = 0; l < s.loads.size(); ++l)
           for (std::size_t h = 0; h < s.motions.size(); ++h)
-            ent.push_back({{"load", std::string(name(s.loads[l]))}, {"motion", std::string(name(s.motions[h]))},
-                           {"max_rel_error", max_rel_error(i, a, l, h)}, {"rms_rel_error", rms_rel_error(i, a, l, h)},
+            ent.push_back({{"load", std::string(name(s.loads[l]))},
+                           {"motion", std::string(name(s.motions[h]))},
+                           {"max_rel_error", max_rel_error(i, a, l, h)},
+                           {"rms_rel_error", rms_rel_error(i, a, l, h)},
                            {"max_sigma_error", max_sigma_error.shape.size() == 4 ? max_sigma_error(i, a, l, h) : 0.0}});
         p["entries"] = ent;
         pts.push_back(p);
@@ -86,19 +91,30 @@ std::string FitSummary::json(const Spectra& s) const {
   j["noise_only"] = counts(noise_only, "entry");
   j["quasi_steady"] = counts(quasi_steady, "load");
   auto rn = nlohmann::json::array();
-  for (const auto& r : rate_noise) rn.push_back({{"entry", r.entry}, {"reference", r.reference}, {"k", r.k}, {"sigma_ratio", r.ratio}});
+  for (const auto& r : rate_noise)
+    rn.push_back({{"entry", r.entry}, {"reference", r.reference}, {"k", r.k}, {"sigma_ratio", r.ratio}});
   j["rate_noise"] = rn;
   auto merges = nlohmann::json::array();
   for (const auto& m : pole_merges)
-    merges.push_back({{"poles", {m.pole_a, m.pole_b}}, {"ratio", m.ratio}, {"kept_pole", m.kept_pole},
-                      {"poles_before", m.poles_before}, {"cost_before", m.cost_before}, {"cost_after", m.cost_after},
+    merges.push_back({{"poles", {m.pole_a, m.pole_b}},
+                      {"ratio", m.ratio},
+                      {"kept_pole", m.kept_pole},
+                      {"poles_before", m.poles_before},
+                      {"cost_before", m.cost_before},
+                      {"cost_after", m.cost_after},
                       {"merged", m.merged}});
   j["pole_merges"] = merges;
   auto rs = nlohmann::json::array();
   for (const auto& r : restarts)
-    rs.push_back({{"start", r.start}, {"initial_poles", r.initial_poles}, {"final_poles", r.final_poles},
-                  {"final_cost", r.final_cost}, {"max_rel_error", r.max_rel_error}, {"iterations", r.iterations},
-                  {"termination", r.termination}, {"chosen", r.chosen}, {"joined", r.joined}});
+    rs.push_back({{"start", r.start},
+                  {"initial_poles", r.initial_poles},
+                  {"final_poles", r.final_poles},
+                  {"final_cost", r.final_cost},
+                  {"max_rel_error", r.max_rel_error},
+                  {"iterations", r.iterations},
+                  {"termination", r.termination},
+                  {"chosen", r.chosen},
+                  {"joined", r.joined}});
   j["restarts"] = rs;
   j["restart_choice"] = restart_choice;
   j["notes"] = notes;
@@ -123,21 +139,24 @@ std::string FitSummary::text(const Spectra& s) const {
                        sigma_entries ? fmt::format(" ({:.0f} % in 2 sigma)", 100 * tr.within_2sigma) : "");
     t += "\n";
   }
-  auto given = [](const auto& v) { return v ? fmt::format("{:g}", static_cast<double>(*v)) : std::string("automatic"); };
+  auto given = [](const auto& v) {
+    return v ? fmt::format("{:g}", static_cast<double>(*v)) : std::string("automatic");
+  };
   t += fmt::format("  poles: {} used ({} requested); bounds [{:g}, {:g}] used ({}, {} requested)\n", n_poles,
-                   given(n_poles_requested), gamma_min, gamma_max, given(gamma_min_requested), given(gamma_max_requested));
+                   given(n_poles_requested), gamma_min, gamma_max, given(gamma_min_requested),
+                   given(gamma_max_requested));
   t += fmt::format("  initial poles: {}\n  final poles:   {}  (bounds [{:g}, {:g}])\n", poles(initial_poles),
                    poles(final_poles), gamma_min, gamma_max);
   const auto [at_lo, at_hi] = poles_at_bounds();
   if (at_lo + at_hi > 0)
-    t += fmt::format("  poles at a bound (within a factor {:g}): {} at gamma_min, {} at gamma_max{}\n", kAtBoundRatio, at_lo,
-                     at_hi, at_lo ? fmt::format("; the slowest lag settles over ~1/gamma_min = {:.0f} semichords", 1 / gamma_min)
-                                  : "");
+    t += fmt::format(
+        "  poles at a bound (within a factor {:g}): {} at gamma_min, {} at gamma_max{}\n", kAtBoundRatio, at_lo, at_hi,
+        at_lo ? fmt::format("; the slowest lag settles over ~1/gamma_min = {:.0f} semichords", 1 / gamma_min) : "");
   if (restarts.size() > 1) {
     t += "  restarts (final cost, max relative error over the steering entries, iterations):\n";
     for (const auto& r : restarts)
-      t += fmt::format("    {} {}: {:.6g}, {:.3g}, {} ({})\n", r.chosen ? "*" : " ", r.start, r.final_cost, r.max_rel_error,
-                       r.iterations, r.termination);
+      t += fmt::format("    {} {}: {:.6g}, {:.3g}, {} ({})\n", r.chosen ? "*" : " ", r.start, r.final_cost,
+                       r.max_rel_error, r.iterations, r.termination);
     t += "  kept: " + restart_choice + "\n";
   }
   t += fmt::format("  cost: initial {:.6g}  final {:.6g}\n", initial_cost, final_cost);
@@ -145,12 +164,12 @@ std::string FitSummary::text(const Spectra& s) const {
   t += fmt::format("  worst entry: {}/{} at M = {:g}, alpha = {:g} deg, k = {:g}: {:.3g}\n", name(worst.load),
                    name(worst.motion), worst.mach, worst.alpha_deg, worst.k, worst.error);
   if (sigma_entries > 0)
-    t += fmt::format("  error / data uncertainty: {:.1f} % of {} entries within 2 sigma; worst {:.3g} sigma ({}/{} at "
-                     "M = {:g}, alpha = {:g} deg, k = {:g}){}\n",
-                     100 * within_2sigma, sigma_entries, worst_sigma.error, name(worst_sigma.load), name(worst_sigma.motion),
-                     worst_sigma.mach, worst_sigma.alpha_deg, worst_sigma.k,
-                     within_2sigma < 0.9 ? ": the model, not the data noise, limits the fit (more poles or data frequencies)"
-                                         : "");
+    t += fmt::format(
+        "  error / data uncertainty: {:.1f} % of {} entries within 2 sigma; worst {:.3g} sigma ({}/{} at "
+        "M = {:g}, alpha = {:g} deg, k = {:g}){}\n",
+        100 * within_2sigma, sigma_entries, worst_sigma.error, name(worst_sigma.load), name(worst_sigma.motion),
+        worst_sigma.mach, worst_sigma.alpha_deg, worst_sigma.k,
+        within_2sigma < 0.9 ? ": the model, not the data noise, limits the fit (more poles or data frequencies)" : "");
   if (max_rel_error.shape.size() == 4) {
     const bool zs = sigma_entries > 0 && max_sigma_error.shape.size() == 4;
     t += zs ? "  per-entry max error over the grid (relative to max |Q|; in data sigmas):\n"
@@ -164,7 +183,8 @@ std::string FitSummary::text(const Spectra& s) const {
             rms = std::max(rms, rms_rel_error(i, a, l, h));
             if (zs) mz = std::max(mz, max_sigma_error(i, a, l, h));
           }
-        t += fmt::format("    {:>3}/{:<2}  max {:.3g}  rms(worst point) {:.3g}", name(s.loads[l]), name(s.motions[h]), mx, rms);
+        t += fmt::format("    {:>3}/{:<2}  max {:.3g}  rms(worst point) {:.3g}", name(s.loads[l]), name(s.motions[h]),
+                         mx, rms);
         t += zs ? fmt::format("  max {:.3g} sigma\n", mz) : "\n";
       }
   }

@@ -17,7 +17,7 @@ constexpr double kUncertaintyFloor = 1e-3;  // sigma floor, fraction of the entr
 // own measurement uncertainty, e.g. cd at alpha = 0) must not steer the shared poles. The weight
 // scale of an entry is max(max_k |Q_ij|, kNoiseSigmas * rms_k sigma_ij).
 constexpr double kNoiseSigmas = 3.0;
-constexpr double kZeroScale = 1e-12;        // entry scale below this x the point's largest: "zero entry"
+constexpr double kZeroScale = 1e-12;             // entry scale below this x the point's largest: "zero entry"
 constexpr double kAutoGammaMinFactor = 1.0 / 8;  // automatic gamma_min = kmin / 8 (FitOptions)
 constexpr double kAutoGammaMaxFactor = 10.0;     // automatic gamma_max = 10 kmax
 
@@ -48,11 +48,13 @@ void split_groups(const Spectra& s, const FitOptions& o, Point P, std::vector<Po
   // Noise-only entries keep their static part only (their fitted dynamic coefficients are
   // discarded): one weight for all their k.
   for (std::size_t e = 0; e < E; ++e)
-    if (P.noise_only[e]) P.W.col(static_cast<Eigen::Index>(e)).setConstant(1.0 / P.wscale(static_cast<Eigen::Index>(e)));
+    if (P.noise_only[e])
+      P.W.col(static_cast<Eigen::Index>(e)).setConstant(1.0 / P.wscale(static_cast<Eigen::Index>(e)));
   bool can_free = o.free_rate_c0 && !o.use_uncertainty && o.constrain_k.empty();
   for (std::size_t e = 0; e < E; ++e) {
     rate[e] = can_free && (s.motions[e % nh] == Motion::W1 || s.motions[e % nh] == Motion::D1);
-    if (rate[e]) can_free = (P.W.col(static_cast<Eigen::Index>(e)).array() == P.W(0, static_cast<Eigen::Index>(e))).all();
+    if (rate[e])
+      can_free = (P.W.col(static_cast<Eigen::Index>(e)).array() == P.W(0, static_cast<Eigen::Index>(e))).all();
   }
   if (!can_free) std::fill(rate.begin(), rate.end(), 0);
   for (const bool free : {false, true}) {
@@ -93,7 +95,8 @@ Setup prepare(const Spectra& s, const FitOptions& o) {
   if (nk < 2 || s.k[0] != 0.0)
     throw InputError(src, "spectra k axis", "need k[0] = 0 (Q(0)) and at least one k > 0, got k = " + klist(s.k));
   for (std::size_t i = 1; i < nk; ++i)
-    if (!(s.k[i] > s.k[i - 1])) throw InputError(src, "spectra k axis", "k must be strictly ascending, got k = " + klist(s.k));
+    if (!(s.k[i] > s.k[i - 1]))
+      throw InputError(src, "spectra k axis", "k must be strictly ascending, got k = " + klist(s.k));
   if (s.Q.shape != std::vector<std::size_t>{nm, na, nk, nl, nh})
     throw InputError(src, "Q", "shape does not match [mach][alpha][k][load][motion]");
   if (o.use_uncertainty && s.uncertainty.shape != s.Q.shape)
@@ -103,10 +106,11 @@ Setup prepare(const Spectra& s, const FitOptions& o) {
   S.gmin = o.gamma_min > 0 ? o.gamma_min : kAutoGammaMinFactor * S.k.front();
   S.gmax = o.gamma_max > 0 ? o.gamma_max : kAutoGammaMaxFactor * S.k.back();
   if (!(S.gmax > S.gmin))
-    throw Error(fmt::format("fit options: gamma_min/gamma_max: need gamma_min < gamma_max, got {:g} ({}) and {:g} ({}); "
-                            "the automatic bounds are kmin / 8 and 10 kmax of the data band {:g}..{:g}",
-                            S.gmin, o.gamma_min > 0 ? "given" : "automatic", S.gmax, o.gamma_max > 0 ? "given" : "automatic",
-                            S.k.front(), S.k.back()));
+    throw Error(
+        fmt::format("fit options: gamma_min/gamma_max: need gamma_min < gamma_max, got {:g} ({}) and {:g} ({}); "
+                    "the automatic bounds are kmin / 8 and 10 kmax of the data band {:g}..{:g}",
+                    S.gmin, o.gamma_min > 0 ? "given" : "automatic", S.gmax, o.gamma_max > 0 ? "given" : "automatic",
+                    S.k.front(), S.k.back()));
   S.lg_min = std::log(S.gmin);
   S.lg_span = std::log(S.gmax) - S.lg_min;
   S.E = nl * nh;
@@ -135,8 +139,9 @@ Setup prepare(const Spectra& s, const FitOptions& o) {
           for (std::size_t q = 0; q < nk; ++q) {
             const cplx v = s.Q(i, j, q, l, h);
             if (!std::isfinite(v.real()) || !std::isfinite(v.imag()))
-              throw InputError(src, fmt::format("Q at M = {:g}, alpha = {:g} deg, k = {:g}, {}/{}", s.mach[i],
-                                                s.alpha_deg[j], s.k[q], name(s.loads[l]), name(s.motions[h])),
+              throw InputError(src,
+                               fmt::format("Q at M = {:g}, alpha = {:g} deg, k = {:g}, {}/{}", s.mach[i],
+                                           s.alpha_deg[j], s.k[q], name(s.loads[l]), name(s.motions[h])),
                                "value is NaN or Inf");
             mx = std::max(mx, std::abs(v));
           }
@@ -193,11 +198,13 @@ int max_poles(const Setup& S) { return max_poles_for(S.k.size()); }
 
 std::string too_many(int n, const Setup& S) {
   if (max_poles(S) < 1)
-    return fmt::format("{} poles need at least {} data frequencies (k > 0); the spectra have {} (k = {}): a Roger fit "
-                       "with lag poles needs at least 2",
-                       n, n + 1, S.k.size(), klist(S.k));
-  return fmt::format("{} poles need at least {} data frequencies (k > 0); the spectra have {} (k = {}): use --poles <= {}",
-                     n, n + 1, S.k.size(), klist(S.k), max_poles(S));
+    return fmt::format(
+        "{} poles need at least {} data frequencies (k > 0); the spectra have {} (k = {}): a Roger fit "
+        "with lag poles needs at least 2",
+        n, n + 1, S.k.size(), klist(S.k));
+  return fmt::format(
+      "{} poles need at least {} data frequencies (k > 0); the spectra have {} (k = {}): use --poles <= {}", n, n + 1,
+      S.k.size(), klist(S.k), max_poles(S));
 }
 
 }  // namespace aerorom::fitting

@@ -27,9 +27,9 @@ constexpr double kTwoPi = 2 * std::numbers::pi;
 constexpr double kBandTol = 2e-4;
 
 struct PathResult {
-  double ingest_error = 0;  // max |Q - Q_exact| / 2 pi at the data k > 0 (cl, cm x W0, W1)
-  double zero_w1_error = 0; // |Re Q_cl,W1(0) - 2 pi| / 2 pi
-  double band_error = 0;    // max |Q~ - Q_exact| / 2 pi over k in [0.02, 0.2] (data k and between)
+  double ingest_error = 0;   // max |Q - Q_exact| / 2 pi at the data k > 0 (cl, cm x W0, W1)
+  double zero_w1_error = 0;  // |Re Q_cl,W1(0) - 2 pi| / 2 pi
+  double band_error = 0;     // max |Q~ - Q_exact| / 2 pi over k in [0.02, 0.2] (data k and between)
   std::string worst;
   Spectra spectra;
   FitSummary fit;
@@ -38,7 +38,9 @@ struct PathResult {
 
 PathResult run_path(const ThinAirfoilCase& c, const std::string& label, const FitOptions& fo);
 
-const char* tag(StartTransient s) { return s == StartTransient::none ? "none" : s == StartTransient::fast ? "fast" : "slow"; }
+const char* tag(StartTransient s) {
+  return s == StartTransient::none ? "none" : s == StartTransient::fast ? "fast" : "slow";
+}
 
 PathResult run_path(const ThinAirfoilCase& c, const std::string& label, int poles) {
   FitOptions fo;
@@ -58,7 +60,8 @@ PathResult run_path(const ThinAirfoilCase& c, const std::string& label, const Fi
   for (std::size_t q = 1; q < s.k.size(); ++q)
     for (std::size_t l = 0; l < 2; ++l)
       for (std::size_t h = 0; h < 2; ++h)
-        r.ingest_error = std::max(r.ingest_error, std::abs(s.Q(0, 0, q, l, h) - thin_airfoil_q(s.k[q], s.loads[l], s.motions[h])) / kTwoPi);
+        r.ingest_error = std::max(
+            r.ingest_error, std::abs(s.Q(0, 0, q, l, h) - thin_airfoil_q(s.k[q], s.loads[l], s.motions[h])) / kTwoPi);
   r.zero_w1_error = std::abs(s.Q(0, 0, 0, 0, 1).real() - kTwoPi) / kTwoPi;
   r.model = fit(s, fo, &r.fit);
   const ModelData& m = r.model;
@@ -72,12 +75,13 @@ PathResult run_path(const ThinAirfoilCase& c, const std::string& label, const Fi
         if (e > r.band_error)
           r.band_error = e, r.worst = fmt::format("{}/{} at k = {:g}", name(fr.loads[l]), name(fr.motions[h]), kb[q]);
       }
-  std::printf("%s: ingest %.3g, Q_cl,W1(0) %.3g, %d-pole band error %.3g (%s); %s, %d iterations; poles %s\n", label.c_str(),
-              r.ingest_error, r.zero_w1_error, m.n_poles, r.band_error, r.worst.c_str(), r.fit.termination.c_str(), r.fit.iterations,
+  std::printf("%s: ingest %.3g, Q_cl,W1(0) %.3g, %d-pole band error %.3g (%s); %s, %d iterations; poles %s\n",
+              label.c_str(), r.ingest_error, r.zero_w1_error, m.n_poles, r.band_error, r.worst.c_str(),
+              r.fit.termination.c_str(), r.fit.iterations,
               fmt::format("{}", fmt::join(r.fit.final_poles.at(0), ", ")).c_str());
   for (const auto& x : r.fit.restarts)
-    std::printf("  %s %s: cost %.6g max %.4g it %d %s\n", x.chosen ? "*" : " ", x.start.c_str(), x.final_cost, x.max_rel_error,
-                x.iterations, x.termination.c_str());
+    std::printf("  %s %s: cost %.6g max %.4g it %d %s\n", x.chosen ? "*" : " ", x.start.c_str(), x.final_cost,
+                x.max_rel_error, x.iterations, x.termination.c_str());
   fs::remove_all(dir);
   return r;
 }
@@ -139,7 +143,8 @@ TEST(PipelineExactStack, TwoPitchAmplitudesInOneLeastSquaresFit) {
   const double count = 2.0 * static_cast<double>(a.k.size() - 1);
   for (std::size_t q = 1; q < a.k.size(); ++q)
     for (std::size_t l = 0; l < 2; ++l)
-      for (std::size_t h = 0; h < 2; ++h) mean_ratio[h] += a.uncertainty(0, 0, q, l, h) / b.uncertainty(0, 0, q, l, h) / count;
+      for (std::size_t h = 0; h < 2; ++h)
+        mean_ratio[h] += a.uncertainty(0, 0, q, l, h) / b.uncertainty(0, 0, q, l, h) / count;
   std::printf("uncertainty stacked / pair, mean: W0 %.3f, W1 %.3f\n", mean_ratio[0], mean_ratio[1]);
   // W1 is separated from the pitch runs: with the 2-deg run the pitch noise variance drops to
   // 1 / (1 + 2^2), the plunge run's share stays, sigma ~ sqrt((1/5 + 1) / 2) = 0.77; W0 comes

@@ -157,7 +157,8 @@ TEST(RfaFit, ManufacturedRogerRecoveredFromBodeStart) {
 // pole count used below the requested).
 TEST(RfaFit, NearDuplicatePolesAreMerged) {
   Spectra s = empty_spectra({0.3}, {0.0}, data_k(), {Load::cl, Load::cm}, {Motion::W0, Motion::W1});
-  const RogerTruth t{{0.04, 0.15}, {{6.0, 1.0, -0.5, -2.0}, {1.0, 3.0, 0.7, 0.2}, {-0.3, 0.5, 1.5, -1.0}, {2.0, -1.0, 0.4, 0.9}}};
+  const RogerTruth t{{0.04, 0.15},
+                     {{6.0, 1.0, -0.5, -2.0}, {1.0, 3.0, 0.7, 0.2}, {-0.3, 0.5, 1.5, -1.0}, {2.0, -1.0, 0.4, 0.9}}};
   fill_roger(s, 0, 0, t);
   FitOptions o;
   o.pole_list = {0.04, 0.043, 0.15};  // ratio 1.075: below the automatic merge ratio 1.1 x 1.05
@@ -361,8 +362,9 @@ TEST(RfaFit, PolesAtTheBoundsAreReported) {
   FitSummary sum;
   (void)fit(s, o, &sum);
   EXPECT_EQ(sum.poles_at_bounds(), (std::pair<std::size_t, std::size_t>{1, 1}));
-  EXPECT_NE(sum.text(s).find("1 at gamma_min, 1 at gamma_max; the slowest lag settles over ~1/gamma_min = 100 semichords"),
-            std::string::npos)
+  EXPECT_NE(
+      sum.text(s).find("1 at gamma_min, 1 at gamma_max; the slowest lag settles over ~1/gamma_min = 100 semichords"),
+      std::string::npos)
       << sum.text(s);
   EXPECT_EQ(nlohmann::json::parse(sum.json(s))["poles_at_bounds"]["gamma_max"], 1);
   o.pole_list = {0.02, 0.1, 0.5};
@@ -394,7 +396,8 @@ TEST(RfaFit, ExtrapolationAboveTheBandIsChecked) {
   EXPECT_LT(bad.final_max_rel_error, 1e-9);  // the data are held exactly
   EXPECT_GT(bad.extrapolation.error, 3.0);
   ASSERT_FALSE(bad.warnings.empty());
-  EXPECT_NE(bad.warnings.back().find("above the data band the fit's lag terms reach"), std::string::npos) << bad.warnings.back();
+  EXPECT_NE(bad.warnings.back().find("above the data band the fit's lag terms reach"), std::string::npos)
+      << bad.warnings.back();
   EXPECT_LT(good.extrapolation.error, 1.0);
   EXPECT_TRUE(good.warnings.empty()) << good.warnings.front();
 }
@@ -421,7 +424,8 @@ Spectra two_minima_spectra() {
     }
     fill_roger(s, iM, 0, t);
     for (std::size_t q = 1; q < s.k.size(); ++q)
-      for (std::size_t l = 0; l < 2; ++l) s.uncertainty(iM, 0, q, l, 1) = 0.05 * std::abs(s.Q(iM, 0, 0, l, 1)) * 0.02 / s.k[q];
+      for (std::size_t l = 0; l < 2; ++l)
+        s.uncertainty(iM, 0, q, l, 1) = 0.05 * std::abs(s.Q(iM, 0, 0, l, 1)) * 0.02 / s.k[q];
   }
   return s;
 }
@@ -494,9 +498,10 @@ TEST(RfaFit, TheodorsenSixPoles) {
     return worst;
   };
   const double eb = dense_error(mb), er = dense_error(mr);
-  std::printf("[ Theodorsen ] 6 poles: Bode max rel error %.3e (dense), %.3e (data); refined %.3e (dense), %.3e (data); "
-              "cost %.3e -> %.3e, %d iterations\n",
-              eb, sb.final_max_rel_error, er, sr.final_max_rel_error, sr.initial_cost, sr.final_cost, sr.iterations);
+  std::printf(
+      "[ Theodorsen ] 6 poles: Bode max rel error %.3e (dense), %.3e (data); refined %.3e (dense), %.3e (data); "
+      "cost %.3e -> %.3e, %d iterations\n",
+      eb, sb.final_max_rel_error, er, sr.final_max_rel_error, sr.initial_cost, sr.final_cost, sr.iterations);
   std::printf("[ Theodorsen ] refined poles:");
   for (int j = 0; j < 6; ++j) std::printf(" %.6g", mr.poles(0, 0, j));
   std::printf("\n");
@@ -607,7 +612,8 @@ TEST(RfaFit, TooManyPolesForTheData) {
   EXPECT_NE(sn.warnings[0].find("default order: no fit with up to 2 poles puts 95 % of the entries within 2 sigma"),
             std::string::npos)
       << sn.warnings[0];
-  EXPECT_NE(sn.warnings[0].find("the spectra's 3 data frequencies allow no more poles"), std::string::npos) << sn.warnings[0];
+  EXPECT_NE(sn.warnings[0].find("the spectra's 3 data frequencies allow no more poles"), std::string::npos)
+      << sn.warnings[0];
   // Automatic order tries no more than the data determine.
   FitOptions a;
   a.target_error = 1e-12;
@@ -674,7 +680,8 @@ TEST(RfaFit, AutomaticPoleBoundsFollowTheDataBand) {
     fit(s, o, nullptr);
     FAIL() << "expected Error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("pole 0.001 is outside [gamma_min, gamma_max] = [0.0025, 2]"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("pole 0.001 is outside [gamma_min, gamma_max] = [0.0025, 2]"),
+              std::string::npos)
         << e.what();
   }
   o.gamma_min = 5e-4;  // explicit override admits it
@@ -821,7 +828,8 @@ TEST(RfaFit, PoleAtABoundIsExplained) {
   const FitSummary slow = fit_truth({0.001, 0.05});
   EXPECT_EQ(slow.poles_at_bounds().first, 1u);
   bool said = false;
-  for (const auto& n : slow.notes) said = said || n.find("pressed against gamma_min = 0.0025: the data ask for a slower lag") != std::string::npos;
+  for (const auto& n : slow.notes)
+    said = said || n.find("pressed against gamma_min = 0.0025: the data ask for a slower lag") != std::string::npos;
   std::string all;
   for (const auto& n : slow.notes) all += n + " | ";
   EXPECT_TRUE(said) << all;
@@ -840,7 +848,8 @@ TEST(RfaFit, AnalyticVarProJacobianMatchesAutodiff) {
   // per-value weights (uncertainties above noise_fraction x the scale at low k, the W1 columns;
   // a noise-only entry with zero refinement weights): one factorisation per entry
   s.uncertainty = NdArray<double>(s.Q.shape, 1e-4);
-  for (std::size_t q = 1; q < s.k.size(); ++q) s.uncertainty(0, 0, q, 0, 1) = s.uncertainty(0, 0, q, 1, 1) = 0.02 / s.k[q];
+  for (std::size_t q = 1; q < s.k.size(); ++q)
+    s.uncertainty(0, 0, q, 0, 1) = s.uncertainty(0, 0, q, 1, 1) = 0.02 / s.k[q];
   for (std::size_t q = 0; q < s.k.size(); ++q) s.Q(0, 0, q, 1, 0) = cplx(1e-5, 0);  // cm/W0 noise only
   const fitting::Setup S = fitting::prepare(s, FitOptions{});
   ASSERT_FALSE(S.points.front().uniform);

@@ -48,9 +48,9 @@ PointSolution solve_point(const std::string& where, const std::vector<PointRun>&
     if (!(scale(j) > 0)) unexcited.push_back(static_cast<std::size_t>(j));
   }
   if (!unexcited.empty())
-    throw NumericError(fmt::format(
-        "the motions at {} cannot determine Q: no run there moves {} (runs: {}); add a run that excites {}", where,
-        join_motions(unexcited, motions), run_list(runs), unexcited.size() > 1 ? "them" : "it"));
+    throw NumericError(
+        fmt::format("the motions at {} cannot determine Q: no run there moves {} (runs: {}); add a run that excites {}",
+                    where, join_motions(unexcited, motions), run_list(runs), unexcited.size() > 1 ? "them" : "it"));
   CMat Hs = H * scale.cwiseInverse().asDiagonal();
   Eigen::JacobiSVD<CMat> svd(Hs, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const auto& sv = svd.singularValues();

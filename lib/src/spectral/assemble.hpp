@@ -11,17 +11,17 @@ namespace aerorom::spectral {
 
 /// One run's contribution at a grid point.
 struct PointRun {
-  std::string file;            // for messages
-  std::string motion;          // manifest motion kind, for messages
-  std::vector<cplx> H;         // fundamental of each generalized motion (m/s), per point motion
-  std::vector<cplx> UF;        // U times the fundamental of each load (m/s), per load
-  std::vector<double> sigma;   // 1-sigma of |UF| per load
+  std::string file;           // for messages
+  std::string motion;         // manifest motion kind, for messages
+  std::vector<cplx> H;        // fundamental of each generalized motion (m/s), per point motion
+  std::vector<cplx> UF;       // U times the fundamental of each load (m/s), per load
+  std::vector<double> sigma;  // 1-sigma of |UF| per load
 };
 
 struct PointSolution {
-  std::vector<cplx> Q;         // [load][motion], row-major
-  std::vector<double> sigma;   // [load][motion]
-  double condition = 0;        // 2-norm condition of the column-equilibrated motion matrix
+  std::vector<cplx> Q;        // [load][motion], row-major
+  std::vector<double> sigma;  // [load][motion]
+  double condition = 0;       // 2-norm condition of the column-equilibrated motion matrix
 };
 
 /// `where` names the grid point ("M = 0.5, alpha = 2 deg, k = 0.1"). Throws NumericError naming

@@ -227,8 +227,8 @@ Gram gram_of_rows(const Rows& R) {
     G(0, 2 * m) = G(2 * m, 0) = at(m).imag();
     for (int n = 1; n <= kHarmonics; ++n) {
       const cplx d = at(m - n), p = at(m + n);
-      G(2 * m - 1, 2 * n - 1) = 0.5 * (d.real() + p.real());  // cos m cos n
-      G(2 * m, 2 * n) = 0.5 * (d.real() - p.real());          // sin m sin n
+      G(2 * m - 1, 2 * n - 1) = 0.5 * (d.real() + p.real());                    // cos m cos n
+      G(2 * m, 2 * n) = 0.5 * (d.real() - p.real());                            // sin m sin n
       G(2 * m - 1, 2 * n) = G(2 * n, 2 * m - 1) = 0.5 * (p.imag() - d.imag());  // cos m sin n
     }
   }
@@ -407,17 +407,20 @@ class CycleSet {
   using Projections = std::vector<Proj>;  // one signal's projection on every cycle
 
   CycleSet(const std::string& file, std::span<const double> t, double omega, const HarmonicOptions& opt)
-      : t_(t), period_(2 * std::numbers::pi / omega), dt_(median_step(t)),
+      : t_(t),
+        period_(2 * std::numbers::pi / omega),
+        dt_(median_step(t)),
         B_(basis_storage(t.size()), static_cast<Eigen::Index>(t.size()), kP) {
     const std::size_t N = t.size();
     const double t_hi = t[N - 1] + 0.5 * dt_;
     span_ = t[N - 1] - t[0] + dt_;
     n_ = static_cast<int>(std::floor(span_ / period_ + 1e-6));
     if (n_ < opt.min_cycles)
-      throw InputError(file, "time_s",
-                       fmt::format("the record spans {:.3g} s = {:.2f} periods of T = {:.4g} s (k and Mach of the run); "
-                                   "at least {} whole cycles are needed",
-                                   span_, span_ / period_, period_, opt.min_cycles));
+      throw InputError(
+          file, "time_s",
+          fmt::format("the record spans {:.3g} s = {:.2f} periods of T = {:.4g} s (k and Mach of the run); "
+                      "at least {} whole cycles are needed",
+                      span_, span_ / period_, period_, opt.min_cycles));
     auto index_at = [&](double tc) {
       return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), tc) - t.begin());
     };
@@ -431,10 +434,11 @@ class CycleSet {
     for (int j = 0; j < n_; ++j) {
       auto n = edge(j) - edge(j + 1);
       if (n < static_cast<std::size_t>(kMinSamplesPerCycle))
-        throw InputError(file, "time_s",
-                         fmt::format("cycle {} from the end holds {} samples; at least {} per cycle are needed to resolve "
-                                     "5 harmonics",
-                                     j + 1, n, kMinSamplesPerCycle));
+        throw InputError(
+            file, "time_s",
+            fmt::format("cycle {} from the end holds {} samples; at least {} per cycle are needed to resolve "
+                        "5 harmonics",
+                        j + 1, n, kMinSamplesPerCycle));
     }
     fill_basis(t, 0, N, omega, dt_, B_);
     cyc_.resize(static_cast<std::size_t>(n_));
@@ -461,7 +465,8 @@ class CycleSet {
   /// Fundamental of the fit over each cycle on its own.
   std::vector<cplx> fundamentals(const Projections& c) const {
     std::vector<cplx> X(static_cast<std::size_t>(n_));
-    for (int j = 0; j < n_; ++j) X[static_cast<std::size_t>(j)] = fundamental(cycle(j).ldlt.solve(c[static_cast<std::size_t>(j)].b));
+    for (int j = 0; j < n_; ++j)
+      X[static_cast<std::size_t>(j)] = fundamental(cycle(j).ldlt.solve(c[static_cast<std::size_t>(j)].b));
     return X;
   }
   /// Projection on the union of the last m cycles.
@@ -617,7 +622,8 @@ int periodic_cycles(const std::string& file, const CycleSet& cs, const LoadCycle
   auto sc = lc.scales();
   std::vector<double> change(static_cast<std::size_t>(Nc) - 1, 0.0);
   for (std::size_t j = 0; j + 1 < static_cast<std::size_t>(Nc); ++j)
-    for (std::size_t l = 0; l < lc.X.size(); ++l) change[j] = std::max(change[j], std::abs(lc.X[l][j] - lc.X[l][j + 1]) / sc[l]);
+    for (std::size_t l = 0; l < lc.X.size(); ++l)
+      change[j] = std::max(change[j], std::abs(lc.X[l][j] - lc.X[l][j + 1]) / sc[l]);
   ra.last_two_change = change.empty() ? 0.0 : change[0];
   int m = 1;
   if (!change.empty() && change[0] > opt.cycle_tolerance) {
@@ -628,8 +634,9 @@ int periodic_cycles(const std::string& file, const CycleSet& cs, const LoadCycle
           file, 100 * change[0], 100 * opt.cycle_tolerance));
     ra.periodic = false;
     ra.cycle_residual = change[0];
-    ra.note = fmt::format("never periodic: last two cycles differ by {:.2f} % (allowed by --allow-transient; last cycle used)",
-                          100 * change[0]);
+    ra.note = fmt::format(
+        "never periodic: last two cycles differ by {:.2f} % (allowed by --allow-transient; last cycle used)",
+        100 * change[0]);
   } else {
     while (m < Nc && change[static_cast<std::size_t>(m) - 1] <= opt.cycle_tolerance) {
       ra.cycle_residual = std::max(ra.cycle_residual, change[static_cast<std::size_t>(m) - 1]);

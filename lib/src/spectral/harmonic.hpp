@@ -24,10 +24,10 @@ struct HarmonicOptions {
 struct SignalAmplitude {
   double mean = 0;
   std::array<cplx, kHarmonics> X{};  // X[0] = fundamental, X[n-1] = harmonic n
-  double sigma_fit = 0;      // 1-sigma of |X[0] error| from the residual noise of the fit
-  double sigma_scatter = 0;  // standard error of X[0] from cycle-to-cycle scatter
-  double sigma = 0;          // combined: max(sigma_fit, sigma_scatter) (scatter already holds the noise)
-  double residual_rms = 0;   // rms of the fit residual
+  double sigma_fit = 0;              // 1-sigma of |X[0] error| from the residual noise of the fit
+  double sigma_scatter = 0;          // standard error of X[0] from cycle-to-cycle scatter
+  double sigma = 0;                  // combined: max(sigma_fit, sigma_scatter) (scatter already holds the noise)
+  double residual_rms = 0;           // rms of the fit residual
   bool transient_removed = false;
   double transient_amplitude = 0, transient_tau = 0;  // c and tau of the removed term (s)
 };
@@ -39,7 +39,7 @@ struct RunAnalysis {
   double last_two_change = 0;  // relative change between the last two cycles
   bool periodic = true;
   bool transient_fitted = false;
-  double nonlinearity = 0;     // max over loads of |harmonics 2..5| / |fundamental|
+  double nonlinearity = 0;  // max over loads of |harmonics 2..5| / |fundamental|
   std::vector<SignalAmplitude> motions, loads;
   std::string note;
 };

@@ -33,7 +33,9 @@ constexpr double kSteadyTail = 0.10;
 // Two axis values closer than this (relative, floor 1) are the same grid coordinate.
 constexpr double kAxisTol = 1e-9;
 
-bool same(double a, double b) { return std::abs(a - b) <= kAxisTol * std::max(1.0, std::max(std::abs(a), std::abs(b))); }
+bool same(double a, double b) {
+  return std::abs(a - b) <= kAxisTol * std::max(1.0, std::max(std::abs(a), std::abs(b)));
+}
 void add_axis(std::vector<double>& ax, double v) {
   for (double x : ax)
     if (same(x, v)) return;
@@ -61,7 +63,9 @@ struct RunResult {
   std::size_t bytes = 0;
 };
 
-std::string point_name(double M, double a, double k) { return fmt::format("(M = {:g}, alpha = {:g} deg, k = {:g})", M, a, k); }
+std::string point_name(double M, double a, double k) {
+  return fmt::format("(M = {:g}, alpha = {:g} deg, k = {:g})", M, a, k);
+}
 
 // Derivative at x of the quadratic (or line) through the nearest nodes: weights per node.
 std::vector<std::pair<std::size_t, double>> derivative_weights(const std::vector<double>& x, double at) {
@@ -98,7 +102,8 @@ RunResult read_and_analyse(const Case& c, const CaseRun& run, const std::vector<
   if (run.format == RunFormat::polar) {
     Polar p = read_polar_csv(run.path);
     for (std::size_t a = 0; a < p.alpha_deg.size(); ++a) {
-      StaticPoint sp{run.mach, p.alpha_deg[a], run.delta_mean, std::vector<double>(L), std::vector<double>(L, 0.0), run.file};
+      StaticPoint sp{run.mach, p.alpha_deg[a], run.delta_mean, std::vector<double>(L), std::vector<double>(L, 0.0),
+                     run.file};
       for (std::size_t l = 0; l < L; ++l) {
         auto it = std::find(p.loads.begin(), p.loads.end(), loads[l]);
         if (it == p.loads.end())
@@ -121,7 +126,8 @@ RunResult read_and_analyse(const Case& c, const CaseRun& run, const std::vector<
     }
     if (run.motion == MotionKind::steady) {
       const std::size_t n = th.time_s.size();
-      const std::size_t n0 = n - std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(kSteadyTail * static_cast<double>(n))));
+      const std::size_t n0 = n - std::max<std::size_t>(
+                                     1, static_cast<std::size_t>(std::ceil(kSteadyTail * static_cast<double>(n))));
       StaticPoint sp{run.mach, run.alpha_deg, run.delta_mean, std::vector<double>(L), std::vector<double>(L), run.file};
       for (std::size_t l = 0; l < L; ++l) {
         double s = 0, s2 = 0;
@@ -164,7 +170,8 @@ RunResult read_and_analyse(const Case& c, const CaseRun& run, const std::vector<
         for (std::size_t d = 0; d < msig.size(); ++d) X[d] = get(rr.ra.motions[d]);
         return X;
       };
-      const auto mean = motion_amplitudes(kin, q_of([](const spectral::SignalAmplitude& a) { return cplx(a.mean); }), 0.0, rr.U);
+      const auto mean = motion_amplitudes(kin, q_of([](const spectral::SignalAmplitude& a) { return cplx(a.mean); }),
+                                          0.0, rr.U);
       for (int n = 1; n <= spectral::kHarmonics; ++n) {
         const auto un = static_cast<std::size_t>(n - 1);
         const auto h = motion_amplitudes(kin, q_of([&](const spectral::SignalAmplitude& a) { return a.X[un]; }),
@@ -214,7 +221,8 @@ void assemble_grid(const Case& c, const std::vector<RunResult>& res, const Inges
   std::map<std::array<std::size_t, 3>, std::vector<std::size_t>> at;
   for (std::size_t i = 0; i < R; ++i)
     if (res[i].oscillatory)
-      at[{axis_index(s.mach, c.runs[i].mach), axis_index(s.alpha_deg, c.runs[i].alpha_deg), axis_index(s.k, *c.runs[i].k)}]
+      at[{axis_index(s.mach, c.runs[i].mach), axis_index(s.alpha_deg, c.runs[i].alpha_deg),
+          axis_index(s.k, *c.runs[i].k)}]
           .push_back(i);
   for (std::size_t iM = 0; iM < nM; ++iM)
     for (std::size_t iA = 0; iA < nA; ++iA)
@@ -222,10 +230,11 @@ void assemble_grid(const Case& c, const std::vector<RunResult>& res, const Inges
         auto it = at.find({iM, iA, iK});
         const std::string where = point_name(s.mach[iM], s.alpha_deg[iA], s.k[iK]) + " of " + c.manifest_path;
         if (it == at.end())
-          throw InputError(c.manifest_path, "runs",
-                           fmt::format("no oscillatory run at {}: the grid is every combination of the runs' Mach, alpha "
-                                       "and k, and each point needs runs that determine Q there",
-                                       where));
+          throw InputError(
+              c.manifest_path, "runs",
+              fmt::format("no oscillatory run at {}: the grid is every combination of the runs' Mach, alpha "
+                          "and k, and each point needs runs that determine Q there",
+                          where));
         std::vector<spectral::PointRun> pr;
         for (auto i : it->second) {
           const auto& rr = res[i];
@@ -242,7 +251,6 @@ void assemble_grid(const Case& c, const std::vector<RunResult>& res, const Inges
           }
         s.condition(iM, iA, iK) = sol.condition;
       }
-
 }
 
 // Static polars of the steady runs and polar files; returns the 1-sigma of each value.
@@ -265,9 +273,11 @@ NdArray<double> assemble_statics(const Case& c, const std::vector<RunResult>& re
   NdArray<double> ssig({sM, sA, sD, L});
   NdArray<double> count({sM, sA, sD});
   for (auto& p : sp) {
-    const auto iM = axis_index(st.mach, p.mach), iA = axis_index(st.alpha_deg, p.alpha), iD = axis_index(st.delta, p.delta);
+    const auto iM = axis_index(st.mach, p.mach), iA = axis_index(st.alpha_deg, p.alpha),
+               iD = axis_index(st.delta, p.delta);
     count(iM, iA, iD) += 1;
-    for (std::size_t l = 0; l < L; ++l) st.values(iM, iA, iD, l) += p.value[l], ssig(iM, iA, iD, l) += p.sigma[l] * p.sigma[l];
+    for (std::size_t l = 0; l < L; ++l)
+      st.values(iM, iA, iD, l) += p.value[l], ssig(iM, iA, iD, l) += p.sigma[l] * p.sigma[l];
   }
   for (std::size_t iM = 0; iM < sM; ++iM)
     for (std::size_t iA = 0; iA < sA; ++iA)
@@ -280,8 +290,9 @@ NdArray<double> assemble_statics(const Case& c, const std::vector<RunResult>& re
                                        "steady data's Mach, alpha and delta",
                                        st.mach[iM], st.alpha_deg[iA], st.delta[iD]));
         if (n > 1)
-          sum.warnings.push_back(fmt::format("{:g} static entries at (M = {:g}, alpha = {:g} deg, delta = {:g}) averaged",
-                                             n, st.mach[iM], st.alpha_deg[iA], st.delta[iD]));
+          sum.warnings.push_back(
+              fmt::format("{:g} static entries at (M = {:g}, alpha = {:g} deg, delta = {:g}) averaged", n, st.mach[iM],
+                          st.alpha_deg[iA], st.delta[iD]));
         for (std::size_t l = 0; l < L; ++l)
           st.values(iM, iA, iD, l) /= n, ssig(iM, iA, iD, l) = std::sqrt(ssig(iM, iA, iD, l)) / n;
       }
@@ -303,7 +314,8 @@ void zero_frequency(const Case& c, const std::vector<RunResult>& res, const NdAr
   std::size_t iD0 = 0;  // static delta nearest the undeflected surface
   for (std::size_t d = 1; d < sD; ++d)
     if (std::abs(st.delta[d]) < std::abs(st.delta[iD0])) iD0 = d;
-  const double delta_unit = c.control_surface == ControlSurfaceType::plain_flap ? 1 / kDeg : 1.0;  // d/d(delta in rad or c)
+  const double delta_unit = c.control_surface == ControlSurfaceType::plain_flap ? 1 / kDeg
+                                                                                : 1.0;  // d/d(delta in rad or c)
   if (sA < 2)
     throw InputError(c.manifest_path, "runs",
                      "the static data hold one angle of attack only: Q(0) of W0 is the slope of the static polar "
@@ -312,8 +324,9 @@ void zero_frequency(const Case& c, const std::vector<RunResult>& res, const NdAr
   for (std::size_t iM = 0; iM < nM; ++iM) {
     const auto sm = axis_index(st.mach, s.mach[iM]);
     if (sm == sM)
-      throw InputError(c.manifest_path, "runs",
-                       fmt::format("no steady run or polar at M = {:g}: Q(0) there needs the static polar's slope", s.mach[iM]));
+      throw InputError(
+          c.manifest_path, "runs",
+          fmt::format("no steady run or polar at M = {:g}: Q(0) there needs the static polar's slope", s.mach[iM]));
     for (std::size_t iA = 0; iA < nA; ++iA) {
       const auto w = derivative_weights(st.alpha_deg, s.alpha_deg[iA]);
       // D0 is linearised where its data were taken: the mean recorded deflection of the
@@ -324,15 +337,18 @@ void zero_frequency(const Case& c, const std::vector<RunResult>& res, const NdAr
       int dn = 0;
       for (std::size_t r = 0; r < R; ++r) {
         const auto mk = c.runs[r].motion;
-        const bool control = mk == MotionKind::flap || mk == MotionKind::microflap || mk == MotionKind::D0 || mk == MotionKind::D1;
-        if (res[r].oscillatory && res[r].used && control && same(c.runs[r].mach, s.mach[iM]) && same(c.runs[r].alpha_deg, s.alpha_deg[iA]))
+        const bool control = mk == MotionKind::flap || mk == MotionKind::microflap || mk == MotionKind::D0 ||
+                             mk == MotionKind::D1;
+        if (res[r].oscillatory && res[r].used && control && same(c.runs[r].mach, s.mach[iM]) &&
+            same(c.runs[r].alpha_deg, s.alpha_deg[iA]))
           dsum += res[r].delta_mean, ++dn;
       }
       const double d_lin = dn ? dsum / dn : st.delta[iD0];
       for (std::size_t l = 0; l < L; ++l) {
         // W0 = U alpha: Q_W0(0) = d f_s / d alpha, per radian.
         double q = 0, v = 0;
-        for (auto [i, wi] : w) q += wi * st.values(sm, i, iD0, l), v += wi * wi * ssig(sm, i, iD0, l) * ssig(sm, i, iD0, l);
+        for (auto [i, wi] : w)
+          q += wi * st.values(sm, i, iD0, l), v += wi * wi * ssig(sm, i, iD0, l) * ssig(sm, i, iD0, l);
         s.Q(iM, iA, 0, l, col(Motion::W0)) = q / kDeg;
         s.uncertainty(iM, iA, 0, l, col(Motion::W0)) = std::sqrt(v) / kDeg;
         if (col(Motion::D0) < nm) {
@@ -371,8 +387,8 @@ void zero_frequency(const Case& c, const std::vector<RunResult>& res, const NdAr
     }
   }
   if (d0_from_k)
-    sum.warnings.push_back("steady data at one control deflection only: Q(0) of D0 is the real part of the lowest-k value");
-
+    sum.warnings.push_back(
+        "steady data at one control deflection only: Q(0) of D0 is the real part of the lowest-k value");
 }
 
 }  // namespace
@@ -390,7 +406,8 @@ Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, Inges
   const std::size_t R = c.runs.size();
   std::vector<RunResult> res(R);
   auto work = [&](std::size_t i) { res[i] = read_and_analyse(c, c.runs[i], loads, ho); };
-  const unsigned nt = opt.threads > 0 ? static_cast<unsigned>(opt.threads) : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned nt = opt.threads > 0 ? static_cast<unsigned>(opt.threads)
+                                      : std::max(1u, std::thread::hardware_concurrency());
   problems.attempt([&] {
     detail::parallel_for(R, static_cast<int>(nt), work, [&](std::size_t i, std::size_t d) {
       if (opt.progress) opt.progress(d, R, c.runs[i].file);
@@ -443,17 +460,20 @@ Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, Inges
     sum.bytes_read += rr.bytes;
     s.runs.push_back(std::move(d));
   }
-  nlohmann::json oj = {{"cycle_tolerance", opt.cycle_tolerance}, {"allow_transient", opt.allow_transient},
-                       {"fit_transient", opt.fit_transient},     {"min_cycles", opt.min_cycles},
+  nlohmann::json oj = {{"cycle_tolerance", opt.cycle_tolerance},
+                       {"allow_transient", opt.allow_transient},
+                       {"fit_transient", opt.fit_transient},
+                       {"min_cycles", opt.min_cycles},
                        {"max_condition", opt.max_condition}};
   s.ingest_options = oj.dump();
   sum.runs = R;
   sum.grid_points = nM * nA * (nK - 1);
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   sum.status = sum.warnings.empty() ? Status::ok : Status::warning;
-  sum.message = fmt::format("{} runs -> Q on {} Mach x {} alpha x {} k (+ k = 0), {} loads x {} motions; static polars "
-                            "on {} x {} x {}",
-                            R, nM, nA, nK - 1, L, nm, sM, sA, sD);
+  sum.message = fmt::format(
+      "{} runs -> Q on {} Mach x {} alpha x {} k (+ k = 0), {} loads x {} motions; static polars "
+      "on {} x {} x {}",
+      R, nM, nA, nK - 1, L, nm, sM, sA, sD);
   if (summary) *summary = std::move(sum);
   return s;
 }

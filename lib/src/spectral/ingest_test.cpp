@@ -67,8 +67,8 @@ Case write_case(const std::string& tag) {
       for (int i = 0; i < 4 * 400; ++i) {
         const double t = i * T / 400;
         const cplx e = std::exp(cplx(0, w * t));
-        const double alpha = c.alpha0 + (pitch ? std::sin(w * t) : 0.0);              // deg, 1 deg amplitude
-        const double plunge = pitch ? 0.0 : U * A / w * std::cos(w * t) / c.chord;   // hdot = U A sin wt
+        const double alpha = c.alpha0 + (pitch ? std::sin(w * t) : 0.0);            // deg, 1 deg amplitude
+        const double plunge = pitch ? 0.0 : U * A / w * std::cos(w * t) / c.chord;  // hdot = U A sin wt
         const double cl = 2 * kPi * c.alpha0 * kPi / 180 + std::real((Q[0][0] * H0 + Q[0][1] * H1) * e) / U +
                           0.02 * std::exp(-t / (0.5 * T)) + noise(g);
         const double cm = std::real((Q[1][0] * H0 + Q[1][1] * H1) * e) / U - 0.004 * std::exp(-t / (0.3 * T));

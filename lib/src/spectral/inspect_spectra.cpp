@@ -33,7 +33,8 @@ InspectReport inspect_spectra(const std::string& path) {
   const Spectra s = read_spectra(path);
   InspectReport r;
   r.format = "aerorom-spectra/1";
-  const std::size_t nM = s.mach.size(), nA = s.alpha_deg.size(), nK = s.k.size(), nL = s.loads.size(), nm = s.motions.size();
+  const std::size_t nM = s.mach.size(), nA = s.alpha_deg.size(), nK = s.k.size(), nL = s.loads.size(),
+                    nm = s.motions.size();
   std::vector<std::string> ln, mn;
   for (auto l : s.loads) ln.emplace_back(name(l));
   for (auto m : s.motions) mn.emplace_back(name(m));
@@ -47,19 +48,20 @@ InspectReport inspect_spectra(const std::string& path) {
   t += fmt::format("Q         {} loads ({}) x {} motions ({})\n", nL, fmt::join(ln, " "), nm, fmt::join(mn, " "));
   t += fmt::format("statics   {} Mach x {} alpha x {} delta\n", s.statics.mach.size(), s.statics.alpha_deg.size(),
                    s.statics.delta.size());
-  nlohmann::json doc = {{"file", path},
-            {"format", r.format},
-            {"created", s.created},
-            {"case", s.case_name},
-            {"airfoil", s.airfoil},
-            {"control_surface", name(s.control_surface)},
-            {"source_manifest", s.source_manifest},
-            {"source_manifest_sha256", s.source_manifest_sha256},
-            {"grid", {{"mach", s.mach}, {"alpha_deg", s.alpha_deg}, {"k", s.k}}},
-            {"loads", ln},
-            {"motions", mn},
-            {"statics", {{"mach", s.statics.mach}, {"alpha_deg", s.statics.alpha_deg}, {"delta", s.statics.delta}}},
-            {"runs", s.runs.size()}};
+  nlohmann::json doc = {
+      {"file", path},
+      {"format", r.format},
+      {"created", s.created},
+      {"case", s.case_name},
+      {"airfoil", s.airfoil},
+      {"control_surface", name(s.control_surface)},
+      {"source_manifest", s.source_manifest},
+      {"source_manifest_sha256", s.source_manifest_sha256},
+      {"grid", {{"mach", s.mach}, {"alpha_deg", s.alpha_deg}, {"k", s.k}}},
+      {"loads", ln},
+      {"motions", mn},
+      {"statics", {{"mach", s.statics.mach}, {"alpha_deg", s.statics.alpha_deg}, {"delta", s.statics.delta}}},
+      {"runs", s.runs.size()}};
 
   // Worst-conditioned oscillatory points.
   std::vector<double> cond;
@@ -72,7 +74,8 @@ InspectReport inspect_spectra(const std::string& path) {
   for (auto i : top(cond, kTop)) {
     auto [a, b, c] = pts[i];
     t += fmt::format("  M {:<6g} alpha {:<6g} k {:<6g}  cond {:.3g}\n", s.mach[a], s.alpha_deg[b], s.k[c], cond[i]);
-    doc["worst_conditioned"].push_back({{"mach", s.mach[a]}, {"alpha_deg", s.alpha_deg[b]}, {"k", s.k[c]}, {"condition", cond[i]}});
+    doc["worst_conditioned"].push_back(
+        {{"mach", s.mach[a]}, {"alpha_deg", s.alpha_deg[b]}, {"k", s.k[c]}, {"condition", cond[i]}});
   }
 
   // Least periodic runs.
@@ -84,10 +87,15 @@ InspectReport inspect_spectra(const std::string& path) {
     const auto& d = s.runs[i];
     if (d.cycles_total == 0) continue;
     t += fmt::format("  {:<40} {:>7.3f} %  {}/{} cycles{}{}\n", d.file, 100 * d.cycle_residual, d.cycles_used,
-                     d.cycles_total, d.transient_fitted ? ", transient removed" : "", d.periodic ? "" : "  NOT PERIODIC");
-    doc["least_periodic"].push_back({{"file", d.file}, {"cycle_residual", d.cycle_residual}, {"cycles_used", d.cycles_used},
-                                        {"cycles_total", d.cycles_total}, {"periodic", d.periodic},
-                                        {"transient_fitted", d.transient_fitted}, {"note", d.note}});
+                     d.cycles_total, d.transient_fitted ? ", transient removed" : "",
+                     d.periodic ? "" : "  NOT PERIODIC");
+    doc["least_periodic"].push_back({{"file", d.file},
+                                     {"cycle_residual", d.cycle_residual},
+                                     {"cycles_used", d.cycles_used},
+                                     {"cycles_total", d.cycles_total},
+                                     {"periodic", d.periodic},
+                                     {"transient_fitted", d.transient_fitted},
+                                     {"note", d.note}});
   }
 
   // Highest uncertainty, relative to the largest |Q| of that load row at that point.
@@ -109,16 +117,24 @@ InspectReport inspect_spectra(const std::string& path) {
   for (auto i : top(rel, kTop)) {
     auto [a, b, c, l, m] = ent[i];
     const cplx q = s.Q(a, b, c, l, m);
-    t += fmt::format("  M {:<6g} alpha {:<6g} k {:<6g} {:>3}/{:<2}  Q = {:+.4g}{:+.4g}i  sigma {:.3g} ({:.3g} %)\n", s.mach[a],
-                     s.alpha_deg[b], s.k[c], ln[l], mn[m], q.real(), q.imag(), s.uncertainty(a, b, c, l, m), 100 * rel[i]);
-    doc["highest_uncertainty"].push_back({{"mach", s.mach[a]}, {"alpha_deg", s.alpha_deg[b]}, {"k", s.k[c]},
-                                             {"load", ln[l]}, {"motion", mn[m]}, {"re", q.real()}, {"im", q.imag()},
-                                             {"sigma", s.uncertainty(a, b, c, l, m)}, {"relative", rel[i]}});
+    t += fmt::format("  M {:<6g} alpha {:<6g} k {:<6g} {:>3}/{:<2}  Q = {:+.4g}{:+.4g}i  sigma {:.3g} ({:.3g} %)\n",
+                     s.mach[a], s.alpha_deg[b], s.k[c], ln[l], mn[m], q.real(), q.imag(), s.uncertainty(a, b, c, l, m),
+                     100 * rel[i]);
+    doc["highest_uncertainty"].push_back({{"mach", s.mach[a]},
+                                          {"alpha_deg", s.alpha_deg[b]},
+                                          {"k", s.k[c]},
+                                          {"load", ln[l]},
+                                          {"motion", mn[m]},
+                                          {"re", q.real()},
+                                          {"im", q.imag()},
+                                          {"sigma", s.uncertainty(a, b, c, l, m)},
+                                          {"relative", rel[i]}});
   }
   doc["rate_noise"] = nlohmann::json::array();
   for (const auto& rn : spectral::rate_noise(s)) {
     t += "  " + spectral::rate_noise_line(rn) + "\n";
-    doc["rate_noise"].push_back({{"entry", rn.entry}, {"reference", rn.reference}, {"k", rn.k}, {"sigma_ratio", rn.ratio}});
+    doc["rate_noise"].push_back(
+        {{"entry", rn.entry}, {"reference", rn.reference}, {"k", rn.k}, {"sigma_ratio", rn.ratio}});
   }
 
   // Nonlinearity.

@@ -23,7 +23,9 @@ struct RateNoise {
 inline std::vector<RateNoise> rate_noise(const Spectra& s) {
   std::vector<RateNoise> out;
   if (s.uncertainty.shape != s.Q.shape || s.k.size() < 2) return out;
-  auto col = [&](Motion m) { return static_cast<std::size_t>(std::find(s.motions.begin(), s.motions.end(), m) - s.motions.begin()); };
+  auto col = [&](Motion m) {
+    return static_cast<std::size_t>(std::find(s.motions.begin(), s.motions.end(), m) - s.motions.begin());
+  };
   for (auto [rate, stat] : {std::pair{Motion::W1, Motion::W0}, std::pair{Motion::D1, Motion::D0}}) {
     const std::size_t hr = col(rate), hs = col(stat);
     if (hr == s.motions.size() || hs == s.motions.size()) continue;
@@ -31,10 +33,11 @@ inline std::vector<RateNoise> rate_noise(const Spectra& s) {
       double ratio = 0;
       for (std::size_t i = 0; i < s.mach.size(); ++i)
         for (std::size_t a = 0; a < s.alpha_deg.size(); ++a)
-          if (const double d = s.uncertainty(i, a, 1, l, hs); d > 0) ratio = std::max(ratio, s.uncertainty(i, a, 1, l, hr) / d);
+          if (const double d = s.uncertainty(i, a, 1, l, hs); d > 0)
+            ratio = std::max(ratio, s.uncertainty(i, a, 1, l, hr) / d);
       if (ratio > 0)
-        out.push_back({fmt::format("{}/{}", name(s.loads[l]), name(rate)), fmt::format("{}/{}", name(s.loads[l]), name(stat)),
-                       s.k[1], ratio});
+        out.push_back({fmt::format("{}/{}", name(s.loads[l]), name(rate)),
+                       fmt::format("{}/{}", name(s.loads[l]), name(stat)), s.k[1], ratio});
     }
   }
   return out;
@@ -42,9 +45,10 @@ inline std::vector<RateNoise> rate_noise(const Spectra& s) {
 
 /// One report line: "cl/W1 noise at k = 0.02: 48 x that of cl/W0 (~1/k = 50: ...)".
 inline std::string rate_noise_line(const RateNoise& r) {
-  return fmt::format("{} noise at k = {:g}: {:.3g} x that of {} (~1/k = {:.3g}: the runs' error, amplified by the "
-                     "separation of the rate column; larger motion amplitudes or more cycles lower it)",
-                     r.entry, r.k, r.ratio, r.reference, 1 / r.k);
+  return fmt::format(
+      "{} noise at k = {:g}: {:.3g} x that of {} (~1/k = {:.3g}: the runs' error, amplified by the "
+      "separation of the rate column; larger motion amplitudes or more cycles lower it)",
+      r.entry, r.k, r.ratio, r.reference, 1 / r.k);
 }
 
 }  // namespace aerorom::spectral

@@ -23,7 +23,9 @@ std::vector<Load> parse_loads(const std::vector<std::string>& v, const std::stri
   std::vector<Load> out;
   for (std::size_t i = 0; i < v.size(); ++i) {
     auto l = parse_load(v[i]);
-    if (!l) throw InputError(file, fmt::format("dataset {}[{}]", ds, i), "unknown load \"" + v[i] + "\" (expected cl, cm, cd, chm)");
+    if (!l)
+      throw InputError(file, fmt::format("dataset {}[{}]", ds, i),
+                       "unknown load \"" + v[i] + "\" (expected cl, cm, cd, chm)");
     out.push_back(*l);
   }
   return out;
@@ -32,7 +34,9 @@ std::vector<Motion> parse_motions(const std::vector<std::string>& v, const std::
   std::vector<Motion> out;
   for (std::size_t i = 0; i < v.size(); ++i) {
     auto m = parse_motion(v[i]);
-    if (!m) throw InputError(file, fmt::format("dataset motions[{}]", i), "unknown motion \"" + v[i] + "\" (expected W0, W1, D0, D1)");
+    if (!m)
+      throw InputError(file, fmt::format("dataset motions[{}]", i),
+                       "unknown motion \"" + v[i] + "\" (expected W0, W1, D0, D1)");
     out.push_back(*m);
   }
   return out;
@@ -45,7 +49,8 @@ void check_shape(const std::string& file, const std::string& ds, const std::vect
       for (auto x : v) s += (s.empty() ? "" : " x ") + std::to_string(x);
       return s;
     };
-    throw InputError(file, "dataset " + ds, fmt::format("shape {} does not match the axes ({} expected)", str(got), str(want)));
+    throw InputError(file, "dataset " + ds,
+                     fmt::format("shape {} does not match the axes ({} expected)", str(got), str(want)));
   }
 }
 template <class F>
@@ -57,7 +62,8 @@ std::vector<double> column(const std::vector<RunDiagnostics>& r, F f) {
 }  // namespace
 
 void detail::write_spectra_at(hid_t r, const Spectra& s) {
-  const std::size_t nM = s.mach.size(), nA = s.alpha_deg.size(), nK = s.k.size(), nL = s.loads.size(), nm = s.motions.size();
+  const std::size_t nM = s.mach.size(), nA = s.alpha_deg.size(), nK = s.k.size(), nL = s.loads.size(),
+                    nm = s.motions.size();
   const std::vector<std::size_t> shape{nM, nA, nK, nL, nm};
   if (s.Q.shape != shape || s.uncertainty.shape != shape || s.condition.shape != std::vector<std::size_t>{nM, nA, nK})
     throw Error("write_spectra: Q / uncertainty / condition shapes do not match the axes");
@@ -79,11 +85,14 @@ void detail::write_spectra_at(hid_t r, const Spectra& s) {
   {
     auto g = h5::create_group(r, "statics");
     const auto& st = s.statics;
-    if (st.values.shape != std::vector<std::size_t>{st.mach.size(), st.alpha_deg.size(), st.delta.size(), st.loads.size()})
+    if (st.values.shape !=
+        std::vector<std::size_t>{st.mach.size(), st.alpha_deg.size(), st.delta.size(), st.loads.size()})
       throw Error("write_spectra: static polar shape does not match its axes");
     h5::write(g.id(), "mach", st.mach, "1", "Mach axis of the static polars");
     h5::write(g.id(), "alpha_deg", st.alpha_deg, "deg", "angle of attack axis of the static polars");
-    h5::write(g.id(), "delta", st.delta, delta_units(s.control_surface), "mean control deflection axis of the static polars (plain flap: deg TE down; microflap: height / c; none: {0})");
+    h5::write(g.id(), "delta", st.delta, delta_units(s.control_surface),
+              "mean control deflection axis of the static polars (plain flap: deg TE down; microflap: height / c; "
+              "none: {0})");
     h5::write(g.id(), "loads", names_of(st.loads), "loads of the static polars (last axis of values)");
     h5::write(g.id(), "values", st.values, "1", "static loads f_s, [mach][alpha][delta][load]");
   }
@@ -102,7 +111,8 @@ void detail::write_spectra_at(hid_t r, const Spectra& s) {
     h5::write(g.id(), "cycles_used", column(R, [](auto& d) { return d.cycles_used; }), "1");
     h5::write(g.id(), "cycle_residual", column(R, [](auto& d) { return d.cycle_residual; }), "1",
               "max relative cycle-to-cycle change of the load fundamentals over the kept cycles");
-    h5::write(g.id(), "periodic", column(R, [](auto& d) { return d.periodic ? 1 : 0; }), "1", "1 = periodic within tolerance");
+    h5::write(g.id(), "periodic", column(R, [](auto& d) { return d.periodic ? 1 : 0; }), "1",
+              "1 = periodic within tolerance");
     h5::write(g.id(), "transient_fitted", column(R, [](auto& d) { return d.transient_fitted ? 1 : 0; }), "1");
     h5::write(g.id(), "nonlinearity", column(R, [](auto& d) { return d.nonlinearity; }), "1",
               "max over loads of |harmonics 2..5| / |fundamental|");
@@ -133,10 +143,12 @@ Spectra detail::read_spectra_at(hid_t r, const std::string& path, const std::str
   s.mach = h5::read_vector(r, "mach", path);
   s.alpha_deg = h5::read_vector(r, "alpha_deg", path);
   s.k = h5::read_vector(r, "k", path);
-  for (const auto& [name, axis] : {std::pair<const char*, const std::vector<double>*>{"mach", &s.mach}, {"alpha_deg", &s.alpha_deg}})
+  for (const auto& [name, axis] :
+       {std::pair<const char*, const std::vector<double>*>{"mach", &s.mach}, {"alpha_deg", &s.alpha_deg}})
     for (std::size_t i = 0; i < axis->size(); ++i)
       if (!std::isfinite((*axis)[i]) || (i && !((*axis)[i] > (*axis)[i - 1])))
-        throw InputError(path, fmt::format("dataset {}{}[{}]", p, name, i), "the axis must be finite and strictly increasing");
+        throw InputError(path, fmt::format("dataset {}{}[{}]", p, name, i),
+                         "the axis must be finite and strictly increasing");
   s.loads = parse_loads(h5::read_strings(r, "loads", path), path, p + "loads");
   s.motions = parse_motions(h5::read_strings(r, "motions", path), path);
   const std::vector<std::size_t> shape{s.mach.size(), s.alpha_deg.size(), s.k.size(), s.loads.size(), s.motions.size()};
@@ -148,15 +160,18 @@ Spectra detail::read_spectra_at(hid_t r, const std::string& path, const std::str
   // kMaxSpectrum is a scaling or units error of the file, never aerodynamics.
   for (std::size_t i = 0; i < s.Q.data.size(); ++i)
     if (!(std::abs(s.Q.data[i]) <= kMaxSpectrum && s.uncertainty.data[i] <= kMaxSpectrum))
-      throw InputError(path, fmt::format("dataset {}{}", p, std::abs(s.Q.data[i]) <= kMaxSpectrum ? "uncertainty" : "Q"),
-                       fmt::format("value {} has magnitude {:.3g}, implausible for aerodynamic data (at most {:g}): check "
-                                   "the units and scaling of the file", i, std::max(std::abs(s.Q.data[i]), s.uncertainty.data[i]), kMaxSpectrum));
+      throw InputError(
+          path, fmt::format("dataset {}{}", p, std::abs(s.Q.data[i]) <= kMaxSpectrum ? "uncertainty" : "Q"),
+          fmt::format("value {} has magnitude {:.3g}, implausible for aerodynamic data (at most {:g}): check "
+                      "the units and scaling of the file",
+                      i, std::max(std::abs(s.Q.data[i]), s.uncertainty.data[i]), kMaxSpectrum));
   s.condition = h5::read_doubles(r, "condition", path, 3);
   check_shape(path, p + "condition", s.condition.shape, {shape[0], shape[1], shape[2]});
   if (s.k.empty() || s.k[0] != 0.0)
     throw InputError(path, "dataset " + p + "k", "must start with k = 0 (Q(0) from the static data)");
   for (std::size_t i = 1; i < s.k.size(); ++i)
-    if (!(s.k[i] > s.k[i - 1])) throw InputError(path, fmt::format("dataset {}k[{}]", p, i), "k must be strictly ascending");
+    if (!(s.k[i] > s.k[i - 1]))
+      throw InputError(path, fmt::format("dataset {}k[{}]", p, i), "k must be strictly ascending");
   if (complete || h5::exists(r, "statics")) {
     auto g = h5::open_group(r, "statics", path);
     auto& st = s.statics;
@@ -165,12 +180,14 @@ Spectra detail::read_spectra_at(hid_t r, const std::string& path, const std::str
     st.delta = h5::read_vector(g.id(), "delta", path);
     st.loads = parse_loads(h5::read_strings(g.id(), "loads", path), path, p + "statics/loads");
     st.values = h5::read_doubles(g.id(), "values", path, 4);
-    check_shape(path, p + "statics/values", st.values.shape, {st.mach.size(), st.alpha_deg.size(), st.delta.size(), st.loads.size()});
+    check_shape(path, p + "statics/values", st.values.shape,
+                {st.mach.size(), st.alpha_deg.size(), st.delta.size(), st.loads.size()});
     for (std::size_t i = 0; i < st.values.data.size(); ++i)
       if (!(std::abs(st.values.data[i]) <= kMaxSpectrum))
         throw InputError(path, "dataset " + p + "statics/values",
                          fmt::format("value {} is {:.3g}, implausible for a static load coefficient (at most {:g} in "
-                                     "magnitude): check the units and scaling of the file", i, st.values.data[i], kMaxSpectrum));
+                                     "magnitude): check the units and scaling of the file",
+                                     i, st.values.data[i], kMaxSpectrum));
   }
   if (complete || h5::exists(r, "runs")) {
     auto g = h5::open_group(r, "runs", path);
@@ -180,7 +197,8 @@ Spectra detail::read_spectra_at(hid_t r, const std::string& path, const std::str
     auto vec = [&](const char* n) {
       auto v = h5::read_vector(g.id(), n, path);
       if (v.size() != file.size())
-        throw InputError(path, "dataset " + p + "runs/" + n, fmt::format("{} entries, runs/file has {}", v.size(), file.size()));
+        throw InputError(path, "dataset " + p + "runs/" + n,
+                         fmt::format("{} entries, runs/file has {}", v.size(), file.size()));
       return v;
     };
     auto mach = vec("mach"), alpha = vec("alpha_deg"), k = vec("k"), ct = vec("cycles_total"), cu = vec("cycles_used"),

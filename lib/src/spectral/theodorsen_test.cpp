@@ -36,7 +36,7 @@ struct Synth {
 PointRun run(const Synth& s, double k, bool pitch, unsigned seed) {
   const double w = k * s.U / s.b, T = 2 * kPi / w;
   const auto Q = thin_airfoil(k);
-  const cplx H0 = s.U * s.A * cplx(0, -1);            // W0 = U A sin wt (both runs)
+  const cplx H0 = s.U * s.A * cplx(0, -1);               // W0 = U A sin wt (both runs)
   const cplx H1 = pitch ? cplx(s.b * s.A * w, 0) : 0.0;  // W1 = b A w cos wt (pitch only)
   std::mt19937 g(seed);
   std::normal_distribution<double> n(0.0, s.noise);
@@ -84,13 +84,14 @@ TEST(SpectralTheodorsen, UncertaintyCoversTheErrorWithLargerNoise) {
   for (unsigned seed = 0; seed < 12; ++seed)
     for (int ik = 1; ik <= 10; ik += 3) {
       const double k = 0.02 * ik;
-      auto sol = solve_point("k test", {run(s, k, true, 1000 * seed + ik), run(s, k, false, 1000 * seed + 500 + ik)},
-                             2, {Motion::W0, Motion::W1}, 1e6);
+      auto sol = solve_point("k test", {run(s, k, true, 1000 * seed + ik), run(s, k, false, 1000 * seed + 500 + ik)}, 2,
+                             {Motion::W0, Motion::W1}, 1e6);
       const auto Q = thin_airfoil(k);
       for (std::size_t e = 0; e < 4; ++e) ratio.push_back(std::abs(sol.Q[e] - Q[e]) / sol.sigma[e]);
     }
   std::sort(ratio.begin(), ratio.end());
-  const double covered = static_cast<double>(std::count_if(ratio.begin(), ratio.end(), [](double r) { return r <= 3; })) /
+  const double covered = static_cast<double>(
+                             std::count_if(ratio.begin(), ratio.end(), [](double r) { return r <= 3; })) /
                          static_cast<double>(ratio.size());
   // 3 sigma must cover nearly all entries (Rayleigh: P(|e| > 3 sigma) ~ 1e-4; allow for the
   // noisy 4-cycle scatter estimate), and sigma must not be a vacuous over-estimate.

@@ -76,7 +76,7 @@ struct ThinAirfoilCase {
           const double alpha = alpha0 + (pitch ? amp * std::sin(w * t) : 0.0);
           const double plunge = pitch ? 0.0 : U * A / w * std::cos(w * t) / chord;
           double tr_l = 0, tr_m = 0;
-          if (start == StartTransient::fast) {  // an impulsive start: a spike over a few time steps,
+          if (start == StartTransient::fast) {      // an impulsive start: a spike over a few time steps,
             tr_l = 0.05 * std::exp(-t / (2 * dt));  // small enough to pass the cycle-to-cycle check
             tr_m = -0.01 * std::exp(-t / (2 * dt));
           } else if (start == StartTransient::slow) {  // settling over about a cycle
@@ -125,8 +125,12 @@ struct ThinAirfoilCase {
         // A sin(wj t + phi) = Re(-i A e^{i phi} e^{i wj t}): W0 = U alpha, W1 = b alphadot
         const cplx ph = std::exp(cplx(0, h.phase_rad)), e = std::exp(cplx(0, wj * t));
         const cplx H0 = U * A * cplx(0, -1) * ph, H1 = b * A * wj * ph;
-        cl += std::real((thin_airfoil_q(kj, Load::cl, Motion::W0) * H0 + thin_airfoil_q(kj, Load::cl, Motion::W1) * H1) * e) / U;
-        cm += std::real((thin_airfoil_q(kj, Load::cm, Motion::W0) * H0 + thin_airfoil_q(kj, Load::cm, Motion::W1) * H1) * e) / U;
+        cl += std::real(
+                  (thin_airfoil_q(kj, Load::cl, Motion::W0) * H0 + thin_airfoil_q(kj, Load::cl, Motion::W1) * H1) * e) /
+              U;
+        cm += std::real(
+                  (thin_airfoil_q(kj, Load::cm, Motion::W0) * H0 + thin_airfoil_q(kj, Load::cm, Motion::W1) * H1) * e) /
+              U;
       }
       o << fmt::format("{:.17g},{:.17g},0,{:.17g},{:.17g}", t, alpha, cl, cm);
       o << (with_cd ? fmt::format(",{:.17g}\n", cd) : std::string("\n"));

@@ -78,7 +78,7 @@ TEST(SpectralZeroExtrapolation, NoisyLowestPointIsDownWeighted) {
   const std::vector<double> sig{2.3, 0.9, 0.45};
   const auto z = extrapolate_real_to_zero(k, y, sig);
   const auto u = extrapolate_real_to_zero(k, y, std::vector<double>{1.0, 1.0, 1.0});  // unweighted
-  const double lin = (k[1] * y[0] - k[0] * y[1]) / (k[1] - k[0]);                   // the old rule
+  const double lin = (k[1] * y[0] - k[0] * y[1]) / (k[1] - k[0]);                     // the old rule
   std::printf("[ Q(0) ] noisy lowest k: weighted %.4f +- %.3f, unweighted %.4f, two-point linear %.4f (true %.2f)\n",
               z.value, z.sigma, u.value, lin, a);
   // Weighted, the bad point moves Q(0) by 2 x its coefficient (0.21 here: measured error 0.42, vs
