@@ -95,6 +95,7 @@ set(AEROROM_SPECTRAL_TESTS
 set(AEROROM_RFA_SOURCES
   src/rfa/bode.cpp
   src/rfa/fit.cpp
+  src/rfa/fit_options.cpp
   src/rfa/fit_cost.cpp
   src/rfa/fit_refine.cpp
   src/rfa/fit_summary.cpp

@@ -6,8 +6,10 @@
 #include <fmt/format.h>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "aerorom/error.hpp"
+#include "aerorom/options.hpp"
 #include "aerorom/rfa.hpp"
 #include "cli.hpp"
 
@@ -21,6 +23,8 @@ struct FitFlags {
 };
 
 inline void add_fit_flags(aerorom::cli::Command& sub, FitFlags& f) {
+  // help of the options table (default and range included)
+  const auto help = [](std::string_view name) { return help_text(*find_option(fit_options_table(), name)); };
   // No default_val: n_poles stays 0 (the default order, FitOptions::n_poles) unless given.
   sub.add_option("--poles", f.fit.n_poles,
                  "Number of lag poles (Bode-style start, then refined); n poles need n + 1 data frequencies. "
@@ -43,8 +47,7 @@ inline void add_fit_flags(aerorom::cli::Command& sub, FitFlags& f) {
       ->check(positive());
   sub.add_option("--gamma-max", f.fit.gamma_max, "Upper pole bound. Default: 10 kmax of the data band")
       ->check(positive());
-  sub.add_option("--min-pole-ratio", f.fit.min_pole_ratio, "Smallest ratio between consecutive poles")
-      ->default_val(f.fit.min_pole_ratio);
+  sub.add_option("--min-pole-ratio", f.fit.min_pole_ratio, help("min_pole_ratio"))->default_val(f.fit.min_pole_ratio);
   sub.add_option("--merge-pole-ratio", f.fit.merge_pole_ratio,
                  "Refined consecutive poles closer than this ratio are a near-duplicate pair: one is dropped when the "
                  "cost then rises by at most --merge-cost-factor. 0: automatic (1.1 x --min-pole-ratio); 1: never "
@@ -68,11 +71,11 @@ inline void add_fit_flags(aerorom::cli::Command& sub, FitFlags& f) {
                  "(0: scale weights only)")
       ->default_val(f.fit.noise_fraction)
       ->check(in_range(0.0, 0.999));
-  sub.add_flag("--use-uncertainty", f.fit.use_uncertainty, "Weight every data value by 1 / its uncertainty");
+  sub.add_flag("--use-uncertainty", f.fit.use_uncertainty, help("use_uncertainty"));
   sub.add_flag("--reduce-poles", f.fit.reduce_poles,
                "When the data frequencies determine fewer poles than asked, reduce and warn instead of failing");
-  sub.add_option("--max-iterations", f.fit.max_iterations, "Ceres iterations")->default_val(f.fit.max_iterations);
-  sub.add_option("--threads", f.fit.threads, "Threads")->default_val(f.fit.threads);
+  sub.add_option("--max-iterations", f.fit.max_iterations, help("max_iterations"))->default_val(f.fit.max_iterations);
+  sub.add_option("--threads", f.fit.threads, help("threads"))->default_val(f.fit.threads);
   sub.add_flag("--no-spectra", f.no_spectra, "Do not store the fitted spectra in the model file");
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "aerorom/model.hpp"
+#include "aerorom/options.hpp"
 #include "aerorom/progress.hpp"
 #include "aerorom/roger.hpp"
 #include "aerorom/spectra.hpp"
@@ -129,9 +130,12 @@ struct FitOptions {
   // Keep the spectra in ModelData::spectra (written into the model table).
   bool keep_spectra = true;
   ProgressFn progress;       // may be empty
-  void validate() const;     // throws Error naming the bad setting
-  std::string json() const;  // compact JSON text
+  void validate() const;     // throws InputError naming the bad setting (the table, then cross-field checks)
+  std::string json() const;  // compact JSON text: the table's options, pole_list, pole_sharing, constrain_k
 };
+/// The options table of FitOptions (aerorom/options.hpp): names, help and ranges of its scalar
+/// settings; FitOptions::validate and json use it.
+const OptionTable<FitOptions>& fit_options_table();
 
 /// Where the fit is worst.
 struct FitWorst {

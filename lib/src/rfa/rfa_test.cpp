@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 #include <nlohmann/json.hpp>
 
@@ -893,6 +894,51 @@ TEST(RfaFit, ThreadCountChangesNothing) {
   EXPECT_EQ(one.poles.data, three.poles.data);
   EXPECT_EQ(one.coefficients.data, three.coefficients.data);
   EXPECT_EQ(one.max_rel_error.data, three.max_rel_error.data);
+}
+}  // namespace
+}  // namespace aerorom
+
+namespace aerorom {
+namespace {
+// The options table drives FitOptions::validate and json: every scalar setting is range-checked
+// with its name (NaN tolerances too), the JSON carries every table entry and the list settings.
+TEST(FitOptionsTable, ValidatesByNameAndDrivesTheJson) {
+  const auto message = [](const FitOptions& o) {
+    try {
+      o.validate();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(FitOptions{}), "");
+  const std::vector<std::pair<std::string, std::function<void(FitOptions&)>>> bad{
+      {"n_poles = 31", [](FitOptions& o) { o.n_poles = 31; }},
+      {"target_within_2sigma = 1.5", [](FitOptions& o) { o.target_within_2sigma = 1.5; }},
+      {"min_pole_ratio = 1;", [](FitOptions& o) { o.min_pole_ratio = 1; }},
+      {"noise_fraction = 1;", [](FitOptions& o) { o.noise_fraction = 1; }},
+      {"function_tolerance = nan", [](FitOptions& o) { o.function_tolerance = std::nan(""); }},
+      {"gradient_tolerance = -1", [](FitOptions& o) { o.gradient_tolerance = -1; }},
+      {"threads = 0", [](FitOptions& o) { o.threads = 0; }},
+      {"merge_pole_ratio: must be 0", [](FitOptions& o) { o.merge_pole_ratio = 0.5; }},
+      {"gamma_min/gamma_max", [](FitOptions& o) { o.gamma_min = 0.2, o.gamma_max = 0.1; }},
+      {"pole_list: cannot be combined", [](FitOptions& o) { o.pole_list = {0.1}, o.target_error = 0.01; }},
+      {"constrain_k", [](FitOptions& o) { o.constrain_k = {std::nan("")}; }}};
+  for (const auto& [fragment, set] : bad) {
+    FitOptions o;
+    set(o);
+    const std::string m = message(o);
+    EXPECT_NE(m.find("fit options"), std::string::npos) << m;
+    EXPECT_NE(m.find(fragment), std::string::npos) << fragment << ": " << m;
+  }
+  FitOptions o;
+  o.pole_list = {0.05, 0.2};
+  const auto j = nlohmann::json::parse(o.json());
+  for (const auto& opt : fit_options_table()) EXPECT_TRUE(j.contains(std::string(opt.name))) << opt.name;
+  EXPECT_EQ(j["pole_list"], nlohmann::json({0.05, 0.2}));
+  EXPECT_EQ(j["pole_sharing"], "grid");
+  EXPECT_EQ(j["max_iterations"], FitOptions{}.max_iterations);
+  EXPECT_EQ(j.size(), fit_options_table().size() + 3);
 }
 }  // namespace
 }  // namespace aerorom
