@@ -11,8 +11,12 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "aerorom/options.hpp"
 
 namespace CLI {
 class App;
@@ -101,5 +105,14 @@ void print_json(const nlohmann::json& j);
 
 /// Show progress only when stderr is a terminal or AEROROM_PROGRESS=1, and not --quiet.
 bool show_progress(const Common& c);
+
+/// The help of option `name` of an options table (its help, default and range); a name the table
+/// does not have is a programming error (std::logic_error), never a null dereference.
+template <class O>
+std::string option_help(const OptionTable<O>& table, std::string_view name) {
+  const Option<O>* opt = find_option(table, name);
+  if (!opt) throw std::logic_error("no option " + std::string(name) + " in its options table");
+  return help_text(*opt);
+}
 
 }  // namespace aerorom::cli

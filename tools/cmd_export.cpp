@@ -27,9 +27,7 @@ const bool registered = aerorom::cli::register_command(
           ->check(aerorom::cli::one_of({"c81", "openfast"}));
       sub.add_option("model", o->model, "model table (aerorom-model/1 .h5)")->required();
       sub.add_option("-o,--output", o->output, "file to write (.c81 / .dat)")->required();
-      const auto help = [](const auto& table, std::string_view name) {
-        return aerorom::help_text(*aerorom::find_option(table, name));
-      };
+      const auto help = [](const auto& table, std::string_view name) { return aerorom::cli::option_help(table, name); };
       const auto& of = aerorom::openfast_options_table();
       const auto& ext = aerorom::polar_extension_options_table();
       sub.add_option("--mach", o->openfast.mach, "openfast: " + help(of, "mach"));

@@ -22,7 +22,7 @@ const bool registered = aerorom::cli::register_command(
       sub.add_option("-o,--output", o->output, "spectra file to write (.h5)")->required();
       // Help texts, defaults and ranges from the options table (validation uses the same table).
       const auto help = [](std::string_view name) {
-        return aerorom::help_text(*aerorom::find_option(aerorom::ingest_options_table(), name));
+        return aerorom::cli::option_help(aerorom::ingest_options_table(), name);
       };
       sub.add_flag("--allow-transient", o->ingest.allow_transient, help("allow_transient"));
       sub.add_option("--cycle-tolerance", o->ingest.cycle_tolerance, help("cycle_tolerance"));

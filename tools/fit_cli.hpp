@@ -24,7 +24,7 @@ struct FitFlags {
 
 inline void add_fit_flags(aerorom::cli::Command& sub, FitFlags& f) {
   // help of the options table (default and range included)
-  const auto help = [](std::string_view name) { return help_text(*find_option(fit_options_table(), name)); };
+  const auto help = [](std::string_view name) { return option_help(fit_options_table(), name); };
   // No default_val: n_poles stays 0 (the default order, FitOptions::n_poles) unless given.
   sub.add_option("--poles", f.fit.n_poles,
                  "Number of lag poles (Bode-style start, then refined); n poles need n + 1 data frequencies. "
