@@ -7,8 +7,9 @@
 #   schedule  PCHIP 1-D and tensor grids                         (runtime)
 #   table     model table: HDF5 I/O, ModelTable, Q~ at (M, alpha) (runtime part + inspect, sigma)
 #   rom       SectionRom state-space ROM, C API                  (runtime)
-#   ingest    case manifests, time-history readers, motions      (toolchain)
-#   spectral  harmonic analysis (toolchain), HDF5 I/O of spectra (runtime: tables embed them)
+#   spectral  harmonic analysis, Q(ik) assembly (toolchain), HDF5 I/O of spectra (runtime:
+#             tables embed them)
+#   ingest    case manifests, time-history readers, motions, the ingest pipeline (toolchain)
 #   rfa       Roger fit with Ceres                               (toolchain)
 #   report    validation, eval of motions, metrics, plots, exports (toolchain)
 #   rotor     embedded rotor solver: blade beam modes, ...           (toolchain)
@@ -65,32 +66,30 @@ set(AEROROM_ROM_TESTS
   src/rom/capi_test.cpp
   src/rom/section_rom_test.cpp)
 
-set(AEROROM_INGEST_SOURCES
-  src/ingest/case.cpp
-  src/ingest/motion.cpp
-  src/ingest/readers.cpp)
-set(AEROROM_INGEST_TESTS
-  src/ingest/case_test.cpp
-  src/ingest/motion_test.cpp
-  src/ingest/readers_test.cpp)
-
 # The one spectra serialiser: runtime, since model tables hold their spectra in that layout.
 set(AEROROM_SPECTRAL_RUNTIME_SOURCES
   src/spectral/spectra_io.cpp)
 set(AEROROM_SPECTRAL_SOURCES
   src/spectral/assemble.cpp
   src/spectral/harmonic.cpp
-  src/spectral/ingest.cpp
-  src/spectral/ingest_options.cpp
   src/spectral/inspect_spectra.cpp
   src/spectral/zero_extrapolation.cpp)
-set(AEROROM_SPECTRAL_RUNTIME_SOURCES
-  src/spectral/spectra_io.cpp)
 set(AEROROM_SPECTRAL_TESTS
   src/spectral/harmonic_test.cpp
-  src/spectral/ingest_test.cpp
   src/spectral/theodorsen_test.cpp
   src/spectral/zero_extrapolation_test.cpp)
+
+set(AEROROM_INGEST_SOURCES
+  src/ingest/case.cpp
+  src/ingest/ingest.cpp
+  src/ingest/ingest_options.cpp
+  src/ingest/motion.cpp
+  src/ingest/readers.cpp)
+set(AEROROM_INGEST_TESTS
+  src/ingest/case_test.cpp
+  src/ingest/ingest_test.cpp
+  src/ingest/motion_test.cpp
+  src/ingest/readers_test.cpp)
 
 set(AEROROM_RFA_SOURCES
   src/rfa/bode.cpp
