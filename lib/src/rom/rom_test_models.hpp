@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "aerorom/model.hpp"
+#include "table/test_model.hpp"
 
 namespace aerorom::romtest {
 
@@ -28,24 +29,11 @@ inline double polar(int l, double M, double alpha_rad, double delta_c) {
 /// equal the polar slopes (C0 = Q(0), as the fit imposes), so the nonlinear and linear forms
 /// share their linearisation at alpha = delta = 0.
 inline ModelData synthetic_model(std::vector<double> poles = {0.05, 0.2, 0.6}) {
-  ModelData m;
-  m.case_name = "synthetic";
-  m.airfoil = "test";
-  m.control_surface = aerorom::ControlSurfaceType::microflap;
-  m.control_x_c = 0.94;
-  m.chord_m = 0.5;
-  m.speed_of_sound_mps = 340.0;
-  m.mach = {0.3, 0.5};
-  m.alpha_deg = {-4, 0, 4, 8};
-  m.loads = {Load::cl, Load::cm, Load::cd};
-  m.motions = {Motion::W0, Motion::W1, Motion::D0};
-  m.n_poles = static_cast<int>(poles.size());
-  const std::size_t nM = 2, nA = 4, nP = poles.size(), nT = nP + 2, nL = 3, nH = 3;
-  m.poles = NdArray<double>({nM, nA, nP});
-  m.coefficients = NdArray<double>({nM, nA, nT, nL, nH});
+  ModelData m = table_testing::model_frame("synthetic", "test", 0.5, 340.0, {0.3, 0.5}, {-4, 0, 4, 8}, poles);
+  const std::size_t nM = 2, nA = 4, nP = poles.size(), nT = nP + 2;
+  constexpr std::size_t nL = 3, nH = 3;
   for (std::size_t i = 0; i < nM; ++i)
     for (std::size_t j = 0; j < nA; ++j) {
-      for (std::size_t p = 0; p < nP; ++p) m.poles(i, j, p) = poles[p];
       for (std::size_t t = 0; t < nT; ++t)
         for (std::size_t l = 0; l < nL; ++l)
           for (std::size_t h = 0; h < nH; ++h) {
@@ -74,8 +62,6 @@ inline ModelData synthetic_model(std::vector<double> poles = {0.05, 0.2, 0.6}) {
           const int load = static_cast<int>(s.loads[l]);  // cl=0, cm=1, cd=2
           s.values(i, j, d, l) = polar(load, s.mach[i], s.alpha_deg[j] * kPi / 180, s.delta[d]);
         }
-  m.max_rel_error = NdArray<double>({nM, nA, nL, nH});
-  m.rms_rel_error = NdArray<double>({nM, nA, nL, nH});
   return m;
 }
 

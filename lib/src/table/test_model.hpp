@@ -1,6 +1,9 @@
 // Test fixture (tests only): a small, fully populated ModelData with known smooth content.
 #pragma once
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "aerorom/model.hpp"
 
@@ -35,29 +38,42 @@ inline Spectra spectra_on_grid(const ModelData& m, std::vector<double> k, double
   return sp;
 }
 
-inline ModelData make_test_model(bool with_spectra = true) {
+/// The frame of a test model (tests of table and rom): a microflap at 0.94 c, the (M, alpha)
+/// grid, loads cl cm cd, motions W0 W1 D0, one grid-shared pole set at every point, and zero
+/// coefficients and error maps of the matching shapes; the caller fills the values.
+inline ModelData model_frame(std::string case_name, std::string airfoil, double chord_m, double speed_of_sound_mps,
+                             std::vector<double> mach, std::vector<double> alpha_deg,
+                             const std::vector<double>& poles) {
   ModelData m;
-  m.case_name = "unit-test";
-  m.airfoil = "NACA 0012";
+  m.case_name = std::move(case_name);
+  m.airfoil = std::move(airfoil);
   m.control_surface = aerorom::ControlSurfaceType::microflap;
   m.control_x_c = 0.94;
-  m.chord_m = 0.27;
-  m.speed_of_sound_mps = 340.3;
-  m.mach = {0.3, 0.45, 0.6, 0.7};
-  m.alpha_deg = {-2, 0, 2, 5, 10};
+  m.chord_m = chord_m;
+  m.speed_of_sound_mps = speed_of_sound_mps;
+  m.mach = std::move(mach);
+  m.alpha_deg = std::move(alpha_deg);
   m.loads = {Load::cl, Load::cm, Load::cd};
   m.motions = {Motion::W0, Motion::W1, Motion::D0};
   m.sharing = PoleSharing::grid;
-  m.n_poles = 3;
-  const std::size_t nM = 4, nA = 5, nP = 3, nL = 3, nH = 3;
-  const double poles[3] = {0.015, 0.09, 0.35};
+  m.n_poles = static_cast<int>(poles.size());
+  const std::size_t nM = m.mach.size(), nA = m.alpha_deg.size(), nP = poles.size(), nL = 3, nH = 3;
   m.poles = NdArray<double>({nM, nA, nP});
+  for (std::size_t i = 0; i < nM; ++i)
+    for (std::size_t j = 0; j < nA; ++j)
+      for (std::size_t p = 0; p < nP; ++p) m.poles(i, j, p) = poles[p];
   m.coefficients = NdArray<double>({nM, nA, nP + 2, nL, nH});
   m.max_rel_error = NdArray<double>({nM, nA, nL, nH});
   m.rms_rel_error = NdArray<double>({nM, nA, nL, nH});
+  return m;
+}
+
+inline ModelData make_test_model(bool with_spectra = true) {
+  ModelData m = model_frame("unit-test", "NACA 0012", 0.27, 340.3, {0.3, 0.45, 0.6, 0.7}, {-2, 0, 2, 5, 10},
+                            {0.015, 0.09, 0.35});
+  const std::size_t nM = 4, nA = 5, nP = 3, nL = 3, nH = 3;
   for (std::size_t i = 0; i < nM; ++i)
     for (std::size_t j = 0; j < nA; ++j) {
-      for (std::size_t p = 0; p < nP; ++p) m.poles(i, j, p) = poles[p];
       for (std::size_t t = 0; t < nP + 2; ++t)
         for (std::size_t l = 0; l < nL; ++l)
           for (std::size_t h = 0; h < nH; ++h)
