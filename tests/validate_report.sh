@@ -15,7 +15,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 if "$AEROROM" validate model.h5 case.json -o r0 --gnuplot /nonexistent/gnuplot > e.out 2> e.err; then fail "missing gnuplot accepted"; fi
 grep -q "apt-get install gnuplot-nox" e.err || { cat e.err; fail "missing-gnuplot message"; }
 [ ! -e r0 ] || fail "report directory left behind after an error"
-if ls -a | grep -q '\.partial-'; then fail "temporary report directory left behind after an error"; fi
+if ls -a | grep -q '\.tmp-'; then fail "temporary report directory left behind after an error"; fi
 
 "$AEROROM" validate model.h5 case.json -o report --json --quiet > validate.json || { cat validate.json; fail "aerorom validate"; }
 /usr/bin/python3 - <<'PY'

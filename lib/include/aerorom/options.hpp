@@ -5,6 +5,7 @@
 //   - the help of a command line: help_text() = the help, the default and the range;
 //   - the summaries: option_values() lists (name, value) of every option, for text or JSON.
 #pragma once
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <optional>
@@ -21,6 +22,8 @@ namespace aerorom {
 using OptionValue = std::variant<std::monostate, bool, long long, double, std::string>;
 
 /// Valid numbers: lower .. upper, each end open or closed. NaN and infinities are always invalid.
+/// The one interval type of the project: option tables use it, and so does check_range
+/// (aerorom/safety.hpp, as Range) for the values of files and manifests.
 struct OptionRange {
   double lower = -std::numeric_limits<double>::infinity();
   double upper = std::numeric_limits<double>::infinity();
@@ -29,6 +32,13 @@ struct OptionRange {
   static OptionRange above(double v) { return {v, std::numeric_limits<double>::infinity(), true, false}; }
   static OptionRange open(double lo, double hi) { return {lo, hi, true, true}; }
   static OptionRange closed(double lo, double hi) { return {lo, hi, false, false}; }
+  static OptionRange positive(double hi = 1e300) { return {0.0, hi, true, false}; }
+  static OptionRange non_negative(double hi = 1e300) { return {0.0, hi, false, false}; }
+  /// v finite and inside.
+  bool contains(double v) const {
+    if (!std::isfinite(v)) return false;
+    return (lower_open ? v > lower : v >= lower) && (upper_open ? v < upper : v <= upper);
+  }
 };
 
 template <class O>

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "aerorom/options.hpp"
+
 namespace aerorom {
 
 // ------------------------------------------------------------------------------------ sanitiser
@@ -29,17 +31,9 @@ std::string quoted(std::string_view s, std::size_t cap = kMessageValueCap);
 std::string display_path(std::string_view path);
 
 // ------------------------------------------------------------------------------- range checker
-/// A closed or open interval for `check_range`. Infinite bounds are allowed (e.g. k in [0, inf)),
-/// but the value itself must always be finite.
-struct Range {
-  double lo, hi;
-  bool lo_open = false, hi_open = false;
-  static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
-  static Range positive(double hi = 1e300) { return {0.0, hi, true, false}; }
-  static Range non_negative(double hi = 1e300) { return {0.0, hi, false, false}; }
-  bool contains(double v) const;
-  std::string str() const;  // "[0, 0.99]", "(0, 1e+300]"
-};
+/// The interval of `check_range`: the options tables' OptionRange (aerorom/options.hpp). Infinite
+/// bounds are allowed (e.g. k in [0, inf)), but the value itself must always be finite.
+using Range = OptionRange;
 
 /// Returns `v` when it is finite and inside `r`; else throws InputError(source, field,
 /// "<v> is not in <range>[; hint]") (NaN and Inf are named as such). `source` is the file or
@@ -81,7 +75,12 @@ class SafeOutput {
   enum class Kind { file, directory };
   /// `marker`: for a directory output, a file name that identifies an earlier output of the same
   /// producer (e.g. "index.html"); an existing non-empty directory without it is not replaced.
-  explicit SafeOutput(std::string target, Kind kind = Kind::file, std::string marker = "");
+  /// `entries`: for a directory output, the names the producer writes. Empty: commit() replaces
+  /// the whole directory. Else an existing target keeps every other entry, and commit() puts
+  /// these in one at a time, in order (the one that marks a complete output last), removing
+  /// those the new output lacks.
+  explicit SafeOutput(std::string target, Kind kind = Kind::file, std::string marker = "",
+                      std::vector<std::string> entries = {});
   SafeOutput(const SafeOutput&) = delete;
   SafeOutput& operator=(const SafeOutput&) = delete;
   ~SafeOutput();
@@ -95,8 +94,10 @@ class SafeOutput {
   bool committed() const { return committed_; }
 
  private:
+  void commit_entries();
   std::string target_, temp_;
   Kind kind_;
+  std::vector<std::string> entries_;
   bool committed_ = false;
 };
 

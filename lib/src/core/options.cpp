@@ -51,8 +51,7 @@ void check_option_value(std::string_view where, std::string_view name, const Opt
   } else {
     return;  // unset optional or flag
   }
-  const bool ok = (r.lower_open ? x > r.lower : x >= r.lower) && (r.upper_open ? x < r.upper : x <= r.upper);
-  if (!ok) fail(to_string(r));
+  if (!r.contains(x)) fail(to_string(r));
 }
 
 }  // namespace aerorom

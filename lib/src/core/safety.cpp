@@ -86,24 +86,13 @@ std::string display_path(std::string_view path) {
 }
 
 // ------------------------------------------------------------------------------- range checker
-bool Range::contains(double v) const {
-  if (!std::isfinite(v)) return false;
-  const bool above = lo_open ? v > lo : v >= lo;
-  const bool below = hi_open ? v < hi : v <= hi;
-  return above && below;
-}
-
-std::string Range::str() const {
-  return fmt::format("{}{:g}, {:g}{}", lo_open ? '(' : '[', lo, hi, hi_open ? ')' : ']');
-}
-
 double check_range(double v, Range r, std::string_view source, std::string_view field, std::string_view hint) {
   if (r.contains(v)) return v;
   const std::string tail = hint.empty() ? "" : "; " + std::string(hint);
   if (!std::isfinite(v))
     throw InputError(std::string(source), std::string(field),
-                     fmt::format("{:g} is not a finite number; expected a value in {}{}", v, r.str(), tail));
-  throw InputError(std::string(source), std::string(field), fmt::format("{:g} is outside {}{}", v, r.str(), tail));
+                     fmt::format("{:g} is not a finite number; expected a value in {}{}", v, to_string(r), tail));
+  throw InputError(std::string(source), std::string(field), fmt::format("{:g} is outside {}{}", v, to_string(r), tail));
 }
 
 // ------------------------------------------------------------------------------- input registry
@@ -223,7 +212,8 @@ void check_target(const std::string& target, SafeOutput::Kind kind, const std::s
 
 }  // namespace
 
-SafeOutput::SafeOutput(std::string target, Kind kind, std::string marker) : target_(std::move(target)), kind_(kind) {
+SafeOutput::SafeOutput(std::string target, Kind kind, std::string marker, std::vector<std::string> entries)
+    : target_(std::move(target)), kind_(kind), entries_(std::move(entries)) {
   check_target(target_, kind_, marker);
   const fs::path t(target_);
   std::string tmpl = (parent_of(t) / fmt::format(".{}.tmp-XXXXXX", t.filename().string())).string();
@@ -238,6 +228,10 @@ SafeOutput::SafeOutput(std::string target, Kind kind, std::string marker) : targ
   } else if (::mkdtemp(tmpl.data()) == nullptr) {
     throw InputError(target_, "",
                      fmt::format("cannot create a temporary directory beside it ({})", std::strerror(errno)));
+  } else {
+    const mode_t mask = ::umask(022);  // mkdtemp's 0700 -> the usual directory mode
+    ::umask(mask);
+    ::chmod(tmpl.c_str(), 0777 & ~mask);
   }
   temp_ = std::move(tmpl);
 }
@@ -248,8 +242,36 @@ SafeOutput::~SafeOutput() {
   fs::remove_all(temp_, ec);
 }
 
+// Entry by entry into an existing directory: a directory entry is exchanged with the old one
+// (which is then removed with the temporary), a file renamed over it, a missing one removed.
+void SafeOutput::commit_entries() {
+  std::error_code ec;
+  const fs::path tmp(temp_), dst_dir(target_);
+  for (const auto& e : entries_) {
+    const fs::path src = tmp / e, dst = dst_dir / e;
+    if (!fs::exists(src, ec)) {
+      fs::remove_all(dst, ec);  // stale: the new output has no such entry
+      continue;
+    }
+    if (fs::is_directory(dst, ec) && fs::is_directory(src, ec) &&
+        ::renameat2(AT_FDCWD, src.c_str(), AT_FDCWD, dst.c_str(), RENAME_EXCHANGE) == 0)
+      continue;  // the old entry is now in the temporary, removed below
+    if (fs::is_directory(dst, ec)) fs::remove_all(dst, ec);
+    if (::rename(src.c_str(), dst.c_str()) != 0) {
+      const int err = errno;
+      fs::remove_all(tmp, ec);
+      temp_.clear();
+      throw InputError(target_, "",
+                       fmt::format("cannot move {} of the finished output into place ({})", e, std::strerror(err)));
+    }
+  }
+  fs::remove_all(tmp, ec);
+  committed_ = true;
+}
+
 void SafeOutput::commit() {
   std::error_code ec;
+  if (kind_ == Kind::directory && !entries_.empty() && fs::is_directory(target_, ec)) return commit_entries();
   const bool swap = kind_ == Kind::directory && fs::is_directory(target_, ec);
   const int r = swap ? ::renameat2(AT_FDCWD, temp_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE)
                      : ::rename(temp_.c_str(), target_.c_str());

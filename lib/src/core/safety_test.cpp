@@ -187,6 +187,39 @@ TEST(SafeOutput, DirectoryOutputsAreSwappedWholeAndGuarded) {
   EXPECT_EQ(s.entries(), 2u);
 }
 
+// Entries mode (reports): only the producer's entries are replaced, the user's other files stay,
+// an entry the new output lacks is removed, and the directory gets the usual mode, not mkdtemp's.
+TEST(SafeOutput, DirectoryEntriesAreSwappedOneByOne) {
+  Scratch s;
+  const fs::path rep = s.dir / "report";
+  const std::vector<std::string> entries{"plots", "metrics.json", "index.html"};
+  const mode_t mask = ::umask(022);
+  {
+    SafeOutput o(rep.string(), SafeOutput::Kind::directory, "", entries);
+    fs::create_directory(fs::path(o.temp_path()) / "plots");
+    spit(fs::path(o.temp_path()) / "plots" / "a.png", "a");
+    spit(fs::path(o.temp_path()) / "index.html", "one");
+    o.commit();
+  }
+  EXPECT_EQ(fs::status(rep).permissions() & fs::perms::all, fs::perms::owner_all | fs::perms::group_read |
+                                                                fs::perms::group_exec | fs::perms::others_read |
+                                                                fs::perms::others_exec);
+  spit(rep / "notes.txt", "mine");
+  spit(rep / "metrics.json", "old");
+  {
+    SafeOutput o(rep.string(), SafeOutput::Kind::directory, "", entries);
+    spit(fs::path(o.temp_path()) / "index.html", "two");
+    EXPECT_EQ(slurp(rep / "index.html"), "one");  // untouched until commit
+    o.commit();
+  }
+  ::umask(mask);
+  EXPECT_EQ(slurp(rep / "index.html"), "two");
+  EXPECT_EQ(slurp(rep / "notes.txt"), "mine");
+  EXPECT_FALSE(fs::exists(rep / "plots"));         // the new output has none
+  EXPECT_FALSE(fs::exists(rep / "metrics.json"));  // likewise
+  EXPECT_EQ(s.entries(), 1u);                      // no temporary left
+}
+
 TEST(ReadTextFile, SizeCapKindsOfFailureAndBom) {
   Scratch s;
   spit(s.dir / "bom.json", "\xEF\xBB\xBF{}");

@@ -2,10 +2,8 @@
 // escaping, gnuplot labels through the core sanitiser, the gnuplot script of a report's plots and
 // the staged report directory swapped in at the end.
 #pragma once
-#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -84,65 +82,30 @@ struct PlotScript {
   }
 };
 
-// The report directory: written aside (a fresh sibling directory) and swapped in by commit(), so
-// a failing validate leaves the previous report untouched; the aside directory is removed on
-// every error path. Only the report's own entries are replaced in an existing directory (other
-// files there stay); entries of the previous report that the new one lacks are removed.
+// The report directory, through SafeOutput's directory mode: written aside (a fresh sibling
+// directory) and swapped in by commit(), so a failing step leaves the previous report untouched
+// and nothing behind. In an existing directory only the report's own entries are replaced (other
+// files there stay; index.html last, so it is present only with the rest of its report), and the
+// entries of a previous report that the new one lacks are removed. A directory that holds an
+// input of the command is refused.
 class StagedReport {
  public:
-  explicit StagedReport(const fs::path& final_dir) : final_(final_dir) {
-    if (!final_.has_filename()) final_ = final_.parent_path();  // "report/" -> "report"
-    std::error_code ec;
-    if (fs::exists(final_, ec) && !fs::is_directory(final_, ec))
-      throw Error(fmt::format("the report directory {} exists and is not a directory", final_.string()));
-    fs::path parent = final_.parent_path();
-    if (parent.empty()) parent = ".";
-    fs::create_directories(parent, ec);
-    std::string leaf = final_.filename().string();
-    leaf.insert(0, 1, '.');
-    leaf += ".partial-XXXXXX";
-    std::string tmpl = (parent / leaf).string();
-    if (!::mkdtemp(tmpl.data()))
-      throw Error(fmt::format("cannot create a directory beside {}: {}", final_.string(), std::strerror(errno)));
-    tmp_ = tmpl;
-    const ::mode_t mask = ::umask(0);  // mkdtemp's 0700 -> the usual directory mode
-    ::umask(mask);
-    ::chmod(tmp_.c_str(), 0777 & ~mask);
-  }
-  StagedReport(const StagedReport&) = delete;
-  StagedReport& operator=(const StagedReport&) = delete;
-  ~StagedReport() {
-    std::error_code ec;
-    if (!tmp_.empty()) fs::remove_all(tmp_, ec);
-  }
-  const fs::path& dir() const { return tmp_; }
-  void commit() {
-    std::error_code ec;
-    if (!fs::exists(final_, ec)) {
-      fs::rename(tmp_, final_);
-      tmp_.clear();
-      return;
-    }
-    // index.html last: it is present only with the rest of its report
-    // (gnuplot.log: written by earlier versions)
-    for (const char* e : {"data", "plots", "plots.gp", "gnuplot.log", "metrics.json", "runs.html", "index.html"}) {
-      const fs::path src = tmp_ / e, dst = final_ / e;
-      if (!fs::exists(src, ec)) {
-        fs::remove_all(dst, ec);  // stale: the new report has no such entry
-        continue;
-      }
-      if (fs::is_directory(dst, ec) && fs::is_directory(src, ec) &&
-          ::renameat2(AT_FDCWD, src.c_str(), AT_FDCWD, dst.c_str(), RENAME_EXCHANGE) == 0)
-        continue;  // the old entry is now in tmp_, removed below
-      if (fs::exists(dst, ec) && fs::is_directory(dst, ec)) fs::remove_all(dst);
-      fs::rename(src, dst);
-    }
-    fs::remove_all(tmp_, ec);
-    tmp_.clear();
-  }
+  explicit StagedReport(const fs::path& final_dir)
+      : out_(prepare(final_dir), SafeOutput::Kind::directory, "",
+             // gnuplot.log: written by earlier versions
+             {"data", "plots", "plots.gp", "gnuplot.log", "metrics.json", "runs.html", "index.html"}) {}
+  fs::path dir() const { return out_.temp_path(); }
+  void commit() { out_.commit(); }
 
  private:
-  fs::path final_, tmp_;
+  // "report/" -> "report"; its parent directories are created.
+  static std::string prepare(fs::path dir) {
+    if (!dir.has_filename()) dir = dir.parent_path();
+    std::error_code ec;
+    if (dir.has_parent_path()) fs::create_directories(dir.parent_path(), ec);
+    return dir.string();
+  }
+  SafeOutput out_;
 };
 
 /// A linked, lazily loaded figure of plot `p` (relative, without extension) with caption `cap`.

@@ -391,7 +391,7 @@ TEST(ReportValidate, FailureKeepsPreviousReport) {
   EXPECT_EQ(slurp(dir / "report/metrics.json"), metrics);
   EXPECT_TRUE(fs::exists(dir / "report/plots/run_000.png"));
   for (const auto& e : fs::directory_iterator(dir))
-    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
   // a good run again, without plots: the old plots go, the user's file stays
   const Case c2 = pitch_case(dir, "pitch2.csv");
   o.plots = false;
