@@ -44,7 +44,7 @@ maxp=$((nk - 1))
 if "$AEROROM" build case.json --allow-transient -o too_many.h5 --poles $((maxp + 1)) -q 2> err.txt; then
   echo "too many poles accepted"; exit 1
 fi
-grep -q "use --poles <= $maxp" err.txt || { cat err.txt; exit 1; }
+grep -q "use n_poles <= $maxp" err.txt || { cat err.txt; exit 1; }
 [[ ! -e too_many.h5 ]] || { echo "output left behind"; exit 1; }
 
 # the default order: the fewest poles (up to 6, capped to what the data determine) putting 95 % of

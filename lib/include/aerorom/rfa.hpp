@@ -26,11 +26,14 @@ namespace aerorom {
 std::vector<double> bode_poles(int n, double kmin, double kmax);
 
 struct FitOptions {
-  // Used when n_poles = 0 (no --poles / --pole-list / --target-* given).
+  // Used when n_poles is unset (no pole count, pole list or automatic-order target given).
   static constexpr int kDefaultPoles = 6;
   static constexpr double kDefaultWithin2Sigma = 0.95;
+  // Consecutive poles closer than kPressedRatio x min_pole_ratio count as pressed together (the
+  // distinctness penalty holds coalescing poles near min_pole_ratio).
+  static constexpr double kPressedRatio = 1.1;
   // Number of lag poles (ignored when pole_list is given or an automatic-order target is set).
-  //   0 (default): on spectra with uncertainties, the fewest poles up to kDefaultPoles (capped to
+  //   unset (default): on spectra with uncertainties, the fewest poles up to kDefaultPoles (capped to
   //     the data) putting kDefaultWithin2Sigma of the entries within 2 sigma of the data (an
   //     automatic order on the noise: more poles would fit the noise and extrapolate wildly
   //     above the data band; a warning says when even the most poles do not get there);
@@ -41,8 +44,8 @@ struct FitOptions {
   // lag term ik / (ik + gamma) then needs a data frequency of its own to separate its pole
   // (counting linear unknowns only, n <= 2K - 1, lets three poles sit on four frequencies with
   // coefficients ~1e9 that cancel at the data and nowhere else).
-  int n_poles = 0;
-  // Explicit initial poles (reduced-frequency units), e.g. from --pole-list; empty = Bode start.
+  std::optional<int> n_poles;
+  // Explicit initial poles (reduced-frequency units); empty = Bode start.
   std::vector<double> pole_list;
   // grid: one pole set for the whole (M, alpha) grid (one state layout, smooth schedule);
   // point: one pole set per grid point, shared by its (load, motion) entries.
@@ -56,13 +59,13 @@ struct FitOptions {
   // On noisy spectra (W1 at low k) the relative error cannot reach a small target; this can.
   double target_within_2sigma = 0;
   int max_auto_poles = 10;
-  // Pole bounds; 0 = automatic, relative to the data band [kmin, kmax] (k > 0):
+  // Pole bounds; unset = automatic, relative to the data band [kmin, kmax] (k > 0):
   //   gamma_min = kmin / 8 (poles far below the band have settling times ~1/gamma semichords
   //     the data carry no information about; R3.2.2 warns against poles too close to 0),
   //   gamma_max = 10 kmax (poles above act as a second C1-like term).
-  // For data on 0.02..0.2: [0.0025, 2]. A value > 0 is an explicit override (--gamma-min/max).
-  double gamma_min = 0;
-  double gamma_max = 0;
+  // For data on 0.02..0.2: [0.0025, 2]. A value (> 0) is an explicit override.
+  std::optional<double> gamma_min;
+  std::optional<double> gamma_max;
   // Poles are kept distinct: consecutive (sorted) poles must differ by at least this ratio;
   // the refinement adds a hinge penalty when they come closer (coalescing poles make the
   // least-squares matrix singular).
@@ -83,7 +86,7 @@ struct FitOptions {
   // must be one of the spectra's k within 1e-9). Q~(0) = Q(0) (C0) is always imposed.
   std::vector<double> constrain_k;
   // An explicit n_poles / pole_list with more poles than the data determine (n > K - 1): error
-  // (false) or reduce to K - 1 and warn (true). The default (n_poles = 0) is always capped.
+  // (false) or reduce to K - 1 and warn (true). The default (n_poles unset) is always capped.
   bool reduce_poles = false;
   // C0 of the rate columns (W1, D1): a free coefficient of the fit (true, default; where the
   // weights are one per entry and no constrain_k / use_uncertainty is set) or imposed as the
@@ -114,12 +117,13 @@ struct FitOptions {
   // refined briefly. The reduced set is kept when its cost is at most merge_cost_factor x the cost
   // before (plus round-off); every attempt is reported (FitSummary::pole_merges and a note), and
   // the pole count used is then one less than requested.
-  //   merge_pole_ratio: 0 (default) = automatic, 1.1 x min_pole_ratio (1.155 by default: the
+  //   merge_pole_ratio: unset (default) = automatic, 1.1 x min_pole_ratio (1.155 by default: the
   //     distinctness penalty holds coalescing poles near min_pole_ratio, so the automatic value
-  //     is where poles count as pressed together); > 1 explicit; 1 = never merge.
+  //     is where poles count as pressed together; merge_pole_ratio_used() resolves it); > 1
+  //     explicit; 1 = never merge.
   //   merge_cost_factor: >= 1, default 1.01 (at most 1 % more weighted residual energy for one pole
   //     less).
-  double merge_pole_ratio = 0;
+  std::optional<double> merge_pole_ratio;
   double merge_cost_factor = 1.01;
   // Ceres settings.
   int max_iterations = 200;
@@ -132,6 +136,8 @@ struct FitOptions {
   ProgressFn progress;       // may be empty
   void validate() const;     // throws InputError naming the bad setting (the table, then cross-field checks)
   std::string json() const;  // compact JSON text: the table's options, pole_list, pole_sharing, constrain_k
+  // The near-duplicate pole ratio used: merge_pole_ratio, or the automatic 1.1 x min_pole_ratio.
+  double merge_pole_ratio_used() const;
 };
 /// The options table of FitOptions (aerorom/options.hpp): names, help and ranges of its scalar
 /// settings; FitOptions::validate and json use it.

@@ -12,8 +12,8 @@ const OptionTable<IngestOptions>& ingest_options_table() {
        &IngestOptions::allow_transient},
       {"fit_transient", "Fit and remove a smoothly decaying start transient before the cycle comparison",
        &IngestOptions::fit_transient},
-      {"min_cycles", "Whole cycles a run must hold", &IngestOptions::min_cycles, OptionRange::at_least(2)},
-      {"threads", "Worker threads (0 = all cores)", &IngestOptions::threads, OptionRange::at_least(0)},
+      {"min_cycles", "Whole cycles a run must hold", &IngestOptions::min_cycles, OptionRange::closed(2, 1e6)},
+      {"threads", "Worker threads (0 = all cores)", &IngestOptions::threads, OptionRange::closed(0, 4096)},
       {"max_condition", "Largest condition number of a grid point's motion set", &IngestOptions::max_condition,
        OptionRange::above(1)},
   };

@@ -54,7 +54,7 @@ Trial choose_order(const Setup& S, const Spectra& s, const FitOptions& o, FitSum
   // fewest poles up to kDefaultPoles (capped to the data) that fit within the data noise
   // (kDefaultWithin2Sigma of the entries within 2 sigma); more poles than that fit the noise and
   // extrapolate wildly above the data band. Without uncertainties: kDefaultPoles, capped.
-  const bool by_default = o.pole_list.empty() && o.n_poles == 0 && o.target_error <= 0 && o.target_within_2sigma <= 0;
+  const bool by_default = o.pole_list.empty() && !o.n_poles && o.target_error <= 0 && o.target_within_2sigma <= 0;
   bool have_sigma = false;
   if (by_default && s.uncertainty.shape == s.Q.shape)
     for (std::size_t i = 0; i < s.uncertainty.size() && !have_sigma; ++i) have_sigma = s.uncertainty.data[i] > 0;
@@ -106,7 +106,7 @@ Trial choose_order(const Setup& S, const Spectra& s, const FitOptions& o, FitSum
   } else {
     int n = !o.pole_list.empty() ? static_cast<int>(o.pole_list.size())
             : by_default         ? FitOptions::kDefaultPoles
-                                 : o.n_poles;
+                                 : *o.n_poles;
     std::vector<double> start = o.pole_list;
     if (by_default && n > nmax) {
       if (nmax < 1) throw NumericError(too_many(1, S));
@@ -271,7 +271,7 @@ void summarise(const Trial& best, const ModelData& m, const FitOptions& o, FitSu
         "above the data band the fit's lag terms reach {:.3g} x the largest data value (or noise) of {}/{} (M = {:g}, "
         "alpha = {:g} "
         "deg, k = {:.3g}): pole pairs with large opposite residues fit the data and not beyond; fewer poles "
-        "(--target-within-2sigma 0.95) or a lower --gamma-max extrapolate more safely",
+        "(target_within_2sigma = 0.95) or a lower gamma_max extrapolate more safely",
         sum.extrapolation.error, name(sum.extrapolation.load), name(sum.extrapolation.motion), sum.extrapolation.mach,
         sum.extrapolation.alpha_deg, sum.extrapolation.k));
   for (auto& w : best.warnings) sum.warnings.push_back(w);
@@ -301,10 +301,11 @@ void record_provenance(const Setup& S, const Spectra& s, const FitOptions& o, co
   used.n_poles = best.n;
   used.gamma_min = S.gmin;
   used.gamma_max = S.gmax;
+  used.merge_pole_ratio = o.merge_pole_ratio_used();
   nlohmann::json oj = nlohmann::json::parse(used.json());
-  oj["n_poles_requested"] = o.n_poles;      // 0: the default, capped to the data
-  oj["gamma_min_requested"] = o.gamma_min;  // 0: automatic
-  oj["gamma_max_requested"] = o.gamma_max;
+  oj["n_poles_requested"] = o.n_poles.value_or(0);      // 0: the default, capped to the data
+  oj["gamma_min_requested"] = o.gamma_min.value_or(0);  // 0: automatic
+  oj["gamma_max_requested"] = o.gamma_max.value_or(0);
   m.provenance["fit_options"] = oj.dump();
   m.provenance["fit_summary"] = nlohmann::json{{"status", std::string(name(sum.status))},
                                                {"message", sum.message},
@@ -323,20 +324,19 @@ ModelData fit(const Spectra& s, const FitOptions& o, FitSummary* summary) {
   Setup S = prepare(s, o);
   for (double g : o.pole_list)
     if (!(g >= S.gmin && g <= S.gmax))
-      throw Error(fmt::format("fit options: pole_list: pole {:g} is outside [gamma_min, gamma_max] = [{:g}, {:g}]{}", g,
-                              S.gmin, S.gmax,
-                              o.gamma_min > 0 && o.gamma_max > 0
-                                  ? ""
-                                  : fmt::format(" (automatic bounds kmin / 8, 10 kmax of the data band {:g}..{:g}; "
-                                                "set --gamma-min / --gamma-max to widen them)",
-                                                S.k.front(), S.k.back())));
+      throw Error(fmt::format(
+          "fit options: pole_list: pole {:g} is outside [gamma_min, gamma_max] = [{:g}, {:g}]{}", g, S.gmin, S.gmax,
+          o.gamma_min && o.gamma_max ? ""
+                                     : fmt::format(" (automatic bounds kmin / 8, 10 kmax of the data band {:g}..{:g}; "
+                                                   "set gamma_min / gamma_max to widen them)",
+                                                   S.k.front(), S.k.back())));
   FitSummary sum;
   sum.gamma_min = S.gmin;
   sum.gamma_max = S.gmax;
   if (!o.pole_list.empty()) sum.n_poles_requested = static_cast<int>(o.pole_list.size());
-  else if (o.n_poles > 0 && o.target_error <= 0 && o.target_within_2sigma <= 0) sum.n_poles_requested = o.n_poles;
-  if (o.gamma_min > 0) sum.gamma_min_requested = o.gamma_min;
-  if (o.gamma_max > 0) sum.gamma_max_requested = o.gamma_max;
+  else if (o.n_poles && o.target_error <= 0 && o.target_within_2sigma <= 0) sum.n_poles_requested = o.n_poles;
+  sum.gamma_min_requested = o.gamma_min;
+  sum.gamma_max_requested = o.gamma_max;
   const Trial best = choose_order(S, s, o, sum);
   ModelData m = coefficients_and_metrics(S, s, o, best, sum);
   for (const auto& r : spectral::rate_noise(s)) sum.rate_noise.push_back({r.entry, r.reference, r.k, r.ratio});

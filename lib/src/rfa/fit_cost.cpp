@@ -169,7 +169,7 @@ void check_rank(const Setup& S, const Point& P, const std::vector<double>& g, do
     throw NumericError(
         fmt::format("the least-squares matrix for {} poles ({}) is rank deficient (rank {} of {}) at M = {:g}, "
                     "alpha = {:g} deg: the poles are too close together or the data frequencies ({}) cannot "
-                    "separate them; use fewer poles or a --pole-list with well-separated poles",
+                    "separate them; use fewer poles or a pole_list with well-separated poles",
                     n, klist(g), qr.rank(), A.cols(), mach, alpha, klist(S.k)));
 }
 

@@ -16,16 +16,16 @@ namespace aerorom {
 const OptionTable<FitOptions>& fit_options_table() {
   using R = OptionRange;
   static const OptionTable<FitOptions> table{
-      {"n_poles", "Number of lag poles (0: the default order, capped to the data)", &FitOptions::n_poles,
-       R::closed(0, 30)},
+      {"n_poles", "Number of lag poles (unset: the default order, capped to the data)", &FitOptions::n_poles,
+       R::closed(1, 30)},
       {"target_error", "Automatic order: the fewest poles with max relative error <= E everywhere (0: off)",
        &FitOptions::target_error, R::at_least(0)},
       {"target_within_2sigma",
        "Automatic order on the data noise: the fewest poles putting this share of the entries within 2 sigma (0: off)",
        &FitOptions::target_within_2sigma, R::closed(0, 1)},
       {"max_auto_poles", "Most poles an automatic order tries", &FitOptions::max_auto_poles, R::closed(1, 30)},
-      {"gamma_min", "Lower pole bound (0: kmin / 8 of the data band)", &FitOptions::gamma_min, R::at_least(0)},
-      {"gamma_max", "Upper pole bound (0: 10 kmax of the data band)", &FitOptions::gamma_max, R::at_least(0)},
+      {"gamma_min", "Lower pole bound (unset: kmin / 8 of the data band)", &FitOptions::gamma_min, R::above(0)},
+      {"gamma_max", "Upper pole bound (unset: 10 kmax of the data band)", &FitOptions::gamma_max, R::above(0)},
       {"min_pole_ratio", "Smallest ratio between consecutive poles", &FitOptions::min_pole_ratio, R::above(1)},
       {"refine", "Refine the poles with Ceres (false: fixed start poles)", &FitOptions::refine},
       {"noise_fraction", "Values whose uncertainty exceeds this fraction of their entry's scale are weighted by it",
@@ -39,8 +39,8 @@ const OptionTable<FitOptions>& fit_options_table() {
       {"restarts", "Refine also from log-spaced starts, the best kept", &FitOptions::restarts},
       {"restart_cost_factor", "Restarts within this factor of the lowest cost compete on the max relative error",
        &FitOptions::restart_cost_factor, R::at_least(1)},
-      {"merge_pole_ratio", "Near-duplicate pole ratio (0: automatic, 1.1 x min_pole_ratio; 1: never merge)",
-       &FitOptions::merge_pole_ratio, R::at_least(0)},
+      {"merge_pole_ratio", "Near-duplicate pole ratio (unset: 1.1 x min_pole_ratio; 1: never merge)",
+       &FitOptions::merge_pole_ratio, R::at_least(1)},
       {"merge_cost_factor", "A near-duplicate pole is dropped when the cost rises by at most this factor",
        &FitOptions::merge_cost_factor, R::at_least(1)},
       {"max_iterations", "Ceres iterations", &FitOptions::max_iterations, R::at_least(0)},
@@ -62,18 +62,18 @@ void FitOptions::validate() const {
     bad("pole_list", "cannot be combined with target_error (automatic order)");
   if (!pole_list.empty() && target_within_2sigma > 0)
     bad("pole_list", "cannot be combined with target_within_2sigma (automatic order)");
-  if (gamma_min > 0 && gamma_max > 0 && !(gamma_max > gamma_min))
-    bad("gamma_min/gamma_max", fmt::format("need gamma_min < gamma_max (got {:g}, {:g})", gamma_min, gamma_max));
-  if (merge_pole_ratio > 0 && merge_pole_ratio < 1)
-    bad("merge_pole_ratio",
-        fmt::format("must be 0 (automatic, 1.1 x min_pole_ratio), 1 (never merge) or a finite ratio > 1 (got {:g})",
-                    merge_pole_ratio));
+  if (gamma_min && gamma_max && !(*gamma_max > *gamma_min))
+    bad("gamma_min/gamma_max", fmt::format("need gamma_min < gamma_max (got {:g}, {:g})", *gamma_min, *gamma_max));
   for (double g : pole_list)
     if (!(g > 0) || !std::isfinite(g)) bad("pole_list", fmt::format("poles must be finite and > 0 (got {:g})", g));
   for (double k : constrain_k)
     if (!(k > 0) || !std::isfinite(k))
       bad("constrain_k",
           fmt::format("constraint frequencies must be finite and > 0 (k = 0 is always imposed); got {:g}", k));
+}
+
+double FitOptions::merge_pole_ratio_used() const {
+  return merge_pole_ratio ? *merge_pole_ratio : kPressedRatio * min_pole_ratio;
 }
 
 std::string FitOptions::json() const {

@@ -20,7 +20,7 @@ constexpr double kPenaltyGain = 10.0;  // pole-distinctness penalty, x sqrt(2 in
 // Starting parameters are kept within sigmoid(+-kStartParam) = 2 % .. 98 % of the log pole range.
 constexpr double kStartParam = 3.9;
 // Consecutive refined poles closer than this x min_pole_ratio are reported as pressed together.
-constexpr double kPressedRatio = 1.1;
+constexpr double kPressedRatio = FitOptions::kPressedRatio;
 // Refinement iterations of a pole set reduced by a merge (it starts next to the full set's optimum).
 constexpr int kMergeIterations = 50;
 // Cost allowance of a merge relative to the data's weighted energy (0.5 |W Y|^2): round-off of
@@ -241,7 +241,7 @@ std::string merge_note(const FitSummary::PoleMerge& m, double tol, const FitOpti
 // Repeated while pairs merge; each attempt is recorded.
 void merge_near_duplicates(const Setup& S, const std::vector<const Point*>& pts, PoleSetResult& r, const FitOptions& o,
                            std::vector<FitSummary::PoleMerge>& merges, std::vector<std::string>& notes) {
-  const double tol = o.merge_pole_ratio > 0 ? o.merge_pole_ratio : kPressedRatio * o.min_pole_ratio;
+  const double tol = o.merge_pole_ratio_used();
   const std::size_t nmin = static_cast<std::size_t>(std::max(1, 2 * static_cast<int>(S.cons.size()) - 1));
   const double allowance = kMergeRoundoff * data_energy(pts);
   while (r.poles.size() > nmin) {

@@ -103,13 +103,13 @@ Setup prepare(const Spectra& s, const FitOptions& o) {
     throw InputError(src, "uncertainty", "shape does not match Q (needed by use_uncertainty)");
   Setup S;
   S.k.assign(s.k.begin() + 1, s.k.end());
-  S.gmin = o.gamma_min > 0 ? o.gamma_min : kAutoGammaMinFactor * S.k.front();
-  S.gmax = o.gamma_max > 0 ? o.gamma_max : kAutoGammaMaxFactor * S.k.back();
+  S.gmin = o.gamma_min ? *o.gamma_min : kAutoGammaMinFactor * S.k.front();
+  S.gmax = o.gamma_max ? *o.gamma_max : kAutoGammaMaxFactor * S.k.back();
   if (!(S.gmax > S.gmin))
     throw Error(
         fmt::format("fit options: gamma_min/gamma_max: need gamma_min < gamma_max, got {:g} ({}) and {:g} ({}); "
                     "the automatic bounds are kmin / 8 and 10 kmax of the data band {:g}..{:g}",
-                    S.gmin, o.gamma_min > 0 ? "given" : "automatic", S.gmax, o.gamma_max > 0 ? "given" : "automatic",
+                    S.gmin, o.gamma_min ? "given" : "automatic", S.gmax, o.gamma_max ? "given" : "automatic",
                     S.k.front(), S.k.back()));
   S.lg_min = std::log(S.gmin);
   S.lg_span = std::log(S.gmax) - S.lg_min;
@@ -203,7 +203,7 @@ std::string too_many(int n, const Setup& S) {
         "with lag poles needs at least 2",
         n, n + 1, S.k.size(), klist(S.k));
   return fmt::format(
-      "{} poles need at least {} data frequencies (k > 0); the spectra have {} (k = {}): use --poles <= {}", n, n + 1,
+      "{} poles need at least {} data frequencies (k > 0); the spectra have {} (k = {}): use n_poles <= {}", n, n + 1,
       S.k.size(), klist(S.k), max_poles(S));
 }
 

@@ -222,7 +222,7 @@ TEST(RfaFit, DistinctPolesAreNotMerged) {
   expect_recovered(m2, 0, 0, t2);
   o2.merge_pole_ratio = 0.5;
   EXPECT_THROW(fit(s2, o2, nullptr), Error);
-  o2.merge_pole_ratio = 0;
+  o2.merge_pole_ratio.reset();
   o2.merge_cost_factor = 0.9;
   EXPECT_THROW(fit(s2, o2, nullptr), Error);
 }
@@ -580,7 +580,7 @@ TEST(RfaFit, TooManyPolesForTheData) {
   } catch (const NumericError& e) {
     EXPECT_STREQ(e.what(),
                  "3 poles need at least 4 data frequencies (k > 0); the spectra have 3 (k = 0.05, 0.1, 0.2): "
-                 "use --poles <= 2");
+                 "use n_poles <= 2");
   }
   o.pole_list = {0.01, 0.05, 0.3};  // an explicit list too
   EXPECT_THROW(fit(s, o, nullptr), NumericError);
@@ -755,8 +755,10 @@ TEST(RfaFit, AutomaticOrderPicksSmallestSufficient) {
 TEST(RfaFit, BadOptionsAndInput) {
   Spectra s = theodorsen_spectra(data_k());
   FitOptions o;
-  o.gamma_min = -1;  // 0 means automatic; negative is bad
+  o.gamma_min = -1;  // unset means automatic; a bound must be > 0
   EXPECT_THROW(fit(s, o, nullptr), Error);
+  o.gamma_min = 0;
+  EXPECT_THROW(o.validate(), Error);
   o = FitOptions{};
   o.gamma_min = 0.1;
   o.gamma_max = 0.05;
@@ -920,7 +922,9 @@ TEST(FitOptionsTable, ValidatesByNameAndDrivesTheJson) {
       {"function_tolerance = nan", [](FitOptions& o) { o.function_tolerance = std::nan(""); }},
       {"gradient_tolerance = -1", [](FitOptions& o) { o.gradient_tolerance = -1; }},
       {"threads = 0", [](FitOptions& o) { o.threads = 0; }},
-      {"merge_pole_ratio: must be 0", [](FitOptions& o) { o.merge_pole_ratio = 0.5; }},
+      {"merge_pole_ratio = 0.5; expected >= 1", [](FitOptions& o) { o.merge_pole_ratio = 0.5; }},
+      {"n_poles = 0; expected [1, 30]", [](FitOptions& o) { o.n_poles = 0; }},
+      {"gamma_max = 0; expected > 0", [](FitOptions& o) { o.gamma_max = 0; }},
       {"gamma_min/gamma_max", [](FitOptions& o) { o.gamma_min = 0.2, o.gamma_max = 0.1; }},
       {"pole_list: cannot be combined", [](FitOptions& o) { o.pole_list = {0.1}, o.target_error = 0.01; }},
       {"constrain_k", [](FitOptions& o) { o.constrain_k = {std::nan("")}; }}};

@@ -630,12 +630,12 @@ int periodic_cycles(const std::string& file, const CycleSet& cs, const LoadCycle
     if (!opt.allow_transient)
       throw NumericError(fmt::format(
           "{}: the run never becomes periodic: its last two cycles differ by {:.2f} % of the load amplitude "
-          "(tolerance {:.2f} %); run the CFD longer, raise --cycle-tolerance, or pass --allow-transient",
+          "(tolerance {:.2f} %); run the CFD longer, raise cycle_tolerance, or set allow_transient",
           file, 100 * change[0], 100 * opt.cycle_tolerance));
     ra.periodic = false;
     ra.cycle_residual = change[0];
     ra.note = fmt::format(
-        "never periodic: last two cycles differ by {:.2f} % (allowed by --allow-transient; last cycle used)",
+        "never periodic: last two cycles differ by {:.2f} % (allowed by allow_transient; last cycle used)",
         100 * change[0]);
   } else {
     while (m < Nc && change[static_cast<std::size_t>(m) - 1] <= opt.cycle_tolerance) {
