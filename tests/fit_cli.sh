@@ -132,7 +132,7 @@ set +e
 "$AEROROM" fit spectra.h5 -o bad.h5 --poles 7 2> bad.err; rc=$?
 set -e
 [ $rc -eq 1 ] || fail "too many poles: exit $rc"
-grep -q "7 poles need at least 8 data frequencies (k > 0); the spectra have 7 (k = .*): use --poles <= 6" bad.err \
+grep -q "7 poles need at least 8 data frequencies (k > 0); the spectra have 7 (k = .*): use n_poles <= 6" bad.err \
   || fail "too many poles message: $(cat bad.err)"
 [ ! -e bad.h5 ] || fail "bad.h5 left behind"
 "$AEROROM" fit spectra.h5 -o reduced.h5 --poles 9 --reduce-poles --fixed-poles --json -q > reduced.json
@@ -150,13 +150,16 @@ set +e
 set -e
 [ $rc -eq 1 ] && grep -q -- '--pole-list' bad2.err || fail "bad --pole-list: exit $rc"
 # pole merge and restart flags: range checks name the flag, no output; the restarts in the summary
-for bad in "--merge-pole-ratio 0.5" "--merge-cost-factor 0.9" "--restart-cost-factor 0.99" "--restart-cost-factor nan"; do
+# (the ranges come from the options table: "--poles = 0; expected [1, 30]")
+for bad in "--merge-pole-ratio 0.5" "--merge-cost-factor 0.9" "--restart-cost-factor 0.99" "--restart-cost-factor nan" \
+           "--poles 0" "--poles 31" "--gamma-min 0" "--gamma-max -1" "--noise-fraction 1" "--max-iterations -1" \
+           "--target-within-2sigma 1.5" "--threads 0"; do
   set +e
   # shellcheck disable=SC2086
   "$AEROROM" fit spectra.h5 -o badm.h5 $bad 2> badm.err; rc=$?
   set -e
   flag=${bad%% *}
-  [ $rc -eq 1 ] && grep -q -- "$flag: " badm.err || fail "bad $bad: exit $rc, $(cat badm.err)"
+  [ $rc -eq 1 ] && grep -q -- "$flag = " badm.err || fail "bad $bad: exit $rc, $(cat badm.err)"
   [ ! -e badm.h5 ] || fail "badm.h5 left behind ($bad)"
 done
 "$AEROROM" fit spectra.h5 -o one.h5 --poles 3 --no-restarts --merge-pole-ratio 1 --json -q > one.json

@@ -187,6 +187,21 @@ mkcase unknown_motion 'case["runs"][3]["motion"] = "wobble"';  expect_fail unkno
 mkcase empty_file "put('$P', [])";                              expect_fail empty_file empty_file "$P" empty
 mkcase no_statics 'case["runs"] = [r for r in case["runs"] if r["motion"] != "steady"]'
 expect_fail no_statics no_statics "steady"
+# --json on failure: every problem in "problems" (a missing file and an unknown field: two)
+mkcase two_problems "os.remove(os.path.join(d, '$P')); case['runs'][3]['motion'] = 'wobble'"
+set +e
+"$AEROROM" ingest two_problems/case.json -o two.h5 --json --quiet > two.json 2> /dev/null; rc=$?
+set -e
+$PY - "$rc" <<'PYEOF' || fails=$((fails + 1))
+import json, sys
+j = json.load(open("two.json"))
+assert sys.argv[1] == "1" and j["status"] == "error", (sys.argv[1], j)
+p = j["problems"]
+assert len(p) == 2 and any("wobble" in m for m in p) and any("M0.3_a0_k0.05_pitch.csv" in m for m in p), p
+print("ok   json problems:", p)
+PYEOF
+"$AEROROM" ingest unknown_field/case.json -o one.h5 --json --quiet > one.json 2> /dev/null || true
+$PY -c "import json; j = json.load(open('one.json')); assert j['problems'] == [j['message']], j" || fails=$((fails + 1))
 # allowed transient: the never-periodic run passes with a warning
 "$AEROROM" ingest never_periodic/case.json -o allowed.h5 --allow-transient --json --quiet > allowed.json
 $PY -c "import json; s = json.load(open('allowed.json')); assert s['status'] == 'warning' and s['warnings'], s"

@@ -12,6 +12,8 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+#include <variant>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -74,6 +76,7 @@ class Command {
   Command& operator=(const Command&) = delete;
   Argument* add_option(const std::string& name, std::string& v, const std::string& help);
   Argument* add_option(const std::string& name, int& v, const std::string& help);
+  Argument* add_option(const std::string& name, std::size_t& v, const std::string& help);
   Argument* add_option(const std::string& name, double& v, const std::string& help);
   Argument* add_option(const std::string& name, std::optional<int>& v, const std::string& help);
   Argument* add_option(const std::string& name, std::optional<double>& v, const std::string& help);
@@ -114,5 +117,62 @@ std::string option_help(const OptionTable<O>& table, std::string_view name) {
   if (!opt) throw std::logic_error("no option " + std::string(name) + " in its options table");
   return help_text(*opt);
 }
+
+/// The finite number `token` (an entry of the flag's list `list`), else InputError("command line",
+/// flag, "\"tok\" in \"list\" is not a number (expected <example>)").
+double parse_number(const std::string& token, const std::string& list, const std::string& flag,
+                    const std::string& example);
+/// The numbers of a comma-separated list ("0.015,0.05,0.35"), each through parse_number.
+std::vector<double> parse_number_list(const std::string& list, const std::string& flag, const std::string& example);
+
+/// Flags bound to the entries of an options table, in the style of HiGHS's option records: the
+/// help (sentence, default and range) comes from the table, and check() range-checks every bound
+/// value against the table, the message naming the flag as the user typed it. The table stays the
+/// one owner of each range; the library's validate() names the field instead.
+template <class O>
+class TableFlags {
+ public:
+  explicit TableFlags(const OptionTable<O>& table) : table_(&table) {}
+
+  /// Binds `flag` (e.g. "--cycles" or "-n,--cycles") to the entry `name` of `target`: a flag for a
+  /// bool member, an option otherwise. A bool that defaults to true takes a negated flag with
+  /// CLI11's value syntax, "--no-plots{false}". A non-empty `help` replaces the table's help sentence (the
+  /// default and range are still appended). A name the table lacks is a std::logic_error.
+  Argument* bind(Command& sub, O& target, const std::string& flag, std::string_view name, std::string_view help = {}) {
+    const Option<O>* opt = find_option(*table_, name);
+    if (!opt) throw std::logic_error("no option " + std::string(name) + " in its options table");
+    Option<O> shown = *opt;
+    if (!help.empty()) shown.help = help;
+    const std::string text = help_text(shown);
+    bound_.push_back({long_name(flag), opt});
+    return std::visit(
+        [&](auto m) -> Argument* {
+          auto& v = target.*m;
+          if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>) return sub.add_flag(flag, v, text);
+          else return sub.add_option(flag, v, text);
+        },
+        opt->member);
+  }
+
+  /// Checks every bound value of `target` against its entry's range or choices: the first bad one
+  /// throws InputError("command line", "<flag>", ...).
+  void check(const O& target) const {
+    for (const auto& b : bound_)
+      check_option_value("command line", b.flag, option_value(*b.option, target), b.option->range, b.option->choices);
+  }
+
+ private:
+  struct Bound {
+    std::string flag;  // the long name, e.g. "--cycles"
+    const Option<O>* option;
+  };
+  static std::string long_name(const std::string& flag) {  // "-n,--no-plots{false}" -> "--no-plots"
+    const std::size_t comma = flag.rfind(',');
+    std::string s = comma == std::string::npos ? flag : flag.substr(comma + 1);
+    return s.substr(0, s.find('{'));
+  }
+  const OptionTable<O>* table_;
+  std::vector<Bound> bound_;
+};
 
 }  // namespace aerorom::cli

@@ -1,6 +1,7 @@
 // `aerorom build CASE.json -o model.h5`: ingest + fit in one go.
 #include <cstdio>
 #include <memory>
+#include <utility>
 
 #include "aerorom/ingest.hpp"
 #include "aerorom/model.hpp"
@@ -13,7 +14,9 @@ namespace {
 struct Options {
   std::string manifest, output, spectra_out;
   aerorom::IngestOptions ingest;
-  aerorom::cli::FitFlags flags;
+  aerorom::cli::TableFlags<aerorom::IngestOptions> ingest_flags{aerorom::ingest_options_table()};
+  bool no_transient_fit = false;
+  aerorom::cli::FitFlags flags;  // --threads: the fit's, used by the ingest too
 };
 const bool registered = aerorom::cli::register_command(
     "build", "Ingest a case's CFD runs and fit the ROM: CASE.json -> model table (aerorom-model/1)",
@@ -22,13 +25,17 @@ const bool registered = aerorom::cli::register_command(
       sub.add_option("case", o->manifest, "case manifest (aerorom-case/1 JSON)")->required();
       sub.add_option("-o,--output", o->output, "model table to write (.h5)")->required();
       sub.add_option("--spectra", o->spectra_out, "Also write the intermediate spectra file here");
-      sub.add_flag("--allow-transient", o->ingest.allow_transient,
-                   "Warn instead of failing when a run's last two cycles differ by more than the tolerance");
-      sub.add_option("--cycle-tolerance", o->ingest.cycle_tolerance,
-                     "Relative cycle-to-cycle change of the load amplitude taken as periodic")
-          ->default_val(o->ingest.cycle_tolerance);
+      // the ingest's flags, as `aerorom ingest` has them (help and ranges from its options table)
+      for (const auto& [flag, name] : {std::pair{"--allow-transient", "allow_transient"},
+                                       {"--cycle-tolerance", "cycle_tolerance"},
+                                       {"--min-cycles", "min_cycles"},
+                                       {"--max-condition", "max_condition"}})
+        o->ingest_flags.bind(sub, o->ingest, flag, name);
+      sub.add_flag("--no-transient-fit", o->no_transient_fit, "Only cut start transients, never fit and remove them");
       aerorom::cli::add_fit_flags(sub, o->flags);
       return [o, &c]() {
+        o->ingest_flags.check(o->ingest);
+        o->ingest.fit_transient = !o->no_transient_fit;
         aerorom::cli::finish_fit_flags(o->flags);
         o->ingest.threads = o->flags.fit.threads;
         o->ingest.validate();

@@ -1,6 +1,8 @@
 // `aerorom export c81|openfast model.h5 -o FILE`: static polars (and the UA block) for downstream codes.
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <string_view>
 
 #include "aerorom/error.hpp"
@@ -16,8 +18,17 @@ struct Options {
   std::string format, model, output;
   aerorom::C81Options c81;
   aerorom::OpenFastOptions openfast;
-  double delta = 0;
+  aerorom::cli::TableFlags<aerorom::C81Options> c81_flags{aerorom::c81_options_table()};
+  aerorom::cli::TableFlags<aerorom::OpenFastOptions> openfast_flags{aerorom::openfast_options_table()};
+  aerorom::cli::TableFlags<aerorom::PolarExtension> extension_flags{aerorom::polar_extension_options_table()};
 };
+// "<format>: <the table's help sentence>" for the flags that apply to one format only.
+template <class O>
+std::string format_help(std::string_view format, const aerorom::OptionTable<O>& table, std::string_view name) {
+  const auto* opt = aerorom::find_option(table, name);
+  if (!opt) throw std::logic_error("no option " + std::string(name) + " in its options table");
+  return std::string(format) + ": " + std::string(opt->help);
+}
 const bool registered = aerorom::cli::register_command(
     "export", "Export a model table: C81 (cl, cd, cm over alpha x Mach) or an OpenFAST AeroDyn airfoil file",
     [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
@@ -27,22 +38,22 @@ const bool registered = aerorom::cli::register_command(
           ->check(aerorom::cli::one_of({"c81", "openfast"}));
       sub.add_option("model", o->model, "model table (aerorom-model/1 .h5)")->required();
       sub.add_option("-o,--output", o->output, "file to write (.c81 / .dat)")->required();
-      const auto help = [](const auto& table, std::string_view name) { return aerorom::cli::option_help(table, name); };
-      const auto& of = aerorom::openfast_options_table();
-      const auto& ext = aerorom::polar_extension_options_table();
-      sub.add_option("--mach", o->openfast.mach, "openfast: " + help(of, "mach"));
-      sub.add_option("--delta", o->delta, help(aerorom::c81_options_table(), "delta"))->default_val(0.0);
-      sub.add_option("--name", o->c81.airfoil_name, "c81: " + help(aerorom::c81_options_table(), "airfoil_name"));
-      sub.add_option("--reynolds", o->openfast.reynolds_millions, "openfast: " + help(of, "reynolds_millions"))
-          ->default_val(0.0);
-      sub.add_option("--cd-max", o->openfast.extension.cd_max, help(ext, "cd_max"))
-          ->default_val(o->openfast.extension.cd_max);
-      sub.add_option("--margin", o->openfast.extension.margin_deg, help(ext, "margin_deg"))
-          ->default_val(o->openfast.extension.margin_deg);
-      sub.add_option("--step", o->openfast.step_deg, "openfast: " + help(of, "step_deg"))
-          ->default_val(o->openfast.step_deg);
+      o->openfast_flags.bind(sub, o->openfast, "--mach", "mach",
+                             format_help("openfast", aerorom::openfast_options_table(), "mach"));
+      o->c81_flags.bind(sub, o->c81, "--delta", "delta");
+      o->c81_flags.bind(sub, o->c81, "--name", "airfoil_name",
+                        format_help("c81", aerorom::c81_options_table(), "airfoil_name"));
+      o->openfast_flags.bind(sub, o->openfast, "--reynolds", "reynolds_millions",
+                             format_help("openfast", aerorom::openfast_options_table(), "reynolds_millions"));
+      o->extension_flags.bind(sub, o->openfast.extension, "--cd-max", "cd_max");
+      o->extension_flags.bind(sub, o->openfast.extension, "--margin", "margin_deg");
+      o->openfast_flags.bind(sub, o->openfast, "--step", "step_deg",
+                             format_help("openfast", aerorom::openfast_options_table(), "step_deg"));
       return [o, &c]() {
-        o->c81.delta = o->openfast.delta = o->delta;
+        o->c81_flags.check(o->c81);  // --delta applies to both formats
+        if (o->format == "openfast") o->openfast_flags.check(o->openfast);
+        o->extension_flags.check(o->openfast.extension);
+        o->openfast.delta = o->c81.delta;
         o->c81.extension = o->openfast.extension;
         if (o->format == "c81") o->c81.validate();
         else o->openfast.validate();

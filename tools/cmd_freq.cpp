@@ -19,30 +19,21 @@ struct Options {
   bool bode = false;
 };
 
+constexpr const char* kExample = "0.02,0.05,... or start:stop:step";
 double number(const std::string& tok, const std::string& list) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(tok, &used);
-    if (used == tok.size() && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
-  throw aerorom::InputError("command line", "--k",
-                            aerorom::quoted(tok) + " in " + aerorom::quoted(list) +
-                                " is not a number (expected 0.02,0.05,... or start:stop:step)");
+  return aerorom::cli::parse_number(tok, list, "--k", kExample);
 }
 
 // "0.02,0.05,0.1" or "start:stop:step" (stop included when it falls on the step within 1e-9).
 std::vector<double> parse_k(const std::string& s) {
-  std::vector<std::string> tok;
-  const char sep = s.find(':') != std::string::npos ? ':' : ',';
-  std::size_t pos = 0;
-  while (pos <= s.size()) {
-    const std::size_t e = std::min(s.find(sep, pos), s.size());
-    tok.push_back(s.substr(pos, e - pos));
-    pos = e + 1;
-  }
   std::vector<double> k;
-  if (sep == ':') {
+  if (s.find(':') != std::string::npos) {
+    std::vector<std::string> tok;
+    for (std::size_t pos = 0; pos <= s.size();) {
+      const std::size_t e = std::min(s.find(':', pos), s.size());
+      tok.push_back(s.substr(pos, e - pos));
+      pos = e + 1;
+    }
     if (tok.size() != 3)
       throw aerorom::InputError("command line", "--k", aerorom::quoted(s) + ": a range is start:stop:step");
     const double a = number(tok[0], s), b = number(tok[1], s), h = number(tok[2], s);
@@ -53,7 +44,7 @@ std::vector<double> parse_k(const std::string& s) {
       throw aerorom::InputError("command line", "--k", aerorom::quoted(s) + ": more than a million frequencies");
     for (int i = 0; i <= static_cast<int>(n); ++i) k.push_back(a + i * h);
   } else {
-    for (auto& t : tok) k.push_back(number(t, s));
+    k = aerorom::cli::parse_number_list(s, "--k", kExample);
   }
   for (double v : k)
     aerorom::check_range(v, aerorom::Range::closed(0, 100), "command line", "--k",

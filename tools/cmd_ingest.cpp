@@ -12,6 +12,7 @@ namespace {
 struct Options {
   std::string manifest, output;
   aerorom::IngestOptions ingest;
+  aerorom::cli::TableFlags<aerorom::IngestOptions> flags{aerorom::ingest_options_table()};
   bool no_transient_fit = false;
 };
 const bool registered = aerorom::cli::register_command(
@@ -21,22 +22,18 @@ const bool registered = aerorom::cli::register_command(
       sub.add_option("case", o->manifest, "case manifest (aerorom-case/1 JSON)")->required();
       sub.add_option("-o,--output", o->output, "spectra file to write (.h5)")->required();
       // Help texts, defaults and ranges from the options table (validation uses the same table).
-      const auto help = [](std::string_view name) {
-        return aerorom::cli::option_help(aerorom::ingest_options_table(), name);
+      const auto bind = [&](const std::string& flag, std::string_view name) {
+        o->flags.bind(sub, o->ingest, flag, name);
       };
-      sub.add_flag("--allow-transient", o->ingest.allow_transient, help("allow_transient"));
-      sub.add_option("--cycle-tolerance", o->ingest.cycle_tolerance, help("cycle_tolerance"));
+      bind("--allow-transient", "allow_transient");
+      bind("--cycle-tolerance", "cycle_tolerance");
       sub.add_flag("--no-transient-fit", o->no_transient_fit, "Only cut start transients, never fit and remove them");
-      sub.add_option("--min-cycles", o->ingest.min_cycles, help("min_cycles"));
-      sub.add_option("--max-condition", o->ingest.max_condition, help("max_condition"));
-      sub.add_option("--threads", o->ingest.threads, help("threads"));
+      bind("--min-cycles", "min_cycles");
+      bind("--max-condition", "max_condition");
+      bind("--threads", "threads");
       return [o, &c]() {
         o->ingest.fit_transient = !o->no_transient_fit;
-        using aerorom::Range;
-        aerorom::check_range(o->ingest.cycle_tolerance, Range{0, 1, true, true}, "command line", "--cycle-tolerance");
-        aerorom::check_range(o->ingest.min_cycles, Range::closed(2, 1e6), "command line", "--min-cycles");
-        aerorom::check_range(o->ingest.max_condition, Range{1, 1e300, true, false}, "command line", "--max-condition");
-        aerorom::check_range(o->ingest.threads, Range::closed(0, 4096), "command line", "--threads", "0 = all cores");
+        o->flags.check(o->ingest);
         o->ingest.validate();
         aerorom::note_input(o->manifest);
         aerorom::check_output(o->output);  // before the work, not after it

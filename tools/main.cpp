@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -71,6 +72,9 @@ Argument* Command::add_option(const std::string& name, std::string& v, const std
 Argument* Command::add_option(const std::string& name, int& v, const std::string& help) {
   return keep(app_->add_option(name, v, help));
 }
+Argument* Command::add_option(const std::string& name, std::size_t& v, const std::string& help) {
+  return keep(app_->add_option(name, v, help));
+}
 Argument* Command::add_option(const std::string& name, double& v, const std::string& help) {
   return keep(app_->add_option(name, v, help));
 }
@@ -107,6 +111,38 @@ bool show_progress(const Common& c) {
   const char* e = std::getenv("AEROROM_PROGRESS");
   if (e) return std::string(e) == "1";
   return isatty(fileno(stderr));
+}
+
+double parse_number(const std::string& token, const std::string& list, const std::string& flag,
+                    const std::string& example) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(token, &used);
+    if (used == token.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw aerorom::InputError(
+      "command line", flag,
+      aerorom::quoted(token) + " in " + aerorom::quoted(list) + " is not a number (expected " + example + ")");
+}
+
+std::vector<double> parse_number_list(const std::string& list, const std::string& flag, const std::string& example) {
+  std::vector<double> v;
+  std::size_t pos = 0;
+  while (pos <= list.size()) {
+    const std::size_t e = std::min(list.find(',', pos), list.size());
+    v.push_back(parse_number(list.substr(pos, e - pos), list, flag, example));
+    pos = e + 1;
+  }
+  return v;
+}
+
+// {"status": "error", "message": ..., "problems": [...]}: every problem of an ErrorList, else the
+// one message.
+void print_error_json(const aerorom::Error& e) {
+  const auto* list = dynamic_cast<const aerorom::ErrorList*>(&e);
+  const nlohmann::json problems = list ? nlohmann::json(list->problems()) : nlohmann::json::array({e.what()});
+  print_json({{"status", "error"}, {"message", e.what()}, {"problems", problems}});
 }
 
 }  // namespace aerorom::cli
@@ -146,7 +182,7 @@ int main(int argc, char** argv) {
       return b.run();
     } catch (const aerorom::Error& e) {
       std::fprintf(stderr, "aerorom %s: error: %s\n", b.sub->get_name().c_str(), e.what());
-      if (b.common->json) print_json({{"status", "error"}, {"message", e.what()}});
+      if (b.common->json) print_error_json(e);
       return 1;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "aerorom %s: internal error: %s\n", b.sub->get_name().c_str(), e.what());
