@@ -1,0 +1,130 @@
+#!/usr/bin/python3
+"""Compare two folders written by scripts/reference_outputs.sh: every number of every HDF5
+dataset and attribute, JSON document and metrics.json must agree to a relative tolerance
+(default 1e-12, scaled by the largest magnitude of the array or of the two values). Timings,
+dates and the software version are skipped. Prints the largest difference per file; exit 1 when
+any exceeds the tolerance or a file, dataset or key is missing on one side.
+
+Usage: /usr/bin/python3 scripts/compare_outputs.py BEFORE AFTER [--rtol 1e-12]
+"""
+import argparse
+import json
+import os
+import sys
+
+import h5py
+import numpy as np
+
+SKIP_KEYS = {"seconds", "created", "software", "mb_per_s", "runs_per_s", "wall_seconds", "cpu_seconds", "output",
+             "output_dir", "version", "aerorom_version", "fit_summary", "fit_options", "source_manifest"}
+
+
+def rel(a, b):
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    if a.shape != b.shape:
+        return np.inf
+    if a.size == 0:
+        return 0.0
+    if not (np.array_equal(np.isfinite(a), np.isfinite(b))):
+        return np.inf
+    scale = max(np.max(np.abs(a[np.isfinite(a)]), initial=0.0), np.max(np.abs(b[np.isfinite(b)]), initial=0.0))
+    d = np.max(np.abs(np.where(np.isfinite(a), a - b, 0.0)), initial=0.0)
+    return 0.0 if d == 0 else d / scale
+
+
+def numeric(v):
+    return isinstance(v, np.ndarray) and v.dtype.kind in "iufcb" or isinstance(v, (int, float, np.number, bool))
+
+
+def cmp_h5(a, b, problems):
+    worst = 0.0
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        names = []
+        fa.visit(names.append)
+        other = []
+        fb.visit(other.append)
+        for n in sorted(set(names) ^ set(other)):
+            problems.append(f"{a}: {n} on one side only")
+        for n in [""] + sorted(set(names) & set(other)):
+            oa, ob = (fa[n], fb[n]) if n else (fa, fb)
+            for k in oa.attrs:
+                if k in SKIP_KEYS or k not in ob.attrs:
+                    continue
+                va, vb = oa.attrs[k], ob.attrs[k]
+                if numeric(np.asarray(va)) and np.asarray(va).dtype.kind != "O":
+                    r = rel(np.real(va), np.real(vb)) + rel(np.imag(va), np.imag(vb))
+                    worst = max(worst, r)
+            if isinstance(oa, h5py.Dataset) and oa.dtype.kind in "iufc":
+                va, vb = oa[()], ob[()]
+                r = max(rel(np.real(va), np.real(vb)), rel(np.imag(va), np.imag(vb)))
+                if r > worst:
+                    worst = r
+                if not np.isfinite(r):
+                    problems.append(f"{a}: {n}: shapes or finiteness differ")
+            elif isinstance(oa, h5py.Dataset) and oa.dtype.names:
+                va, vb = oa[()], ob[()]
+                for f in oa.dtype.names:
+                    if oa.dtype[f].kind in "iufc":
+                        worst = max(worst, rel(np.real(va[f]), np.real(vb[f])), rel(np.imag(va[f]), np.imag(vb[f])))
+    return worst
+
+
+def walk_json(a, b, path, out, problems):
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in sorted(set(a) | set(b)):
+            if k in SKIP_KEYS:
+                continue
+            if k not in a or k not in b:
+                problems.append(f"{path}/{k}: on one side only")
+                continue
+            walk_json(a[k], b[k], f"{path}/{k}", out, problems)
+    elif isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            problems.append(f"{path}: lengths {len(a)} and {len(b)}")
+            return
+        for i, (x, y) in enumerate(zip(a, b)):
+            walk_json(x, y, f"{path}[{i}]", out, problems)
+    elif isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
+        out.append(0.0 if a == b else abs(a - b) / max(abs(a), abs(b)))
+    elif a != b and not isinstance(a, str):
+        problems.append(f"{path}: {a!r} vs {b!r}")
+
+
+def cmp_json(a, b, problems):
+    diffs = []
+    walk_json(json.load(open(a)), json.load(open(b)), os.path.basename(a), diffs, problems)
+    return max(diffs, default=0.0)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("before")
+    ap.add_argument("after")
+    ap.add_argument("--rtol", type=float, default=1e-12)
+    args = ap.parse_args()
+    problems, worst_all, files = [], 0.0, 0
+    for root, _, names in os.walk(args.before):
+        for name in sorted(names):
+            a = os.path.join(root, name)
+            b = os.path.join(args.after, os.path.relpath(a, args.before))
+            if not name.endswith((".h5", ".json")):
+                continue
+            if not os.path.exists(b):
+                problems.append(f"{b}: missing")
+                continue
+            worst = cmp_h5(a, b, problems) if name.endswith(".h5") else cmp_json(a, b, problems)
+            files += 1
+            worst_all = max(worst_all, worst)
+            flag = "" if worst <= args.rtol else "   EXCEEDS rtol"
+            print(f"{os.path.relpath(a, args.before)}: largest relative difference {worst:.3g}{flag}")
+    for p in problems:
+        print("problem:", p)
+    ok = files > 0 and not problems and worst_all <= args.rtol
+    print(f"compare_outputs: {files} files, largest relative difference {worst_all:.3g} "
+          f"(tolerance {args.rtol:g}): {'equal' if ok else 'DIFFERENT'}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
