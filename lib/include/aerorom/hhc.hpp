@@ -34,9 +34,11 @@
 #pragma once
 #include <Eigen/Dense>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "aerorom/options.hpp"
 #include "aerorom/rotor.hpp"
 #include "aerorom/types.hpp"
 
@@ -164,8 +166,14 @@ struct HhcOptions {
   // Re-identify T about the current point every this many updates (0 = identify once, at the start).
   int reidentify_every = 0;
   std::function<void(const HhcUpdate&)> on_update;  // progress; may be empty
-  void validate() const;                            // throws Error naming the field
+  // The table's ranges, then the inputs, the weights and perturbation <= 1 for limited inputs;
+  // throws Error naming the field.
+  void validate() const;
 };
+
+/// The options table of HhcOptions (aerorom/options.hpp): the scalar settings (the inputs, the
+/// law, the saturation and the weights are checked after it).
+const OptionTable<HhcOptions>& hhc_options_table();
 
 struct HhcSummary {
   Status status = Status::ok;  // warning: a command was clipped or the loop did not converge
@@ -224,10 +232,12 @@ namespace aerorom {
 /// a microflap deploys one way, delta in [0, microflap_height] (the HHC split: offset and
 /// authority microflap_height / 2); a plain flap moves +- plain_flap_limit_deg.
 struct ControlLimits {
-  double microflap_height = 0.015;  // delta_max / chord, in (0, 0.05]
-  double plain_flap_limit_deg = 4;  // deg, in (0, 20]
-  void validate() const;            // throws Error naming the field
+  double microflap_height = 0.015;  // delta_max / chord
+  double plain_flap_limit_deg = 4;  // deg
+  void validate() const;            // throws InputError naming the field
 };
+/// The options table of ControlLimits (aerorom/options.hpp).
+const OptionTable<ControlLimits>& control_limits_table();
 
 /// The limits of every surface of `cfg` (in its deflection unit: chord fraction or rad), from the
 /// kind of its table ("microflap" or "plain_flap"; Error for a table without a control surface).
@@ -240,11 +250,14 @@ std::vector<rotor::SurfaceLimits> control_limits(const RotorConfig& cfg,
 struct PhaseSweepOptions {
   std::vector<int> harmonics = {2, 3, 4, 5};  // n, per rev, each in [2, 5], distinct
   double amplitude = 0.0075;   // A in the surfaces' unit (chord fraction / rad); 2 A within each surface's range
-  double phase_step_deg = 30;  // phi_c step, deg, in [1, 180]
+  double phase_step_deg = 30;  // phi_c step, deg
   ControlLimits limits;        // the range 2 A is checked against
   std::function<void(const std::string&)> log;  // one line per point; may be empty
-  void validate() const;                        // throws Error naming the field
+  void validate() const;  // the table, the harmonics, the limits; throws Error naming the field
 };
+/// The options table of PhaseSweepOptions (aerorom/options.hpp): amplitude and phase step (the
+/// harmonics and the limits are checked after it).
+const OptionTable<PhaseSweepOptions>& phase_sweep_options_table();
 
 struct PhaseSweepPoint {
   int n = 0;             // per rev
@@ -290,21 +303,24 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg,
 struct RotorHhcOptions {
   std::vector<int> harmonics = {2, 3, 4, 5};                         // per rev, each in [2, 5], distinct
   rotor::HhcLaw law = rotor::HhcLaw::classical;                      // Eq. 6.12, or relaxed (Eqs. 6.13-6.15)
-  double relaxation = 0.5;                                           // relaxed law's factor, in (0, 1]
+  double relaxation = 0.5;                                           // relaxed law's factor
   rotor::HhcSaturation saturation = rotor::HhcSaturation::optimize;  // constrained update (Chapter VIII)
-  int max_updates = 6;                                               // in [1, 100]
-  double j_tolerance = 1e-2;                                         // stop when |J_k - J_k-1| <= this J_0, in (0, 0.5]
-  double perturbation = 0.1;                                         // FD step / amplitude limit, in (0, 1]
-  int reidentify_every = 0;  // fresh T every this many updates (0: once), in [0, 100]
+  int max_updates = 6;
+  double j_tolerance = 1e-2;  // stop when |J_k - J_k-1| <= this J_0
+  double perturbation = 0.1;  // FD step / amplitude limit
+  int reidentify_every = 0;   // fresh T every this many updates (0: once)
   // R = input_weight (J_u / a_s^2) I: a command of surface s at its amplitude limit a_s costs
-  // input_weight of the undeflected J_u. In [0, 1e6]; negative = automatic (hhc_input_weight):
+  // input_weight of the undeflected J_u. At most 1e6; negative = automatic (hhc_input_weight):
   // kAutoInputWeight when u has more entries than the 12 outputs (D = T'QT alone is singular
   // then), else 0.
   double input_weight = -1;
   ControlLimits limits;
   std::function<void(const std::string&)> log;  // one line per plant evaluation and update; may be empty
-  void validate() const;                        // throws Error naming the field
+  void validate() const;  // the table, the harmonics, the limits; throws Error naming the field
 };
+/// The options table of RotorHhcOptions (aerorom/options.hpp): the scalar settings (the harmonics,
+/// the law, the saturation and the limits are checked after it).
+const OptionTable<RotorHhcOptions>& rotor_hhc_options_table();
 
 /// The automatic input weight: used when u has more entries than the 12 outputs.
 inline constexpr double kAutoInputWeight = 1e-4;

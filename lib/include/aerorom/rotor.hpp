@@ -11,10 +11,12 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "aerorom/error.hpp"
+#include "aerorom/options.hpp"
 #include "aerorom/progress.hpp"
 #include "aerorom/types.hpp"
 
@@ -173,28 +175,33 @@ RotorConfig read_rotor_config(const std::string& path);
 enum class TrimMode { propulsive, windtunnel };
 enum class InflowModel { uniform, drees };
 
-/// Solver settings of one operating point.
+/// Solver settings of one operating point. The numbers' ranges are in rotor_options_table().
 struct RotorOptions {
-  double mu = 0.15;  // advance ratio, in [0, 0.5]
+  double mu = 0.15;  // advance ratio
   TrimMode trim = TrimMode::propulsive;
   InflowModel inflow = InflowModel::drees;
   double shaft_angle_deg = 0;    // wind-tunnel trim: given shaft angle (forward tilt +)
   double CT = 0;                 // wind-tunnel trim: target C_T (0 = the config's C_W)
-  int steps_per_rev = 360;       // RK4 steps per revolution, in [360, 720], multiple of Nb
+  int steps_per_rev = 360;       // RK4 steps per revolution, a multiple of Nb
   double periodicity = 1e-6;     // required revolution-to-revolution change of the blade states
   int max_revolutions = 400;     // per periodic solve
   double trim_tolerance = 1e-6;  // max |residual| / C_W
   int max_trim_iterations = 40;
-  double relaxation = 1.0;   // Newton / Broyden step factor, in (0, 1]
+  double relaxation = 1.0;   // Newton / Broyden step factor
   int jacobian_refresh = 8;  // Broyden iterations before a fresh finite-difference Jacobian
-  int threads = 0;           // finite-difference Jacobian columns run at once (0 = hardware concurrency), in [0, 64]
+  int threads = 0;           // finite-difference Jacobian columns run at once (0 = hardware concurrency)
   ProgressFn progress;       // (iteration, max, label) per trim iteration; may be empty
   std::function<void(const std::string&)> log;  // one line per trim iteration; may be empty
   std::function<void(int, double)>
       per_revolution;  // (revolution, change) of the periodic solves of the trim iterations
                        // (not of the Jacobian columns; calling thread only); may be empty
+  /// The table's ranges, then steps_per_rev a multiple of `blades`; throws InputError naming the field.
   void validate(int blades) const;
 };
+
+/// The options table of RotorOptions (aerorom/options.hpp): validation, CLI help and summaries
+/// (trim and inflow are enums, outside the table).
+const OptionTable<RotorOptions>& rotor_options_table();
 
 /// The model tables of a config, loaded or built (key -> table). `overrides` (key -> model file)
 /// replace config entries.

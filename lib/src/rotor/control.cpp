@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <numbers>
 #include <set>
 
@@ -23,11 +24,6 @@ void check_harmonics(const std::vector<int>& h, const char* what) {
   }
 }
 
-void check(double v, double lo, double hi, bool lo_open, const char* what, const char* field) {
-  if (!std::isfinite(v) || v > hi || (lo_open ? v <= lo : v < lo))
-    throw Error(fmt::format("{}: {} must be in {}{}, {}] (got {})", what, field, lo_open ? "(" : "[", lo, hi, v));
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -42,10 +38,17 @@ RotorOptions quiet(RotorOptions o) {
 
 }  // namespace
 
-void ControlLimits::validate() const {
-  check(microflap_height, 0, 0.05, true, "control limits", "microflap_height");
-  check(plain_flap_limit_deg, 0, 20, true, "control limits", "plain_flap_limit_deg");
+const OptionTable<ControlLimits>& control_limits_table() {
+  static const OptionTable<ControlLimits> table{
+      {"microflap_height", "Microflap deflection range [0, height], chord fraction", &ControlLimits::microflap_height,
+       OptionRange{0, 0.05, true, false}},
+      {"plain_flap_limit_deg", "Plain flap deflection limit, +- deg", &ControlLimits::plain_flap_limit_deg,
+       OptionRange{0, 20, true, false}},
+  };
+  return table;
 }
+
+void ControlLimits::validate() const { validate_options(control_limits_table(), *this, "control limits"); }
 
 std::vector<rotor::SurfaceLimits> control_limits(const RotorConfig& cfg,
                                                  const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
@@ -69,10 +72,18 @@ std::vector<rotor::SurfaceLimits> control_limits(const RotorConfig& cfg,
   return out;
 }
 
+const OptionTable<PhaseSweepOptions>& phase_sweep_options_table() {
+  static const OptionTable<PhaseSweepOptions> table{
+      {"amplitude", "Sweep amplitude A (microflap: chord fraction; plain flap: rad)", &PhaseSweepOptions::amplitude,
+       OptionRange{0, 0.5, true, false}},
+      {"phase_step_deg", "Sweep phase step, deg", &PhaseSweepOptions::phase_step_deg, OptionRange::closed(1, 180)},
+  };
+  return table;
+}
+
 void PhaseSweepOptions::validate() const {
+  validate_options(phase_sweep_options_table(), *this, "phase sweep options");
   check_harmonics(harmonics, "phase sweep");
-  check(amplitude, 0, 0.5, true, "phase sweep", "amplitude");
-  check(phase_step_deg, 1, 180, false, "phase sweep", "phase_step_deg");
   limits.validate();
 }
 
@@ -172,18 +183,27 @@ Eigen::VectorXd hhc_input_weights(const rotor::HhcInputs& in, double weight, dou
   return r;
 }
 
+const OptionTable<RotorHhcOptions>& rotor_hhc_options_table() {
+  using R = OptionRange;
+  static const OptionTable<RotorHhcOptions> table{
+      {"relaxation", "Relaxed HHC law's factor", &RotorHhcOptions::relaxation, R{0, 1, true, false}},
+      {"max_updates", "HHC updates at most", &RotorHhcOptions::max_updates, R::closed(1, 100)},
+      {"j_tolerance", "Stop when J changes by at most this fraction of the baseline J", &RotorHhcOptions::j_tolerance,
+       R{0, 0.5, true, false}},
+      {"perturbation", "Finite-difference step / amplitude limit", &RotorHhcOptions::perturbation,
+       R{0, 1, true, false}},
+      {"reidentify_every", "Re-identify T every this many updates (0 = once)", &RotorHhcOptions::reidentify_every,
+       R::closed(0, 100)},
+      {"input_weight",
+       "R per input as a fraction of the undeflected J at the amplitude limit (negative = automatic)",
+       &RotorHhcOptions::input_weight, R{-std::numeric_limits<double>::infinity(), 1e6, false, false}},
+  };
+  return table;
+}
+
 void RotorHhcOptions::validate() const {
+  validate_options(rotor_hhc_options_table(), *this, "rotor HHC options");
   check_harmonics(harmonics, "rotor HHC");
-  check(relaxation, 0, 1, true, "rotor HHC", "relaxation");
-  if (max_updates < 1 || max_updates > 100)
-    throw Error(fmt::format("rotor HHC: max_updates must be in [1, 100] (got {})", max_updates));
-  check(j_tolerance, 0, 0.5, true, "rotor HHC", "j_tolerance");
-  check(perturbation, 0, 1, true, "rotor HHC", "perturbation");
-  if (reidentify_every < 0 || reidentify_every > 100)
-    throw Error(fmt::format("rotor HHC: reidentify_every must be in [0, 100] (got {})", reidentify_every));
-  if (!std::isfinite(input_weight) || input_weight > 1e6)
-    throw Error(fmt::format("rotor HHC: input_weight must be finite and at most 1e6 (negative: automatic; got {})",
-                            input_weight));
   limits.validate();
 }
 

@@ -7,6 +7,7 @@
 
 #include "aerorom/error.hpp"
 #include "aerorom/hhc.hpp"
+#include "rotor/option_table_checks.hpp"
 
 namespace aerorom {
 namespace {
@@ -61,6 +62,26 @@ TEST(ControlOptions, HhcFieldsNamed) {
             std::string::npos);
   EXPECT_NE(hhc([](auto& o) { o.harmonics = {6}; }).find("harmonics"), std::string::npos);
   EXPECT_NE(hhc([](auto& o) { o.limits.plain_flap_limit_deg = 30; }).find("plain_flap_limit_deg"), std::string::npos);
+}
+
+// Every scalar setting of the control options is range-checked by its table (NaN and infinity
+// refused) with the field named; the nested limits name theirs.
+TEST(ControlOptions, TablesCheckEveryField) {
+  using aerorom::testing::expect_table_refuses_bad_values;
+  using aerorom::testing::refusal;
+  const auto limits = [](const ControlLimits& o) { o.validate(); };
+  const auto sweep = [](const PhaseSweepOptions& o) { o.validate(); };
+  const auto hhc = [](const RotorHhcOptions& o) { o.validate(); };
+  EXPECT_EQ(expect_table_refuses_bad_values(control_limits_table(), limits, "control limits"), 10);
+  EXPECT_EQ(expect_table_refuses_bad_values(phase_sweep_options_table(), sweep, "phase sweep options"), 10);
+  EXPECT_EQ(expect_table_refuses_bad_values(rotor_hhc_options_table(), hhc, "rotor HHC options"), 23);
+  PhaseSweepOptions s;
+  s.limits.plain_flap_limit_deg = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(refusal(s, sweep).find("control limits: plain_flap_limit_deg = nan"), std::string::npos)
+      << refusal(s, sweep);
+  RotorHhcOptions h;
+  h.limits.microflap_height = 0.06;
+  EXPECT_NE(refusal(h, hhc).find("microflap_height = 0.06"), std::string::npos) << refusal(h, hhc);
 }
 
 // The automatic input weight (RotorHhcOptions::input_weight < 0): kAutoInputWeight when u has more

@@ -106,21 +106,29 @@ void HhcInputs::validate() const {
   }
 }
 
+const OptionTable<HhcOptions>& hhc_options_table() {
+  using R = OptionRange;
+  static const OptionTable<HhcOptions> table{
+      {"relaxation", "Relaxed law's factor a", &HhcOptions::relaxation, R{0, 1, true, false}},
+      {"max_updates", "Stop after this many updates", &HhcOptions::max_updates, R::closed(1, 10000)},
+      {"j_tolerance", "Stop when |J_k - J_k-1| is at most this fraction of the baseline J", &HhcOptions::j_tolerance,
+       R::at_least(0)},
+      {"perturbation",
+       "Finite-difference step: this fraction of the input's amplitude limit (absolute for unconstrained inputs)",
+       &HhcOptions::perturbation, R::above(0)},
+      {"reidentify_every", "Re-identify T about the current point every this many updates (0 = identify once)",
+       &HhcOptions::reidentify_every, R::at_least(0)},
+  };
+  return table;
+}
+
 void HhcOptions::validate() const {
+  validate_options(hhc_options_table(), *this, "HHC options");
   inputs.validate();
-  if (!(relaxation > 0 && relaxation <= 1))
-    bad("relaxation", fmt::format("{:g}; expected a factor in (0, 1]", relaxation));
   check_weight(Q, "Q");
   check_weight(R, "R");
-  if (max_updates < 1 || max_updates > 10000) bad("max_updates", fmt::format("{}; expected 1..10000", max_updates));
-  if (!(j_tolerance >= 0) || !std::isfinite(j_tolerance))
-    bad("j_tolerance", fmt::format("{:g}; expected a finite number >= 0", j_tolerance));
-  if (!(perturbation > 0) || !std::isfinite(perturbation))
-    bad("perturbation", fmt::format("{:g}; expected > 0", perturbation));
   if (!inputs.surfaces.empty() && perturbation > 1)
     bad("perturbation", fmt::format("{:g} of the amplitude limit; expected at most 1", perturbation));
-  if (reidentify_every < 0)
-    bad("reidentify_every", fmt::format("{}; expected >= 0 (0 = identify once)", reidentify_every));
 }
 
 double hhc_deflection(const HhcInputs& in, const Eigen::VectorXd& u, int s, double psi) {

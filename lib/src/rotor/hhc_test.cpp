@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "aerorom/error.hpp"
+#include "rotor/option_table_checks.hpp"
 
 namespace aerorom::rotor {
 namespace {
@@ -344,6 +345,17 @@ TEST(Hhc, OptionsAndPlantErrorsNameTheField) {
   lim.inputs.harmonics = {4};
   lim.inputs.surfaces = {SurfaceLimits::symmetric(0.5)};
   EXPECT_THROW(run_hhc(p.fn(), Eigen::Vector2d(1, 0), lim), Error);
+}
+
+// Every scalar setting of HhcOptions is range-checked by its table, NaN and infinity refused.
+TEST(Hhc, OptionsTableChecksEveryField) {
+  const auto validate = [](const HhcOptions& o) { o.validate(); };
+  EXPECT_EQ(aerorom::testing::expect_table_refuses_bad_values(hhc_options_table(), validate, "HHC options"), 16);
+  HhcOptions o;
+  o.perturbation = 2;  // an absolute step for unconstrained inputs
+  EXPECT_EQ(aerorom::testing::refusal(o, validate), "");
+  o.inputs.surfaces = {SurfaceLimits::symmetric(0.5)};  // a fraction of the amplitude limit: at most 1
+  EXPECT_NE(aerorom::testing::refusal(o, validate).find("perturbation"), std::string::npos);
 }
 
 }  // namespace

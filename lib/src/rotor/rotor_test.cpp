@@ -5,6 +5,7 @@
 
 #include "aerorom/model_table.hpp"
 #include "aerorom/rotor.hpp"
+#include "rotor/option_table_checks.hpp"
 #include "table/test_model.hpp"
 
 using namespace aerorom;
@@ -83,6 +84,23 @@ TEST(RotorConfigCheck, RejectsBadValuesNamingTheField) {
   o.steps_per_rev = 360;
   o.mu = 0.7;
   EXPECT_THROW(o.validate(4), Error);
+}
+
+// Every number of RotorOptions is range-checked by its table (NaN and infinity refused) with the
+// field named; steps_per_rev must also be a multiple of the blade count.
+TEST(RotorOptionsTable, EveryFieldRangeCheckedByName) {
+  const auto validate = [](const RotorOptions& o) { o.validate(4); };
+  EXPECT_EQ(aerorom::testing::expect_table_refuses_bad_values(rotor_options_table(), validate, "rotor options"),
+            36);
+  RotorOptions o;
+  o.steps_per_rev = 362;  // in [360, 720], not a multiple of 4
+  const std::string m = aerorom::testing::refusal(o, validate);
+  EXPECT_NE(m.find("steps_per_rev = 362"), std::string::npos) << m;
+  EXPECT_NE(m.find("multiple of the 4 blades"), std::string::npos) << m;
+  o.steps_per_rev = 363;  // a multiple of 3
+  EXPECT_EQ(aerorom::testing::refusal(o, [](const RotorOptions& x) { x.validate(3); }), "");
+  // The table's help carries the default and the range (the CLI's help text).
+  EXPECT_EQ(help_text(*find_option(rotor_options_table(), "mu")), "Advance ratio (default 0.15; [0, 0.5])");
 }
 
 TEST(RotorSolverApi, WarmStartedRetrimWithSurfaceInputsMatchesAColdSolve) {

@@ -12,22 +12,35 @@
 
 namespace aerorom {
 
+const OptionTable<RotorOptions>& rotor_options_table() {
+  using R = OptionRange;
+  static const OptionTable<RotorOptions> table{
+      {"mu", "Advance ratio", &RotorOptions::mu, R::closed(0, 0.5)},
+      {"shaft_angle_deg", "Wind-tunnel trim: shaft angle, deg (forward tilt +)", &RotorOptions::shaft_angle_deg,
+       R::closed(-20, 20)},
+      {"CT", "Wind-tunnel trim: target C_T (0 = the config's C_W)", &RotorOptions::CT, R{0, 0.05, false, true}},
+      {"steps_per_rev", "RK4 time steps per revolution, a multiple of the blade count", &RotorOptions::steps_per_rev,
+       R::closed(360, 720)},
+      {"periodicity", "Required revolution-to-revolution change of the blade states", &RotorOptions::periodicity,
+       R::open(0, 1)},
+      {"max_revolutions", "Revolutions per periodic solve at most", &RotorOptions::max_revolutions, R::at_least(2)},
+      {"trim_tolerance", "Trim converged when max |residual| / C_W is at most this", &RotorOptions::trim_tolerance,
+       R::above(0)},
+      {"max_trim_iterations", "Trim iterations at most", &RotorOptions::max_trim_iterations, R::at_least(1)},
+      {"relaxation", "Trim step relaxation factor (Newton / Broyden)", &RotorOptions::relaxation, R{0, 1, true, false}},
+      {"jacobian_refresh", "Broyden iterations before a fresh finite-difference Jacobian",
+       &RotorOptions::jacobian_refresh, R::at_least(1)},
+      {"threads", "Finite-difference Jacobian columns run at once (0 = hardware concurrency)", &RotorOptions::threads,
+       R::closed(0, 64)},
+  };
+  return table;
+}
+
 void RotorOptions::validate(int blades) const {
-  if (!(mu >= 0 && mu <= 0.5)) throw Error(fmt::format("rotor options: mu must be in [0, 0.5] (got {})", mu));
-  if (!(std::abs(shaft_angle_deg) <= 20))
-    throw Error(fmt::format("rotor options: shaft_angle_deg must be in [-20, 20] (got {})", shaft_angle_deg));
-  if (!(CT >= 0 && CT < 0.05)) throw Error(fmt::format("rotor options: CT must be in [0, 0.05) (got {})", CT));
-  if (steps_per_rev < 360 || steps_per_rev > 720 || steps_per_rev % blades != 0)
-    throw Error(fmt::format("rotor options: steps_per_rev must be in [360, 720] and a multiple of {} (got {})", blades,
-                            steps_per_rev));
-  if (!(periodicity > 0 && periodicity < 1)) throw Error("rotor options: periodicity must be in (0, 1)");
-  if (max_revolutions < 2) throw Error("rotor options: max_revolutions must be >= 2");
-  if (!(trim_tolerance > 0)) throw Error("rotor options: trim_tolerance must be > 0");
-  if (max_trim_iterations < 1) throw Error("rotor options: max_trim_iterations must be >= 1");
-  if (!(relaxation > 0 && relaxation <= 1)) throw Error("rotor options: relaxation must be in (0, 1]");
-  if (jacobian_refresh < 1) throw Error("rotor options: jacobian_refresh must be >= 1");
-  if (threads < 0 || threads > 64)
-    throw Error(fmt::format("rotor options: threads must be in [0, 64] (got {})", threads));
+  validate_options(rotor_options_table(), *this, "rotor options");
+  if (blades < 1 || steps_per_rev % blades != 0)
+    throw InputError("", "rotor options",
+                     fmt::format("steps_per_rev = {}; expected a multiple of the {} blades", steps_per_rev, blades));
 }
 
 namespace {
