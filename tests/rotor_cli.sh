@@ -72,5 +72,7 @@ if "$CLI" rotor "$cfg" -o "$out/bad" --quiet --table nonsense 2> "$out/err"; the
 grep -q -- "--table" "$out/err"
 if "$CLI" rotor "$cfg" -o "$out/bad" --quiet --mu 0.9 2> "$out/err"; then echo "mu 0.9 accepted"; exit 1; fi
 grep -q "mu" "$out/err"
+if "$CLI" rotor "$cfg" -o "$out/bad" --quiet --trim windtunnel --ct 0 2> "$out/err"; then echo "--ct 0 accepted"; exit 1; fi
+grep -q "CT = 0" "$out/err"   # automatic is the flag left out
 test ! -e "$out/bad"
 echo "rotor_cli: ok"

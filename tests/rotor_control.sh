@@ -77,7 +77,9 @@ assert [(i["n"], i["surface"]) for i in h["inputs"]] == [(4, "microflap")]
 for i in h["inputs"]:
     assert abs(math.hypot(i["cos"], i["sin"]) - i["amplitude"]) < 1e-15
     assert abs(math.degrees(math.atan2(i["sin"], i["cos"])) - i["phase_deg"]) < 1e-9
-assert h["input_weight_requested"] == -1 and h["input_weight"] == 0   # automatic: 2 inputs, R = 0
+assert h["input_weight_requested"] == "automatic" and h["input_weight"] == 0   # 2 inputs, R = 0
+assert h["options"]["input_weight"] is None and h["options"]["max_updates"] == 2 and h["options"]["harmonics"] == [4]
+assert sw["options"]["phase_step_deg"] == 180 and sw["options"]["limits"]["microflap_height"] == 0.015
 lim = h["limits"][0]
 assert lim["kind"] == "microflap"
 assert lim["offset"] == 0.0075 and lim["authority"] == 0.0075 and lim["peak"] <= lim["authority"] + 1e-15
@@ -112,7 +114,7 @@ assert not (out / "sat" / "report").exists()  # --no-plots
 d = json.loads((out / "dual.json").read_text())["hhc"]
 assert [(i["surface"], i["n"]) for i in d["inputs"]] == [("microflap_inboard", 4), ("microflap_outboard", 4)]
 assert d["evaluations"] == 1 + 4 + 1 and d["J_controlled"] < d["J_baseline"]
-assert d["input_weight_requested"] == -1 and d["input_weight"] == 0   # 4 inputs: automatic R = 0
+assert d["input_weight_requested"] == "automatic" and d["input_weight"] == 0   # 4 inputs: R = 0
 for l in d["limits"]:
     assert l["peak"] <= l["authority"] + 1e-15
 cols = next(csv.reader(open(out / "dual" / "hhc_deflection.csv")))
@@ -134,6 +136,7 @@ bad relaxation --hhc --relaxed 1.5
 bad relaxation --hhc --relaxed 0
 bad max_updates --hhc --max-updates 0
 bad microflap_height --hhc --microflap-height 0.2
+bad input_weight --hhc --input-weight -1   # automatic is the flag left out, not a negative weight
 test ! -e "$out/bad/sweep.csv" && test ! -e "$out/bad/hhc.csv"
 # A config without a control surface has nothing to sweep or control.
 /usr/bin/python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); j["surfaces"]=[]; json.dump(j,open(sys.argv[2],"w"))' \

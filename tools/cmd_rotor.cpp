@@ -42,8 +42,7 @@ void add_control_options(aerorom::cli::Command& sub, Options& o) {
   sub.add_option("--perturbation", o.h.perturbation, "HHC: finite-difference step / amplitude limit")
       ->default_val(o.h.perturbation);
   sub.add_option("--input-weight", o.h.input_weight,
-                 "HHC: R per input as a fraction of the undeflected J at the amplitude limit (negative: automatic)")
-      ->default_val(o.h.input_weight);
+                 "HHC: " + aerorom::cli::option_help(aerorom::rotor_hhc_options_table(), "input_weight"));
   sub.add_option("--saturation", o.saturation, "HHC limits: optimize (constrained update) | truncate")
       ->check(aerorom::cli::one_of({"optimize", "truncate"}))
       ->default_val(o.saturation);
@@ -68,7 +67,7 @@ const bool registered = aerorom::cli::register_command(
           ->default_val(o->inflow);
       sub.add_option("--shaft-angle", o->r.shaft_angle_deg, "wind-tunnel trim: shaft angle, deg (forward tilt +)")
           ->default_val(o->r.shaft_angle_deg);
-      sub.add_option("--ct", o->r.CT, "wind-tunnel trim: target C_T (0 = the config's C_W)")->default_val(o->r.CT);
+      sub.add_option("--ct", o->r.CT, aerorom::cli::option_help(aerorom::rotor_options_table(), "CT"));
       sub.add_option("--steps", o->r.steps_per_rev, "time steps per revolution")->default_val(o->r.steps_per_rev);
       sub.add_option("--relaxation", o->r.relaxation, "trim step relaxation factor")->default_val(o->r.relaxation);
       sub.add_option("--table", o->tables, "replace a table of the config: NAME=FILE (model .h5)");

@@ -253,7 +253,7 @@ struct PhaseSweepOptions {
   double phase_step_deg = 30;  // phi_c step, deg
   ControlLimits limits;        // the range 2 A is checked against
   std::function<void(const std::string&)> log;  // one line per point; may be empty
-  void validate() const;  // the table, the harmonics, the limits; throws Error naming the field
+  void validate() const;                        // the table, the harmonics, the limits; throws Error naming the field
 };
 /// The options table of PhaseSweepOptions (aerorom/options.hpp): amplitude and phase step (the
 /// harmonics and the limits are checked after it).
@@ -270,6 +270,7 @@ struct PhaseSweepSummary {
   Status status = Status::ok;  // warning: a point did not trim
   std::string message;
   double amplitude = 0, phase_step_deg = 0;
+  PhaseSweepOptions options;            // as given (without its log)
   RotorVibration baseline;              // surfaces as configured (no sweep deflection)
   RotorVibration offset;                // every surface held at the constant A (the sweep's mean deflection)
   std::vector<PhaseSweepPoint> points;  // harmonic-major, phase ascending
@@ -282,7 +283,7 @@ struct PhaseSweepSummary {
   double seconds = 0;
   double force_unit_N = 0, moment_unit_Nm = 0;
   int blades = 4;
-  std::string json() const;  // compact JSON text: the `sweep` table
+  std::string json() const;  // compact JSON text: the `sweep` table (with its options)
 };
 
 /// The sweep's checks that need the tables: every surface has a range, and [0, 2 A] lies in it.
@@ -310,13 +311,12 @@ struct RotorHhcOptions {
   double perturbation = 0.1;  // FD step / amplitude limit
   int reidentify_every = 0;   // fresh T every this many updates (0: once)
   // R = input_weight (J_u / a_s^2) I: a command of surface s at its amplitude limit a_s costs
-  // input_weight of the undeflected J_u. At most 1e6; negative = automatic (hhc_input_weight):
-  // kAutoInputWeight when u has more entries than the 12 outputs (D = T'QT alone is singular
-  // then), else 0.
-  double input_weight = -1;
+  // input_weight of the undeflected J_u. Unset = automatic (hhc_input_weight): kAutoInputWeight
+  // when u has more entries than the 12 outputs (D = T'QT alone is singular then), else 0.
+  std::optional<double> input_weight;
   ControlLimits limits;
   std::function<void(const std::string&)> log;  // one line per plant evaluation and update; may be empty
-  void validate() const;  // the table, the harmonics, the limits; throws Error naming the field
+  void validate() const;                        // the table, the harmonics, the limits; throws Error naming the field
 };
 /// The options table of RotorHhcOptions (aerorom/options.hpp): the scalar settings (the harmonics,
 /// the law, the saturation and the limits are checked after it).
@@ -324,27 +324,28 @@ const OptionTable<RotorHhcOptions>& rotor_hhc_options_table();
 
 /// The automatic input weight: used when u has more entries than the 12 outputs.
 inline constexpr double kAutoInputWeight = 1e-4;
-/// The input weight a loop with `n_inputs` entries in u uses: `requested` when >= 0, else
+/// The input weight a loop with `n_inputs` entries in u uses: `requested` when given, else
 /// automatic (kAutoInputWeight for more than 12 inputs, else 0).
-double hhc_input_weight(double requested, int n_inputs);
+double hhc_input_weight(const std::optional<double>& requested, int n_inputs);
 /// R's diagonal for input weight `weight`: weight * J_u / a_s^2 for both inputs of every harmonic
 /// of surface s (a_s its amplitude limit); empty when weight is 0 (R = 0).
 Eigen::VectorXd hhc_input_weights(const rotor::HhcInputs& in, double weight, double J_u);
 
 struct RotorHhcSummary {
-  rotor::HhcSummary loop;                 // J per update, u, z, T, clippings, evaluations
-  rotor::HhcInputs inputs;                // layout and limits of u
-  std::vector<std::string> surfaces;      // names
-  std::vector<ControlSurfaceType> kinds;  // per surface: microflap (chord fraction) or plain_flap (rad)
-  double J_undeflected = 0;               // the solution the loop started from (surfaces as configured)
-  std::vector<RotorVibration> updates;    // per loop.J entry (0: u = 0, surfaces at their offsets)
-  double input_weight_requested = -1;     // RotorHhcOptions::input_weight as given (negative: automatic)
-  double input_weight = 0;                // the input weight used (hhc_input_weight of the request)
-  int untrimmed = 0;                      // plant evaluations whose trim did not converge
+  rotor::HhcSummary loop;                        // J per update, u, z, T, clippings, evaluations
+  rotor::HhcInputs inputs;                       // layout and limits of u
+  std::vector<std::string> surfaces;             // names
+  std::vector<ControlSurfaceType> kinds;         // per surface: microflap (chord fraction) or plain_flap (rad)
+  double J_undeflected = 0;                      // the solution the loop started from (surfaces as configured)
+  std::vector<RotorVibration> updates;           // per loop.J entry (0: u = 0, surfaces at their offsets)
+  RotorHhcOptions options;                       // as given (without its log)
+  std::optional<double> input_weight_requested;  // RotorHhcOptions::input_weight (unset: automatic)
+  double input_weight = 0;                       // the input weight used (hhc_input_weight of the request)
+  int untrimmed = 0;                             // plant evaluations whose trim did not converge
   double seconds = 0;
   double force_unit_N = 0, moment_unit_Nm = 0;
   int blades = 4;
-  std::string json() const;  // compact JSON text: the `hhc` object
+  std::string json() const;  // compact JSON text: the `hhc` object (with its options)
 };
 
 /// The loop about `baseline` (a solution of cfg with `o`) from its warm start `start`: the u = 0

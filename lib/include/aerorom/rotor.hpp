@@ -181,7 +181,7 @@ struct RotorOptions {
   TrimMode trim = TrimMode::propulsive;
   InflowModel inflow = InflowModel::drees;
   double shaft_angle_deg = 0;    // wind-tunnel trim: given shaft angle (forward tilt +)
-  double CT = 0;                 // wind-tunnel trim: target C_T (0 = the config's C_W)
+  std::optional<double> CT;      // wind-tunnel trim: target C_T (unset: automatic, the config's C_W)
   int steps_per_rev = 360;       // RK4 steps per revolution, a multiple of Nb
   double periodicity = 1e-6;     // required revolution-to-revolution change of the blade states
   int max_revolutions = 400;     // per periodic solve
@@ -197,6 +197,8 @@ struct RotorOptions {
                        // (not of the Jacobian columns; calling thread only); may be empty
   /// The table's ranges, then steps_per_rev a multiple of `blades`; throws InputError naming the field.
   void validate(int blades) const;
+  /// The C_T a wind-tunnel trim aims at: CT when given, else the config's C_W.
+  double CT_target(double CW) const { return CT.value_or(CW); }
 };
 
 /// The options table of RotorOptions (aerorom/options.hpp): validation, CLI help and summaries
@@ -242,7 +244,9 @@ struct RotorSolution {
   std::vector<long> out_of_grid;                // samples per station with a clamped schedule (last revolution)
   std::vector<Loads6> root, hub;                // root loads of blade 1, hub loads (non-dimensional)
   double force_unit_N = 0, moment_unit_Nm = 0;  // M_b Omega^2 R, M_b Omega^2 R^2
-  std::string json() const;  // compact JSON text: the summary (modes, trim, periodicity, hub_4p, J, out_of_grid)
+  // Compact JSON text: the summary (modes, trim with the C_T target requested and used,
+  // periodicity, hub_4p, J, out_of_grid, options).
+  std::string json() const;
 };
 
 /// Trim the rotor and solve its periodic response at one operating point.

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
-#include <limits>
 #include <numbers>
 #include <set>
 
@@ -107,6 +106,8 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg,
   PhaseSweepSummary s;
   s.amplitude = sw.amplitude;
   s.phase_step_deg = sw.phase_step_deg;
+  s.options = sw;
+  s.options.log = {};
   s.baseline = baseline.vibration;
   s.force_unit_N = baseline.force_unit_N;
   s.moment_unit_Nm = baseline.moment_unit_Nm;
@@ -167,8 +168,8 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg,
   return s;
 }
 
-double hhc_input_weight(double requested, int n_inputs) {
-  if (requested >= 0) return requested;
+double hhc_input_weight(const std::optional<double>& requested, int n_inputs) {
+  if (requested) return *requested;
   return n_inputs > 12 ? kAutoInputWeight : 0.0;  // 12 outputs: the cos and sin of the six hub loads
 }
 
@@ -195,8 +196,9 @@ const OptionTable<RotorHhcOptions>& rotor_hhc_options_table() {
       {"reidentify_every", "Re-identify T every this many updates (0 = once)", &RotorHhcOptions::reidentify_every,
        R::closed(0, 100)},
       {"input_weight",
-       "R per input as a fraction of the undeflected J at the amplitude limit (negative = automatic)",
-       &RotorHhcOptions::input_weight, R{-std::numeric_limits<double>::infinity(), 1e6, false, false}},
+       "R per input as a fraction of the undeflected J at the amplitude limit (unset: automatic, 1e-4 for more "
+       "than 12 inputs, else 0)",
+       &RotorHhcOptions::input_weight, R::closed(0, 1e6)},
   };
   return table;
 }
@@ -255,6 +257,8 @@ RotorHhcSummary rotor_hhc(const RotorConfig& cfg,
   Eigen::VectorXd q(12);  // Eq. 6.29 on the cosine and sine components
   for (int i = 0; i < 12; ++i) q[i] = i < 6 ? 1.0 : 10.0;
   opt.Q = q;
+  s.options = ho;
+  s.options.log = {};
   s.input_weight_requested = ho.input_weight;
   s.input_weight = hhc_input_weight(ho.input_weight, opt.inputs.size());
   opt.R = hhc_input_weights(s.inputs, s.input_weight, baseline.vibration.J);

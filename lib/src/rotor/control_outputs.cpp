@@ -9,6 +9,7 @@
 
 #include "aerorom/hhc.hpp"
 #include "aerorom/safety.hpp"
+#include "core/options_json.hpp"
 
 namespace aerorom {
 namespace {
@@ -37,6 +38,23 @@ std::string hub_row(const RotorVibration& v) {
 
 std::string input_name(const RotorHhcSummary& s, int surface, int h, int c) {
   return fmt::format("s{}_d{}{}", surface + 1, s.inputs.harmonics[static_cast<std::size_t>(h)], c == 0 ? 'c' : 's');
+}
+
+// The options of a sweep or a loop: their tables' values (an unset optional is null: automatic),
+// the harmonics and the control limits.
+nlohmann::json sweep_options_json(const PhaseSweepOptions& o) {
+  nlohmann::json j = options_json(phase_sweep_options_table(), o);
+  j["harmonics"] = o.harmonics;
+  j["limits"] = options_json(control_limits_table(), o.limits);
+  return j;
+}
+nlohmann::json hhc_options_json(const RotorHhcOptions& o) {
+  nlohmann::json j = options_json(rotor_hhc_options_table(), o);
+  j["harmonics"] = o.harmonics;
+  j["law"] = o.law == rotor::HhcLaw::classical ? "classical" : "relaxed";
+  j["saturation"] = o.saturation == rotor::HhcSaturation::optimize ? "optimize" : "truncate";
+  j["limits"] = options_json(control_limits_table(), o.limits);
+  return j;
 }
 }  // namespace
 
@@ -69,7 +87,8 @@ std::string PhaseSweepSummary::json() const {
       {"best", best_j},
       {"solves", solves},
       {"untrimmed", untrimmed},
-      {"seconds", seconds}}
+      {"seconds", seconds},
+      {"options", sweep_options_json(options)}}
       .dump();
 }
 
@@ -109,7 +128,8 @@ std::string RotorHhcSummary::json() const {
                         {"reduction_pct", loop.reduction_pct()},
                         {"J_undeflected", J_undeflected},
                         {"input_weight", input_weight},
-                        {"input_weight_requested", input_weight_requested},
+                        {"input_weight_requested", input_weight_requested ? nlohmann::json(*input_weight_requested)
+                                                                          : nlohmann::json("automatic")},
                         {"J", loop.J},
                         {"updates", loop.updates},
                         {"converged", loop.converged},
@@ -122,7 +142,8 @@ std::string RotorHhcSummary::json() const {
                         {"saturated", loop.saturated()},
                         {"saturation_events", sat},
                         {"hub_baseline", hub_json(updates.front(), blades, force_unit_N, moment_unit_Nm)},
-                        {"hub_controlled", hub_json(updates.back(), blades, force_unit_N, moment_unit_Nm)}}
+                        {"hub_controlled", hub_json(updates.back(), blades, force_unit_N, moment_unit_Nm)},
+                        {"options", hhc_options_json(options)}}
       .dump();
 }
 

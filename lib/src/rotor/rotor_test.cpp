@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "aerorom/model_table.hpp"
@@ -64,6 +65,45 @@ TEST(RotorSolve, HoverWindTunnelTrimMatchesBladeElementTheory) {
   EXPECT_GT(wmin, 0);  // thrust bends the blade up
 }
 
+// The wind-tunnel C_T target: unset = automatic (the config's C_W), else the value given; the
+// summary reports what was requested and what was used, and the options from their table.
+TEST(RotorSolve, WindTunnelCTTargetRequestedAndUsed) {
+  RotorConfig c;
+  c.tables["airfoil"] = {"unused.h5", ""};
+  std::map<std::string, std::shared_ptr<const ModelTable>> tables{{"airfoil", thin_airfoil_table()}};
+  RotorOptions o;
+  o.mu = 0;
+  o.trim = TrimMode::windtunnel;
+  o.inflow = InflowModel::uniform;
+  ASSERT_FALSE(o.CT.has_value());  // the default is automatic
+  const RotorSolution automatic = solve_rotor(c, tables, o);
+  o.CT = 0.004;
+  const RotorSolution given = solve_rotor(c, tables, o);
+  ASSERT_TRUE(automatic.vibration.converged && given.vibration.converged);
+  EXPECT_NEAR(automatic.CT, c.CW, 1e-6 * c.CW);
+  EXPECT_NEAR(given.CT, 0.004, 1e-6 * c.CW);
+  const auto ja = nlohmann::json::parse(automatic.json()), jg = nlohmann::json::parse(given.json());
+  EXPECT_EQ(ja["trim"]["CT_target_requested"], "automatic");
+  EXPECT_EQ(ja["trim"]["CT_target"], c.CW);
+  EXPECT_EQ(jg["trim"]["CT_target_requested"], 0.004);
+  EXPECT_EQ(jg["trim"]["CT_target"], 0.004);
+  EXPECT_TRUE(ja["options"]["CT"].is_null());
+  EXPECT_EQ(jg["options"]["CT"], 0.004);
+  for (const auto& opt : rotor_options_table()) EXPECT_TRUE(ja["options"].contains(std::string(opt.name))) << opt.name;
+  EXPECT_EQ(ja["options"]["trim"], "windtunnel");
+  EXPECT_EQ(ja["options"]["inflow"], "uniform");
+  EXPECT_EQ(ja["options"]["steps_per_rev"], ja["periodicity"]["steps_per_rev"]);
+  // Propulsive trim balances the weight: no C_T target.
+  RotorSolution p;
+  p.config = c;
+  EXPECT_TRUE(nlohmann::json::parse(p.json())["trim"]["CT_target"].is_null());
+  // An explicit C_T of 0 is no longer the automatic choice: refused, as a negative one.
+  o.CT = 0;
+  EXPECT_THROW(o.validate(4), InputError);
+  o.CT = -0.001;
+  EXPECT_THROW(o.validate(4), InputError);
+}
+
 TEST(RotorConfigCheck, RejectsBadValuesNamingTheField) {
   RotorConfig c;
   c.tables["airfoil"] = {"a.h5", ""};
@@ -90,8 +130,7 @@ TEST(RotorConfigCheck, RejectsBadValuesNamingTheField) {
 // field named; steps_per_rev must also be a multiple of the blade count.
 TEST(RotorOptionsTable, EveryFieldRangeCheckedByName) {
   const auto validate = [](const RotorOptions& o) { o.validate(4); };
-  EXPECT_EQ(aerorom::testing::expect_table_refuses_bad_values(rotor_options_table(), validate, "rotor options"),
-            36);
+  EXPECT_EQ(aerorom::testing::expect_table_refuses_bad_values(rotor_options_table(), validate, "rotor options"), 36);
   RotorOptions o;
   o.steps_per_rev = 362;  // in [360, 720], not a multiple of 4
   const std::string m = aerorom::testing::refusal(o, validate);

@@ -8,6 +8,7 @@
 
 #include "aerorom/model_table.hpp"
 #include "aerorom/rotor.hpp"
+#include "core/options_json.hpp"
 #include "rotor/trim.hpp"
 
 namespace aerorom {
@@ -18,7 +19,7 @@ const OptionTable<RotorOptions>& rotor_options_table() {
       {"mu", "Advance ratio", &RotorOptions::mu, R::closed(0, 0.5)},
       {"shaft_angle_deg", "Wind-tunnel trim: shaft angle, deg (forward tilt +)", &RotorOptions::shaft_angle_deg,
        R::closed(-20, 20)},
-      {"CT", "Wind-tunnel trim: target C_T (0 = the config's C_W)", &RotorOptions::CT, R{0, 0.05, false, true}},
+      {"CT", "Wind-tunnel trim: target C_T (unset: automatic, the config's C_W)", &RotorOptions::CT, R::open(0, 0.05)},
       {"steps_per_rev", "RK4 time steps per revolution, a multiple of the blade count", &RotorOptions::steps_per_rev,
        R::closed(360, 720)},
       {"periodicity", "Required revolution-to-revolution change of the blade states", &RotorOptions::periodicity,
@@ -46,7 +47,7 @@ void RotorOptions::validate(int blades) const {
 namespace {
 TrimState initial_trim(const RotorConfig& c, const RotorOptions& o) {
   TrimState t;
-  const double mu = o.mu, W = o.trim == TrimMode::windtunnel && o.CT > 0 ? o.CT : c.CW;
+  const double mu = o.mu, W = o.trim == TrimMode::windtunnel ? o.CT_target(c.CW) : c.CW;
   t.alpha_shaft = o.trim == TrimMode::windtunnel ? o.shaft_angle_deg * std::numbers::pi / 180
                                                  : 0.5 * c.f_cdf * mu * mu / (std::numbers::pi * c.CW);
   t.lambda_i = momentum_inflow(W, mu, mu * std::tan(t.alpha_shaft));
@@ -258,7 +259,8 @@ std::string RotorSolution::json() const {
   const auto& hub_4p = v.hub;
   nlohmann::json j;
   j["modes"] = {{"flap", modes.flap}, {"lag", modes.lag}, {"torsion", modes.torsion}, {"units", "/rev"}};
-  j["trim"] = {{"mode", options.trim == TrimMode::propulsive ? "propulsive" : "windtunnel"},
+  const bool windtunnel = options.trim == TrimMode::windtunnel;
+  j["trim"] = {{"mode", windtunnel ? "windtunnel" : "propulsive"},
                {"mu", options.mu},
                {"alpha_shaft_deg", trim.alpha_shaft * deg},
                {"theta0_deg", trim.theta0 * deg},
@@ -273,6 +275,8 @@ std::string RotorSolution::json() const {
                {"jacobians", v.jacobians},
                {"converged", v.converged},
                {"CT", CT},
+               {"CT_target_requested", options.CT ? nlohmann::json(*options.CT) : nlohmann::json("automatic")},
+               {"CT_target", windtunnel ? nlohmann::json(options.CT_target(config.CW)) : nlohmann::json(nullptr)},
                {"CH", CH},
                {"CY", CY},
                {"CQ", CQ}};
@@ -305,6 +309,9 @@ std::string RotorSolution::json() const {
   }
   j["out_of_grid"] = {{"per_station", og}, {"total", total}, {"samples_per_station", psi.size()}};
   j["air_density_kg_m3"] = rho * config.blade_mass_kg / std::pow(config.radius_m, 3);
+  j["options"] = options_json(rotor_options_table(), options);  // CT null: automatic
+  j["options"]["trim"] = windtunnel ? "windtunnel" : "propulsive";
+  j["options"]["inflow"] = options.inflow == InflowModel::uniform ? "uniform" : "drees";
   return j.dump();
 }
 

@@ -131,7 +131,7 @@ Eigen::VectorXd Trim::residuals(const TrimState& t, const MeanLoads& m) const {
   const double inflow = 2 * t.lambda_i * std::sqrt(mu * mu + lam * lam) - m.CT;
   Eigen::VectorXd r;
   if (o_.trim == TrimMode::windtunnel) {
-    const double target = o_.CT > 0 ? o_.CT : cfg_.CW;
+    const double target = o_.CT_target(cfg_.CW);
     r = Eigen::Vector4d(m.CT - target, m.CMx, m.CMy, inflow);
   } else {
     const double D = cfg_.f_cdf * mu * mu / (2 * std::numbers::pi * std::cos(a) * std::cos(a));
