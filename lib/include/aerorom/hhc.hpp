@@ -34,9 +34,11 @@
 #pragma once
 #include <Eigen/Dense>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "aerorom/options.hpp"
 #include "aerorom/rotor.hpp"
 #include "aerorom/types.hpp"
 
@@ -164,8 +166,14 @@ struct HhcOptions {
   // Re-identify T about the current point every this many updates (0 = identify once, at the start).
   int reidentify_every = 0;
   std::function<void(const HhcUpdate&)> on_update;  // progress; may be empty
-  void validate() const;                            // throws Error naming the field
+  // The table's ranges, then the inputs, the weights and perturbation <= 1 for limited inputs;
+  // throws Error naming the field.
+  void validate() const;
 };
+
+/// The options table of HhcOptions (aerorom/options.hpp): the scalar settings (the inputs, the
+/// law, the saturation and the weights are checked after it).
+const OptionTable<HhcOptions>& hhc_options_table();
 
 struct HhcSummary {
   Status status = Status::ok;  // warning: a command was clipped or the loop did not converge
@@ -224,10 +232,12 @@ namespace aerorom {
 /// a microflap deploys one way, delta in [0, microflap_height] (the HHC split: offset and
 /// authority microflap_height / 2); a plain flap moves +- plain_flap_limit_deg.
 struct ControlLimits {
-  double microflap_height = 0.015;  // delta_max / chord, in (0, 0.05]
-  double plain_flap_limit_deg = 4;  // deg, in (0, 20]
-  void validate() const;            // throws Error naming the field
+  double microflap_height = 0.015;  // delta_max / chord
+  double plain_flap_limit_deg = 4;  // deg
+  void validate() const;            // throws InputError naming the field
 };
+/// The options table of ControlLimits (aerorom/options.hpp).
+const OptionTable<ControlLimits>& control_limits_table();
 
 /// The limits of every surface of `cfg` (in its deflection unit: chord fraction or rad), from the
 /// kind of its table ("microflap" or "plain_flap"; Error for a table without a control surface).
@@ -240,11 +250,14 @@ std::vector<rotor::SurfaceLimits> control_limits(const RotorConfig& cfg,
 struct PhaseSweepOptions {
   std::vector<int> harmonics = {2, 3, 4, 5};  // n, per rev, each in [2, 5], distinct
   double amplitude = 0.0075;   // A in the surfaces' unit (chord fraction / rad); 2 A within each surface's range
-  double phase_step_deg = 30;  // phi_c step, deg, in [1, 180]
+  double phase_step_deg = 30;  // phi_c step, deg
   ControlLimits limits;        // the range 2 A is checked against
   std::function<void(const std::string&)> log;  // one line per point; may be empty
-  void validate() const;                        // throws Error naming the field
+  void validate() const;                        // the table, the harmonics, the limits; throws Error naming the field
 };
+/// The options table of PhaseSweepOptions (aerorom/options.hpp): amplitude and phase step (the
+/// harmonics and the limits are checked after it).
+const OptionTable<PhaseSweepOptions>& phase_sweep_options_table();
 
 struct PhaseSweepPoint {
   int n = 0;             // per rev
@@ -257,6 +270,7 @@ struct PhaseSweepSummary {
   Status status = Status::ok;  // warning: a point did not trim
   std::string message;
   double amplitude = 0, phase_step_deg = 0;
+  PhaseSweepOptions options;            // as given (without its log)
   RotorVibration baseline;              // surfaces as configured (no sweep deflection)
   RotorVibration offset;                // every surface held at the constant A (the sweep's mean deflection)
   std::vector<PhaseSweepPoint> points;  // harmonic-major, phase ascending
@@ -269,7 +283,7 @@ struct PhaseSweepSummary {
   double seconds = 0;
   double force_unit_N = 0, moment_unit_Nm = 0;
   int blades = 4;
-  std::string json() const;  // compact JSON text: the `sweep` table
+  std::string json() const;  // compact JSON text: the `sweep` table (with its options)
 };
 
 /// The sweep's checks that need the tables: every surface has a range, and [0, 2 A] lies in it.
@@ -290,45 +304,48 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg,
 struct RotorHhcOptions {
   std::vector<int> harmonics = {2, 3, 4, 5};                         // per rev, each in [2, 5], distinct
   rotor::HhcLaw law = rotor::HhcLaw::classical;                      // Eq. 6.12, or relaxed (Eqs. 6.13-6.15)
-  double relaxation = 0.5;                                           // relaxed law's factor, in (0, 1]
+  double relaxation = 0.5;                                           // relaxed law's factor
   rotor::HhcSaturation saturation = rotor::HhcSaturation::optimize;  // constrained update (Chapter VIII)
-  int max_updates = 6;                                               // in [1, 100]
-  double j_tolerance = 1e-2;                                         // stop when |J_k - J_k-1| <= this J_0, in (0, 0.5]
-  double perturbation = 0.1;                                         // FD step / amplitude limit, in (0, 1]
-  int reidentify_every = 0;  // fresh T every this many updates (0: once), in [0, 100]
+  int max_updates = 6;
+  double j_tolerance = 1e-2;  // stop when |J_k - J_k-1| <= this J_0
+  double perturbation = 0.1;  // FD step / amplitude limit
+  int reidentify_every = 0;   // fresh T every this many updates (0: once)
   // R = input_weight (J_u / a_s^2) I: a command of surface s at its amplitude limit a_s costs
-  // input_weight of the undeflected J_u. In [0, 1e6]; negative = automatic (hhc_input_weight):
-  // kAutoInputWeight when u has more entries than the 12 outputs (D = T'QT alone is singular
-  // then), else 0.
-  double input_weight = -1;
+  // input_weight of the undeflected J_u. Unset = automatic (hhc_input_weight): kAutoInputWeight
+  // when u has more entries than the 12 outputs (D = T'QT alone is singular then), else 0.
+  std::optional<double> input_weight;
   ControlLimits limits;
   std::function<void(const std::string&)> log;  // one line per plant evaluation and update; may be empty
-  void validate() const;                        // throws Error naming the field
+  void validate() const;                        // the table, the harmonics, the limits; throws Error naming the field
 };
+/// The options table of RotorHhcOptions (aerorom/options.hpp): the scalar settings (the harmonics,
+/// the law, the saturation and the limits are checked after it).
+const OptionTable<RotorHhcOptions>& rotor_hhc_options_table();
 
 /// The automatic input weight: used when u has more entries than the 12 outputs.
 inline constexpr double kAutoInputWeight = 1e-4;
-/// The input weight a loop with `n_inputs` entries in u uses: `requested` when >= 0, else
+/// The input weight a loop with `n_inputs` entries in u uses: `requested` when given, else
 /// automatic (kAutoInputWeight for more than 12 inputs, else 0).
-double hhc_input_weight(double requested, int n_inputs);
+double hhc_input_weight(const std::optional<double>& requested, int n_inputs);
 /// R's diagonal for input weight `weight`: weight * J_u / a_s^2 for both inputs of every harmonic
 /// of surface s (a_s its amplitude limit); empty when weight is 0 (R = 0).
 Eigen::VectorXd hhc_input_weights(const rotor::HhcInputs& in, double weight, double J_u);
 
 struct RotorHhcSummary {
-  rotor::HhcSummary loop;                 // J per update, u, z, T, clippings, evaluations
-  rotor::HhcInputs inputs;                // layout and limits of u
-  std::vector<std::string> surfaces;      // names
-  std::vector<ControlSurfaceType> kinds;  // per surface: microflap (chord fraction) or plain_flap (rad)
-  double J_undeflected = 0;               // the solution the loop started from (surfaces as configured)
-  std::vector<RotorVibration> updates;    // per loop.J entry (0: u = 0, surfaces at their offsets)
-  double input_weight_requested = -1;     // RotorHhcOptions::input_weight as given (negative: automatic)
-  double input_weight = 0;                // the input weight used (hhc_input_weight of the request)
-  int untrimmed = 0;                      // plant evaluations whose trim did not converge
+  rotor::HhcSummary loop;                        // J per update, u, z, T, clippings, evaluations
+  rotor::HhcInputs inputs;                       // layout and limits of u
+  std::vector<std::string> surfaces;             // names
+  std::vector<ControlSurfaceType> kinds;         // per surface: microflap (chord fraction) or plain_flap (rad)
+  double J_undeflected = 0;                      // the solution the loop started from (surfaces as configured)
+  std::vector<RotorVibration> updates;           // per loop.J entry (0: u = 0, surfaces at their offsets)
+  RotorHhcOptions options;                       // as given (without its log)
+  std::optional<double> input_weight_requested;  // RotorHhcOptions::input_weight (unset: automatic)
+  double input_weight = 0;                       // the input weight used (hhc_input_weight of the request)
+  int untrimmed = 0;                             // plant evaluations whose trim did not converge
   double seconds = 0;
   double force_unit_N = 0, moment_unit_Nm = 0;
   int blades = 4;
-  std::string json() const;  // compact JSON text: the `hhc` object
+  std::string json() const;  // compact JSON text: the `hhc` object (with its options)
 };
 
 /// The loop about `baseline` (a solution of cfg with `o`) from its warm start `start`: the u = 0

@@ -23,11 +23,6 @@ void check_harmonics(const std::vector<int>& h, const char* what) {
   }
 }
 
-void check(double v, double lo, double hi, bool lo_open, const char* what, const char* field) {
-  if (!std::isfinite(v) || v > hi || (lo_open ? v <= lo : v < lo))
-    throw Error(fmt::format("{}: {} must be in {}{}, {}] (got {})", what, field, lo_open ? "(" : "[", lo, hi, v));
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -42,10 +37,17 @@ RotorOptions quiet(RotorOptions o) {
 
 }  // namespace
 
-void ControlLimits::validate() const {
-  check(microflap_height, 0, 0.05, true, "control limits", "microflap_height");
-  check(plain_flap_limit_deg, 0, 20, true, "control limits", "plain_flap_limit_deg");
+const OptionTable<ControlLimits>& control_limits_table() {
+  static const OptionTable<ControlLimits> table{
+      {"microflap_height", "Microflap deflection range [0, height], chord fraction", &ControlLimits::microflap_height,
+       OptionRange{0, 0.05, true, false}},
+      {"plain_flap_limit_deg", "Plain flap deflection limit, +- deg", &ControlLimits::plain_flap_limit_deg,
+       OptionRange{0, 20, true, false}},
+  };
+  return table;
 }
+
+void ControlLimits::validate() const { validate_options(control_limits_table(), *this, "control limits"); }
 
 std::vector<rotor::SurfaceLimits> control_limits(const RotorConfig& cfg,
                                                  const std::map<std::string, std::shared_ptr<const ModelTable>>& tables,
@@ -69,10 +71,18 @@ std::vector<rotor::SurfaceLimits> control_limits(const RotorConfig& cfg,
   return out;
 }
 
+const OptionTable<PhaseSweepOptions>& phase_sweep_options_table() {
+  static const OptionTable<PhaseSweepOptions> table{
+      {"amplitude", "Sweep amplitude A (microflap: chord fraction; plain flap: rad)", &PhaseSweepOptions::amplitude,
+       OptionRange{0, 0.5, true, false}},
+      {"phase_step_deg", "Sweep phase step, deg", &PhaseSweepOptions::phase_step_deg, OptionRange::closed(1, 180)},
+  };
+  return table;
+}
+
 void PhaseSweepOptions::validate() const {
+  validate_options(phase_sweep_options_table(), *this, "phase sweep options");
   check_harmonics(harmonics, "phase sweep");
-  check(amplitude, 0, 0.5, true, "phase sweep", "amplitude");
-  check(phase_step_deg, 1, 180, false, "phase sweep", "phase_step_deg");
   limits.validate();
 }
 
@@ -96,6 +106,8 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg,
   PhaseSweepSummary s;
   s.amplitude = sw.amplitude;
   s.phase_step_deg = sw.phase_step_deg;
+  s.options = sw;
+  s.options.log = {};
   s.baseline = baseline.vibration;
   s.force_unit_N = baseline.force_unit_N;
   s.moment_unit_Nm = baseline.moment_unit_Nm;
@@ -156,8 +168,8 @@ PhaseSweepSummary phase_sweep(const RotorConfig& cfg,
   return s;
 }
 
-double hhc_input_weight(double requested, int n_inputs) {
-  if (requested >= 0) return requested;
+double hhc_input_weight(const std::optional<double>& requested, int n_inputs) {
+  if (requested) return *requested;
   return n_inputs > 12 ? kAutoInputWeight : 0.0;  // 12 outputs: the cos and sin of the six hub loads
 }
 
@@ -172,18 +184,28 @@ Eigen::VectorXd hhc_input_weights(const rotor::HhcInputs& in, double weight, dou
   return r;
 }
 
+const OptionTable<RotorHhcOptions>& rotor_hhc_options_table() {
+  using R = OptionRange;
+  static const OptionTable<RotorHhcOptions> table{
+      {"relaxation", "Relaxed HHC law's factor", &RotorHhcOptions::relaxation, R{0, 1, true, false}},
+      {"max_updates", "HHC updates at most", &RotorHhcOptions::max_updates, R::closed(1, 100)},
+      {"j_tolerance", "Stop when J changes by at most this fraction of the baseline J", &RotorHhcOptions::j_tolerance,
+       R{0, 0.5, true, false}},
+      {"perturbation", "Finite-difference step / amplitude limit", &RotorHhcOptions::perturbation,
+       R{0, 1, true, false}},
+      {"reidentify_every", "Re-identify T every this many updates (0 = once)", &RotorHhcOptions::reidentify_every,
+       R::closed(0, 100)},
+      {"input_weight",
+       "R per input as a fraction of the undeflected J at the amplitude limit (unset: automatic, 1e-4 for more "
+       "than 12 inputs, else 0)",
+       &RotorHhcOptions::input_weight, R::closed(0, 1e6)},
+  };
+  return table;
+}
+
 void RotorHhcOptions::validate() const {
+  validate_options(rotor_hhc_options_table(), *this, "rotor HHC options");
   check_harmonics(harmonics, "rotor HHC");
-  check(relaxation, 0, 1, true, "rotor HHC", "relaxation");
-  if (max_updates < 1 || max_updates > 100)
-    throw Error(fmt::format("rotor HHC: max_updates must be in [1, 100] (got {})", max_updates));
-  check(j_tolerance, 0, 0.5, true, "rotor HHC", "j_tolerance");
-  check(perturbation, 0, 1, true, "rotor HHC", "perturbation");
-  if (reidentify_every < 0 || reidentify_every > 100)
-    throw Error(fmt::format("rotor HHC: reidentify_every must be in [0, 100] (got {})", reidentify_every));
-  if (!std::isfinite(input_weight) || input_weight > 1e6)
-    throw Error(fmt::format("rotor HHC: input_weight must be finite and at most 1e6 (negative: automatic; got {})",
-                            input_weight));
   limits.validate();
 }
 
@@ -235,6 +257,8 @@ RotorHhcSummary rotor_hhc(const RotorConfig& cfg,
   Eigen::VectorXd q(12);  // Eq. 6.29 on the cosine and sine components
   for (int i = 0; i < 12; ++i) q[i] = i < 6 ? 1.0 : 10.0;
   opt.Q = q;
+  s.options = ho;
+  s.options.log = {};
   s.input_weight_requested = ho.input_weight;
   s.input_weight = hhc_input_weight(ho.input_weight, opt.inputs.size());
   opt.R = hhc_input_weights(s.inputs, s.input_weight, baseline.vibration.J);
