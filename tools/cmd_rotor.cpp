@@ -23,34 +23,31 @@ struct Options {
   aerorom::RotorHhcOptions h;
 };
 
+using aerorom::cli::option_help;
+
 void add_control_options(aerorom::cli::Command& sub, Options& o) {
   sub.add_flag("--sweep", o.sweep, "open-loop phase sweep delta = A [1 - cos(n psi + phi_c)] of every control surface");
-  sub.add_option("--amplitude", o.sw.amplitude, "sweep amplitude A (microflap: chord fraction; plain flap: rad)")
-      ->default_val(o.sw.amplitude);
-  sub.add_option("--phase-step", o.sw.phase_step_deg, "sweep phase step, deg")->default_val(o.sw.phase_step_deg);
+  sub.add_option("--amplitude", o.sw.amplitude, option_help(aerorom::phase_sweep_options_table(), "amplitude"));
+  sub.add_option("--phase-step", o.sw.phase_step_deg,
+                 option_help(aerorom::phase_sweep_options_table(), "phase_step_deg"));
   sub.add_option("--harmonics", o.harmonics, "harmonics of the sweep and of the HHC inputs, per rev")
       ->delimiter(',')
       ->default_str("2,3,4,5");
   sub.add_flag("--hhc", o.hhc, "closed-loop higher-harmonic control of the N_b/rev hub loads");
   sub.add_option("--relaxed", o.relaxed, "relaxed HHC law with this relaxation factor (default: classical law)");
-  sub.add_option("--max-updates", o.h.max_updates, "HHC: at most this many updates")->default_val(o.h.max_updates);
-  sub.add_option("--j-tolerance", o.h.j_tolerance,
-                 "HHC: stop when J changes by less than this fraction of the baseline J")
-      ->default_val(o.h.j_tolerance);
-  sub.add_option("--reidentify", o.h.reidentify_every, "HHC: re-identify T every N updates (0: once)")
-      ->default_val(o.h.reidentify_every);
-  sub.add_option("--perturbation", o.h.perturbation, "HHC: finite-difference step / amplitude limit")
-      ->default_val(o.h.perturbation);
-  sub.add_option("--input-weight", o.h.input_weight,
-                 "HHC: " + aerorom::cli::option_help(aerorom::rotor_hhc_options_table(), "input_weight"));
+  const auto& hhc = aerorom::rotor_hhc_options_table();
+  sub.add_option("--max-updates", o.h.max_updates, option_help(hhc, "max_updates"));
+  sub.add_option("--j-tolerance", o.h.j_tolerance, option_help(hhc, "j_tolerance"));
+  sub.add_option("--reidentify", o.h.reidentify_every, option_help(hhc, "reidentify_every"));
+  sub.add_option("--perturbation", o.h.perturbation, option_help(hhc, "perturbation"));
+  sub.add_option("--input-weight", o.h.input_weight, option_help(hhc, "input_weight"));
   sub.add_option("--saturation", o.saturation, "HHC limits: optimize (constrained update) | truncate")
       ->check(aerorom::cli::one_of({"optimize", "truncate"}))
       ->default_val(o.saturation);
   sub.add_option("--microflap-height", o.h.limits.microflap_height,
-                 "microflap deflection range [0, height], chord fraction")
-      ->default_val(o.h.limits.microflap_height);
-  sub.add_option("--plain-flap-limit", o.h.limits.plain_flap_limit_deg, "plain flap deflection limit, +- deg")
-      ->default_val(o.h.limits.plain_flap_limit_deg);
+                 option_help(aerorom::control_limits_table(), "microflap_height"));
+  sub.add_option("--plain-flap-limit", o.h.limits.plain_flap_limit_deg,
+                 option_help(aerorom::control_limits_table(), "plain_flap_limit_deg"));
 }
 const bool registered = aerorom::cli::register_command(
     "rotor", "Trim the rotor of a config on its model tables: periodic blade response, hub loads, N_b/rev vibration",
@@ -58,18 +55,18 @@ const bool registered = aerorom::cli::register_command(
       auto o = std::make_shared<Options>();
       sub.add_option("config", o->config, "rotor config (aerorom-rotor/1 JSON)")->required();
       sub.add_option("-o,--output", o->output, "output directory (CSV, summary.json, plots/)")->default_val(o->output);
-      sub.add_option("--mu", o->r.mu, "advance ratio")->default_val(o->r.mu);
+      const auto& rt = aerorom::rotor_options_table();
+      sub.add_option("--mu", o->r.mu, option_help(rt, "mu"));
       sub.add_option("--trim", o->trim, "trim: propulsive | windtunnel")
           ->check(aerorom::cli::one_of({"propulsive", "windtunnel"}))
           ->default_val(o->trim);
       sub.add_option("--inflow", o->inflow, "inflow: drees | uniform")
           ->check(aerorom::cli::one_of({"drees", "uniform"}))
           ->default_val(o->inflow);
-      sub.add_option("--shaft-angle", o->r.shaft_angle_deg, "wind-tunnel trim: shaft angle, deg (forward tilt +)")
-          ->default_val(o->r.shaft_angle_deg);
-      sub.add_option("--ct", o->r.CT, aerorom::cli::option_help(aerorom::rotor_options_table(), "CT"));
-      sub.add_option("--steps", o->r.steps_per_rev, "time steps per revolution")->default_val(o->r.steps_per_rev);
-      sub.add_option("--relaxation", o->r.relaxation, "trim step relaxation factor")->default_val(o->r.relaxation);
+      sub.add_option("--shaft-angle", o->r.shaft_angle_deg, option_help(rt, "shaft_angle_deg"));
+      sub.add_option("--ct", o->r.CT, option_help(rt, "CT"));
+      sub.add_option("--steps", o->r.steps_per_rev, option_help(rt, "steps_per_rev"));
+      sub.add_option("--relaxation", o->r.relaxation, option_help(rt, "relaxation"));
       sub.add_option("--table", o->tables, "replace a table of the config: NAME=FILE (model .h5)");
       sub.add_flag("--no-plots", o->no_plots, "CSV and summary only (no gnuplot)");
       add_control_options(sub, *o);
