@@ -2,8 +2,9 @@
 """Compare two folders written by scripts/reference_outputs.sh: every number of every HDF5
 dataset and attribute, JSON document and metrics.json must agree to a relative tolerance
 (default 1e-12, scaled by the largest magnitude of the array or of the two values). Timings,
-dates and the software version are skipped. Prints the largest difference per file; exit 1 when
-any exceeds the tolerance or a file, dataset or key is missing on one side.
+dates and the software version are skipped. Prints the largest difference per file, and every
+text (string attribute or JSON string) that differs, for information; exit 1 when a number
+exceeds the tolerance or a file, dataset or key is missing on one side.
 
 Usage: /usr/bin/python3 scripts/compare_outputs.py BEFORE AFTER [--rtol 1e-12]
 """
@@ -16,7 +17,7 @@ import h5py
 import numpy as np
 
 SKIP_KEYS = {"seconds", "created", "software", "mb_per_s", "runs_per_s", "wall_seconds", "cpu_seconds", "output",
-             "output_dir", "version", "aerorom_version", "fit_summary", "fit_options", "source_manifest"}
+             "output_dir", "version", "aerorom_version"}
 
 
 def rel(a, b):
@@ -37,6 +38,16 @@ def numeric(v):
     return isinstance(v, np.ndarray) and v.dtype.kind in "iufcb" or isinstance(v, (int, float, np.number, bool))
 
 
+TEXTS = []  # (where, before, after) of the texts that differ: reported, not a failure
+ROOTS = []  # the two folders: a path into them is the same text on both sides
+
+
+def same_text(x, y):
+    for r in ROOTS:
+        x, y = x.replace(r, "<out>"), y.replace(r, "<out>")
+    return x == y
+
+
 def cmp_h5(a, b, problems):
     worst = 0.0
     with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
@@ -52,7 +63,10 @@ def cmp_h5(a, b, problems):
                 if k in SKIP_KEYS or k not in ob.attrs:
                     continue
                 va, vb = oa.attrs[k], ob.attrs[k]
-                if numeric(np.asarray(va)) and np.asarray(va).dtype.kind != "O":
+                if isinstance(va, (str, bytes)) or np.asarray(va).dtype.kind in "OSU":
+                    if not same_text(str(va), str(vb)):
+                        TEXTS.append((f"{a}: {n or '/'} @{k}", str(va), str(vb)))
+                elif numeric(np.asarray(va)):
                     r = rel(np.real(va), np.real(vb)) + rel(np.imag(va), np.imag(vb))
                     worst = max(worst, r)
             if isinstance(oa, h5py.Dataset) and oa.dtype.kind in "iufc":
@@ -62,6 +76,13 @@ def cmp_h5(a, b, problems):
                     worst = r
                 if not np.isfinite(r):
                     problems.append(f"{a}: {n}: shapes or finiteness differ")
+            elif isinstance(oa, h5py.Dataset) and oa.dtype.kind in "OSU":
+                ta, tb = np.asarray(oa.asstr()[()]).ravel(), np.asarray(ob.asstr()[()]).ravel()
+                if ta.shape != tb.shape:
+                    problems.append(f"{a}: {n}: {ta.size} and {tb.size} strings")
+                for i, (x, y) in enumerate(zip(ta, tb)):
+                    if not same_text(str(x), str(y)):
+                        TEXTS.append((f"{a}: {n}[{i}]", str(x), str(y)))
             elif isinstance(oa, h5py.Dataset) and oa.dtype.names:
                 va, vb = oa[()], ob[()]
                 for f in oa.dtype.names:
@@ -87,7 +108,10 @@ def walk_json(a, b, path, out, problems):
             walk_json(x, y, f"{path}[{i}]", out, problems)
     elif isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
         out.append(0.0 if a == b else abs(a - b) / max(abs(a), abs(b)))
-    elif a != b and not isinstance(a, str):
+    elif isinstance(a, str) and isinstance(b, str):
+        if not same_text(a, b):
+            TEXTS.append((path, a, b))
+    elif a != b:
         problems.append(f"{path}: {a!r} vs {b!r}")
 
 
@@ -104,6 +128,7 @@ def main():
     ap.add_argument("--rtol", type=float, default=1e-12)
     args = ap.parse_args()
     problems, worst_all, files = [], 0.0, 0
+    ROOTS.extend(os.path.abspath(d) for d in (args.before, args.after))
     for root, _, names in os.walk(args.before):
         for name in sorted(names):
             a = os.path.join(root, name)
@@ -118,6 +143,8 @@ def main():
             worst_all = max(worst_all, worst)
             flag = "" if worst <= args.rtol else "   EXCEEDS rtol"
             print(f"{os.path.relpath(a, args.before)}: largest relative difference {worst:.3g}{flag}")
+    for where, x, y in TEXTS:
+        print(f"text differs (information): {where}:\n  before: {x[:300]}\n  after:  {y[:300]}")
     for p in problems:
         print("problem:", p)
     ok = files > 0 and not problems and worst_all <= args.rtol

@@ -17,6 +17,7 @@
 #include "aerorom/case.hpp"
 #include "aerorom/error.hpp"
 #include "aerorom/timehistory.hpp"
+#include "core/options_json.hpp"
 #include "core/parallel.hpp"
 #include "core/util.hpp"
 #include "spectral/assemble.hpp"
@@ -460,11 +461,9 @@ Spectra ingest(const std::string& manifest_path, const IngestOptions& opt, Inges
     sum.bytes_read += rr.bytes;
     s.runs.push_back(std::move(d));
   }
-  nlohmann::json oj = {{"cycle_tolerance", opt.cycle_tolerance},
-                       {"allow_transient", opt.allow_transient},
-                       {"fit_transient", opt.fit_transient},
-                       {"min_cycles", opt.min_cycles},
-                       {"max_condition", opt.max_condition}};
+  // The options that shape the result, from the options table (the thread count does not).
+  nlohmann::json oj = options_json(ingest_options_table(), opt);
+  oj.erase("threads");
   s.ingest_options = oj.dump();
   sum.runs = R;
   sum.grid_points = nM * nA * (nK - 1);
