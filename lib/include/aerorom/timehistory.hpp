@@ -69,7 +69,18 @@ struct MotionKinematics {
   std::vector<std::array<double, 3>> position;  // per motion: coefficient of U q (rad per deg, 1, ...)
   std::vector<std::array<double, 3>> rate;      // per motion: coefficient of dq/dt (m per unit of q)
 };
-MotionKinematics motion_kinematics(const Case& c, double pitch_axis_c);
+/// `run_motion`: the manifest motion of the run; a plain flap's D0 or D1 run imposes that flap
+/// motion alone (imposed_flap_motions), the other's rows are zero.
+MotionKinematics motion_kinematics(const Case& c, double pitch_axis_c, MotionKind run_motion = MotionKind::general);
+
+/// The flap motions a run imposes. A plain flap's generalized-motion run (manifest motion D0 or
+/// D1, e.g. by transpiration) imposes one of the two alone: D0 = U delta, or D1 = b deltadot of
+/// the recorded delta (a recorded flap rotation moves both in the fixed ratio ik, which cannot
+/// separate them). Every other run, and every run of a microflap (D0 only), moves them all.
+struct ImposedFlapMotions {
+  bool D0 = true, D1 = true;
+};
+ImposedFlapMotions imposed_flap_motions(const Case& c, MotionKind run_motion);
 
 /// Complex amplitudes of the generalized motions from the complex amplitudes X of
 /// (alpha_deg, plunge_c, delta) at frequency omega (rad/s) and speed U (m/s), with exact rates

@@ -144,14 +144,8 @@ RunResult read_and_analyse(const Case& c, const CaseRun& run, const std::vector<
       if (!run.k || !(*run.k > 0))
         throw InputError(c.manifest_path, fmt::format("runs[{}].k", run.index),
                          "an oscillatory run needs a reduced frequency k > 0");
-      MotionKinematics kin = motion_kinematics(c, run.pitch_axis_c);
-      // A plain flap's generalized-motion run (motion D0 or D1, e.g. by transpiration) imposes
-      // one of the two flap motions alone: D0 = U delta, or D1 = b deltadot of the recorded delta.
-      // (A recorded flap rotation moves both in the fixed ratio ik, which cannot separate them.)
-      if (kin.motions.size() == 4 && (run.motion == MotionKind::D0 || run.motion == MotionKind::D1)) {
-        const std::size_t off = run.motion == MotionKind::D0 ? 3 : 2;
-        kin.position[off] = kin.rate[off] = {0, 0, 0};
-      }
+      // a plain flap's D0 or D1 run imposes that flap motion alone (imposed_flap_motions)
+      const MotionKinematics kin = motion_kinematics(c, run.pitch_axis_c, run.motion);
       rr.oscillatory = true;
       rr.U = run.mach * c.speed_of_sound_mps;
       const double omega = 2 * *run.k * rr.U / c.chord_m;

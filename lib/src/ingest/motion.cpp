@@ -48,7 +48,15 @@ std::vector<double> time_derivative(const std::vector<double>& t, const std::vec
 //   W1 = b alphadot:      rate (b rad/deg, 0, 0)
 //   D0 = U delta:         position (0, 0, s)       s = rad/deg (plain flap) or 1 (microflap: height/c)
 //   D1 = b deltadot:      rate (0, 0, b s)         (plain flap only)
-MotionKinematics motion_kinematics(const Case& c, double pitch_axis_c) {
+ImposedFlapMotions imposed_flap_motions(const Case& c, MotionKind run_motion) {
+  ImposedFlapMotions m;
+  if (c.control_surface != ControlSurfaceType::plain_flap) return m;
+  if (run_motion == MotionKind::D0) m.D1 = false;
+  if (run_motion == MotionKind::D1) m.D0 = false;
+  return m;
+}
+
+MotionKinematics motion_kinematics(const Case& c, double pitch_axis_c, MotionKind run_motion) {
   if (!(c.chord_m > 0) || !(c.speed_of_sound_mps > 0)) throw Error("case chord and speed of sound must be > 0");
   constexpr double kDegToRad = std::numbers::pi / 180.0;
   const double chord = c.chord_m, b = chord / 2;
@@ -67,6 +75,9 @@ MotionKinematics motion_kinematics(const Case& c, double pitch_axis_c) {
       k.position.push_back({0, 0, 0});
       k.rate.push_back({0, 0, b * s});
     }
+    const ImposedFlapMotions imposed = imposed_flap_motions(c, run_motion);
+    if (!imposed.D0) k.position[2] = k.rate[2] = {0, 0, 0};
+    if (flap && !imposed.D1) k.position[3] = k.rate[3] = {0, 0, 0};
   }
   return k;
 }

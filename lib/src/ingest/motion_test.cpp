@@ -178,3 +178,25 @@ TEST(IngestMotion, SectionKinematicsExactOnQuadratics) {
   const SectionKinematics micro = section_kinematics(th, make_case("microflap"), xa);
   EXPECT_NEAR(micro.delta[3], th.delta[3], kRoundoffTol);
 }
+
+// A plain flap's D0 or D1 run imposes that flap motion alone (imposed_flap_motions); a
+// microflap run and every other run move all the flap motions the surface has.
+TEST(IngestMotion, PlainFlapGeneralizedMotionRunsImposeOneFlapMotion) {
+  const Case flap = make_case("plain_flap"), micro = make_case("microflap");
+  const auto all = motion_kinematics(flap, 0.25);
+  ASSERT_EQ(all.motions.size(), 4u);
+  const auto d0 = motion_kinematics(flap, 0.25, MotionKind::D0);
+  const auto d1 = motion_kinematics(flap, 0.25, MotionKind::D1);
+  EXPECT_EQ(d0.position[2], all.position[2]);  // D0 = U delta kept
+  EXPECT_EQ(d0.rate[3], (std::array<double, 3>{0, 0, 0}));
+  EXPECT_EQ(d1.rate[3], all.rate[3]);  // D1 = b deltadot kept
+  EXPECT_EQ(d1.position[2], (std::array<double, 3>{0, 0, 0}));
+  for (std::size_t j = 0; j < 2; ++j) EXPECT_EQ(d0.rate[j], all.rate[j]) << "W" << j;  // W0, W1 untouched
+  for (MotionKind m : {MotionKind::flap, MotionKind::pitch, MotionKind::general}) {
+    const auto i = imposed_flap_motions(flap, m);
+    EXPECT_TRUE(i.D0 && i.D1) << name(m);
+  }
+  const auto i = imposed_flap_motions(micro, MotionKind::D0);
+  EXPECT_TRUE(i.D0 && i.D1);
+  EXPECT_EQ(motion_kinematics(micro, 0.25, MotionKind::D0).position[2], motion_kinematics(micro, 0.25).position[2]);
+}
