@@ -9,6 +9,7 @@
 
 #include "aerorom/case.hpp"
 #include "aerorom/model.hpp"
+#include "aerorom/options.hpp"
 #include "aerorom/progress.hpp"
 #include "aerorom/rom.hpp"
 #include "aerorom/types.hpp"
@@ -72,8 +73,11 @@ struct ValidateOptions {
   std::string gnuplot = "gnuplot";
   double warn_nrmse_pct = 5.0;  // status warning when any load's NRMSE exceeds this
   SectionRom::Options rom;      // runtime options (static form, out-of-grid policy, ...)
-  void validate() const;        // throws InputError naming the option
+  void validate() const;        // throws InputError naming the field (validate_options_table, then rom)
 };
+
+/// The options table of ValidateOptions (aerorom/options.hpp), its `rom` excepted.
+const OptionTable<ValidateOptions>& validate_options_table();
 
 struct RunReport {
   std::string file, motion;

@@ -44,6 +44,7 @@
 #include "aerorom/error.hpp"
 #include "aerorom/model.hpp"
 #include "aerorom/model_table.hpp"
+#include "aerorom/options.hpp"
 #include "aerorom/types.hpp"
 
 namespace aerorom {
@@ -98,7 +99,7 @@ class AEROROM_API SectionRom {
     // Schedule the coefficients at the effective angle W0/U instead of the pitch angle alpha
     // (default false: pitch angle, as R3.23).
     bool schedule_on_effective_alpha = false;
-    void validate() const;  // throws Error naming the bad setting
+    void validate() const;  // throws InputError naming the field (section_rom_options_table)
   };
 
   /// The table is shared (one per model, any number of sections). Checks that the statics hold
@@ -167,6 +168,9 @@ class AEROROM_API SectionRom {
   unsigned fs_flags_ = 0;
 };
 
+/// The options table of SectionRom::Options (aerorom/options.hpp), the enums static_form and out_of_grid excepted.
+AEROROM_API const OptionTable<SectionRom::Options>& section_rom_options_table();
+
 /// `aerorom eval`: ROM response to a recorded motion.
 struct EvalOptions {
   std::string model_path;   // aerorom-model/1 table
@@ -177,8 +181,11 @@ struct EvalOptions {
   // Pitch axis of the recorded alpha / plunge, fraction of chord from the leading edge.
   double pitch_axis_c = 0.25;
   SectionRom::Options rom;
-  void validate() const;  // throws Error naming the bad setting
+  void validate() const;  // throws InputError naming the field (eval_options_table, then the paths)
 };
+
+/// The options table of EvalOptions (aerorom/options.hpp): the paths, mach and pitch_axis_c.
+const OptionTable<EvalOptions>& eval_options_table();
 
 struct EvalSummary {
   Status status = Status::ok;

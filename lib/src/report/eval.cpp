@@ -11,19 +11,31 @@
 
 #include "aerorom/case.hpp"
 #include "aerorom/error.hpp"
+#include "aerorom/options.hpp"
 #include "aerorom/rom.hpp"
 #include "aerorom/safety.hpp"
 #include "aerorom/timehistory.hpp"
 
 namespace aerorom {
 
+const OptionTable<EvalOptions>& eval_options_table() {
+  static const OptionTable<EvalOptions> table{
+      {"model_path", "Model table (aerorom-model/1 .h5)", &EvalOptions::model_path},
+      {"motion_path", "Motion CSV: time_s, alpha_deg, plunge_c, [flap_deg | microflap_c], [mach]",
+       &EvalOptions::motion_path},
+      {"output_path", "Loads CSV to write: time_s, cl, cm, cd[, chm], out_of_grid", &EvalOptions::output_path},
+      {"mach", "Mach number for a motion file without a mach column (0: the column is required)", &EvalOptions::mach,
+       OptionRange{0, 1, false, true}},
+      {"pitch_axis_c", "Pitch axis of the recorded motion, x/c from the leading edge", &EvalOptions::pitch_axis_c},
+  };
+  return table;
+}
+
 void EvalOptions::validate() const {
-  if (model_path.empty()) throw Error("eval options: model_path: no model file given");
-  if (motion_path.empty()) throw Error("eval options: motion_path: no motion file given");
-  if (output_path.empty()) throw Error("eval options: output_path: no output file given");
-  if (!(mach >= 0 && mach < 1))
-    throw Error(fmt::format("eval options: mach {} must be in (0, 1), or 0 for the motion file's mach column", mach));
-  if (!std::isfinite(pitch_axis_c)) throw Error("eval options: pitch_axis_c must be finite");
+  validate_options(eval_options_table(), *this, "eval options");
+  for (const auto& [field, path] : {std::pair{"model_path", &model_path}, std::pair{"motion_path", &motion_path},
+                                    std::pair{"output_path", &output_path}})
+    if (path->empty()) throw InputError("", "eval options", fmt::format("{}: no file given", field));
   rom.validate();
 }
 

@@ -76,14 +76,31 @@ std::optional<std::size_t> find_node(const std::vector<double>& axis, double v) 
 
 }  // namespace
 
+const OptionTable<ValidateOptions>& validate_options_table() {
+  using O = ValidateOptions;
+  using R = OptionRange;
+  static const OptionTable<O> table{
+      {"output_dir", "Report directory (created if missing): metrics.json, index.html, runs.html, plots/, data/",
+       &O::output_dir},
+      {"cycles", "Compare over the last N whole cycles of each oscillatory run", &O::cycles, R::at_least(1)},
+      {"skip_fraction", "Runs without a frequency: the leading fraction of the record skipped (ROM start-up)",
+       &O::skip_fraction, R{0, 1, false, true}},
+      {"bode_points", "Grid points with Bode plots (the worst-fitted first)", &O::bode_points, R::at_least(0)},
+      {"bode_samples", "Reduced frequencies per Bode curve (log-spaced over the data band)", &O::bode_samples,
+       R::at_least(10)},
+      {"plots", "Draw the plots (false: metrics.json and the HTML pages only, no gnuplot needed)", &O::plots},
+      {"plot_runs", "Runs with time-history and loop plots, the largest NRMSE first (-1: every run)", &O::plot_runs,
+       R::at_least(-1)},
+      {"svg", "Every plot as SVG instead of PNG", &O::svg},
+      {"gnuplot", "gnuplot executable (a name on PATH or a path)", &O::gnuplot},
+      {"warn_nrmse_pct", "Warning status when a load's NRMSE exceeds this (percent)", &O::warn_nrmse_pct, R::above(0)},
+  };
+  return table;
+}
+
 void ValidateOptions::validate() const {
-  if (output_dir.empty()) throw InputError("options", "-o", "an output directory is required");
-  if (cycles < 1) throw InputError("options", "--cycles", "must be >= 1");
-  if (!(skip_fraction >= 0 && skip_fraction < 1)) throw InputError("options", "--skip-fraction", "must be in [0, 1)");
-  if (bode_points < 0) throw InputError("options", "--bode-points", "must be >= 0");
-  if (bode_samples < 10) throw InputError("options", "--bode-samples", "must be >= 10");
-  if (plot_runs < -1) throw InputError("options", "--plot-runs", "must be >= 0, or -1 for every run");
-  if (!(warn_nrmse_pct > 0)) throw InputError("options", "--warn-nrmse", "must be > 0 (percent)");
+  validate_options(validate_options_table(), *this, "validate options");
+  if (output_dir.empty()) throw InputError("", "validate options", "output_dir: no report directory given");
   rom.validate();
 }
 

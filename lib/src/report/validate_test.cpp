@@ -8,7 +8,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -422,15 +426,85 @@ TEST(ReportValidate, ChordMismatchIsSaid) {
 }
 
 TEST(ReportValidate, OptionsValidated) {
-  ValidateOptions o;
-  o.cycles = 0;
-  EXPECT_THROW(o.validate(), InputError);
-  o = {};
-  o.output_dir.clear();
-  EXPECT_THROW(o.validate(), InputError);
-  o = {};
-  o.plot_runs = -2;
-  EXPECT_THROW(o.validate(), InputError);
+  const auto message = [](const ValidateOptions& o) {
+    try {
+      o.validate();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(ValidateOptions{}), "");
+  // every field named by the library, never a command-line flag
+  const double nan = std::nan("");
+  const std::vector<std::pair<std::string, std::function<void(ValidateOptions&)>>> bad{
+      {"cycles = 0; expected >= 1", [](ValidateOptions& o) { o.cycles = 0; }},
+      {"skip_fraction = 1; expected [0, 1)", [](ValidateOptions& o) { o.skip_fraction = 1; }},
+      {"skip_fraction = -0.1", [](ValidateOptions& o) { o.skip_fraction = -0.1; }},
+      {"skip_fraction = nan", [&](ValidateOptions& o) { o.skip_fraction = nan; }},
+      {"bode_points = -1", [](ValidateOptions& o) { o.bode_points = -1; }},
+      {"bode_samples = 9", [](ValidateOptions& o) { o.bode_samples = 9; }},
+      {"plot_runs = -2", [](ValidateOptions& o) { o.plot_runs = -2; }},
+      {"warn_nrmse_pct = 0; expected > 0", [](ValidateOptions& o) { o.warn_nrmse_pct = 0; }},
+      {"warn_nrmse_pct = nan", [&](ValidateOptions& o) { o.warn_nrmse_pct = nan; }},
+      {"output_dir: no report directory", [](ValidateOptions& o) { o.output_dir.clear(); }},
+      {"SectionRom options: semichord_m = nan", [&](ValidateOptions& o) { o.rom.semichord_m = nan; }}};
+  for (const auto& [fragment, change] : bad) {
+    ValidateOptions o;
+    change(o);
+    const std::string m = message(o);
+    EXPECT_NE(m.find(fragment.rfind("SectionRom", 0) == 0 ? "SectionRom options" : "validate options"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find(fragment), std::string::npos) << fragment << ": " << m;
+    EXPECT_EQ(m.find("--"), std::string::npos) << m;
+  }
+  ValidateOptions edge;  // the ends of the ranges are valid
+  edge.cycles = 1, edge.skip_fraction = 0, edge.bode_points = 0, edge.bode_samples = 10, edge.plot_runs = -1;
+  EXPECT_EQ(message(edge), "");
+  const auto* c = find_option(validate_options_table(), "cycles");
+  ASSERT_NE(c, nullptr);
+  EXPECT_NE(help_text(*c).find("(default 2; >= 1)"), std::string::npos) << help_text(*c);
+}
+
+// The options table drives EvalOptions::validate: mach and pitch_axis_c range-checked by name,
+// NaN included; the paths must be given.
+TEST(EvalOptionsTable, ValidatesByName) {
+  const auto message = [](const EvalOptions& o) {
+    try {
+      o.validate();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EvalOptions good;
+  good.model_path = "m.h5", good.motion_path = "motion.csv", good.output_path = "loads.csv";
+  EXPECT_EQ(message(good), "");
+  good.mach = 0.5, good.pitch_axis_c = -2;
+  EXPECT_EQ(message(good), "");
+  const double nan = std::nan("");
+  const std::vector<std::pair<std::string, std::function<void(EvalOptions&)>>> bad{
+      {"mach = -0.1; expected [0, 1)", [](EvalOptions& o) { o.mach = -0.1; }},
+      {"mach = 1", [](EvalOptions& o) { o.mach = 1; }},
+      {"mach = nan", [&](EvalOptions& o) { o.mach = nan; }},
+      {"pitch_axis_c = nan", [&](EvalOptions& o) { o.pitch_axis_c = nan; }},
+      {"model_path: no file given", [](EvalOptions& o) { o.model_path.clear(); }},
+      {"motion_path: no file given", [](EvalOptions& o) { o.motion_path.clear(); }},
+      {"output_path: no file given", [](EvalOptions& o) { o.output_path.clear(); }},
+      {"SectionRom options: speed_of_sound_mps = -1", [](EvalOptions& o) { o.rom.speed_of_sound_mps = -1; }}};
+  for (const auto& [fragment, change] : bad) {
+    EvalOptions o = good;
+    change(o);
+    const std::string m = message(o);
+    EXPECT_NE(m.find(fragment), std::string::npos) << fragment << ": " << m;
+    if (fragment.rfind("SectionRom", 0) != 0) {
+      EXPECT_EQ(m.rfind("eval options: ", 0), 0u) << m;
+    }
+  }
+  const auto* m = find_option(eval_options_table(), "mach");
+  ASSERT_NE(m, nullptr);
+  EXPECT_NE(help_text(*m).find("(default 0; [0, 1))"), std::string::npos) << help_text(*m);
 }
 
 }  // namespace

@@ -19,13 +19,20 @@ constexpr double kSmallZ = 1e-8;
 
 }  // namespace
 
+const OptionTable<SectionRom::Options>& section_rom_options_table() {
+  using O = SectionRom::Options;
+  static const OptionTable<O> table{
+      {"semichord_m", "Semichord b in m (0: half the model's chord_m)", &O::semichord_m, OptionRange::at_least(0)},
+      {"speed_of_sound_mps", "Speed of sound in m/s, Mach = U / a (0: the model's speed_of_sound_mps)",
+       &O::speed_of_sound_mps, OptionRange::at_least(0)},
+      {"schedule_on_effective_alpha", "Schedule the coefficients at the effective angle W0/U, not the pitch angle",
+       &O::schedule_on_effective_alpha},
+  };
+  return table;
+}
+
 void SectionRom::Options::validate() const {
-  if (!(semichord_m >= 0) || !std::isfinite(semichord_m))
-    throw Error(
-        fmt::format("SectionRom option semichord_m = {}: must be >= 0 (0 = from the model's chord)", semichord_m));
-  if (!(speed_of_sound_mps >= 0) || !std::isfinite(speed_of_sound_mps))
-    throw Error(fmt::format("SectionRom option speed_of_sound_mps = {}: must be >= 0 (0 = from the model)",
-                            speed_of_sound_mps));
+  validate_options(section_rom_options_table(), *this, "SectionRom options");
 }
 
 SectionRom::SectionRom(std::shared_ptr<const ModelTable> model) : SectionRom(std::move(model), Options{}) {}

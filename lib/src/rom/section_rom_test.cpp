@@ -8,8 +8,12 @@
 #include <cmath>
 #include <complex>
 #include <cstdlib>
+#include <functional>
+#include <limits>
 #include <new>
 #include <numbers>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "aerorom/theory.hpp"
@@ -596,5 +600,51 @@ TEST(RomSection, ModelValidationNamesTheProblem) {
   EXPECT_NO_THROW((SectionRom{model, o}));
 }
 
+}  // namespace
+}  // namespace aerorom
+
+namespace aerorom {
+namespace {
+// The options table drives SectionRom::Options::validate: each numeric setting is range-checked
+// with its field named (NaN and Inf too); the 0 sentinels ("from the model") are valid.
+TEST(SectionRomOptionsTable, ValidatesByName) {
+  const auto message = [](const SectionRom::Options& o) {
+    try {
+      o.validate();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(SectionRom::Options{}), "");
+  SectionRom::Options set;
+  set.semichord_m = 0.3;
+  set.speed_of_sound_mps = 340;
+  set.schedule_on_effective_alpha = true;
+  EXPECT_EQ(message(set), "");
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::pair<std::string, std::function<void(SectionRom::Options&)>>> bad{
+      {"semichord_m = -0.1; expected >= 0", [](SectionRom::Options& o) { o.semichord_m = -0.1; }},
+      {"semichord_m = nan", [&](SectionRom::Options& o) { o.semichord_m = nan; }},
+      {"speed_of_sound_mps = -340", [](SectionRom::Options& o) { o.speed_of_sound_mps = -340; }},
+      {"speed_of_sound_mps = inf", [&](SectionRom::Options& o) { o.speed_of_sound_mps = inf; }}};
+  for (const auto& [fragment, change] : bad) {
+    SectionRom::Options o;
+    change(o);
+    const std::string m = message(o);
+    EXPECT_EQ(m.rfind("SectionRom options: ", 0), 0u) << m;
+    EXPECT_NE(m.find(fragment), std::string::npos) << fragment << ": " << m;
+  }
+  // the runtime refuses them when a section is built, before any model lookup
+  SectionRom::Options o;
+  o.semichord_m = nan;
+  EXPECT_THROW((SectionRom{std::make_shared<const ModelTable>(romtest::synthetic_model()), o}), InputError);
+  const auto* b = find_option(section_rom_options_table(), "semichord_m");
+  ASSERT_NE(b, nullptr);
+  const std::string help = help_text(*b);
+  EXPECT_NE(help.find("chord_m"), std::string::npos) << help;
+  EXPECT_NE(help.find("(default 0; >= 0)"), std::string::npos) << help;
+  EXPECT_EQ(section_rom_options_table().size(), 3u);
+}
 }  // namespace
 }  // namespace aerorom
