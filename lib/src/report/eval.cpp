@@ -26,7 +26,8 @@ const OptionTable<EvalOptions>& eval_options_table() {
       {"output_path", "Loads CSV to write: time_s, cl, cm, cd[, chm], out_of_grid", &EvalOptions::output_path},
       {"mach", "Mach number for a motion file without a mach column (0: the column is required)", &EvalOptions::mach,
        OptionRange{0, 1, false, true}},
-      {"pitch_axis_c", "Pitch axis of the recorded motion, x/c from the leading edge", &EvalOptions::pitch_axis_c},
+      {"pitch_axis_c", "Pitch axis of the recorded motion, x/c from the leading edge (as a manifest's)",
+       &EvalOptions::pitch_axis_c, OptionRange::closed(-2, 3)},
   };
   return table;
 }

@@ -82,18 +82,19 @@ const OptionTable<ValidateOptions>& validate_options_table() {
   static const OptionTable<O> table{
       {"output_dir", "Report directory (created if missing): metrics.json, index.html, runs.html, plots/, data/",
        &O::output_dir},
-      {"cycles", "Compare over the last N whole cycles of each oscillatory run", &O::cycles, R::at_least(1)},
+      {"cycles", "Compare over the last N whole cycles of each oscillatory run", &O::cycles, R::closed(1, 1000)},
       {"skip_fraction", "Runs without a frequency: the leading fraction of the record skipped (ROM start-up)",
        &O::skip_fraction, R{0, 1, false, true}},
-      {"bode_points", "Grid points with Bode plots (the worst-fitted first)", &O::bode_points, R::at_least(0)},
+      {"bode_points", "Grid points with Bode plots (the worst-fitted first)", &O::bode_points, R::closed(0, 100)},
       {"bode_samples", "Reduced frequencies per Bode curve (log-spaced over the data band)", &O::bode_samples,
-       R::at_least(10)},
+       R::closed(10, 100000)},
       {"plots", "Draw the plots (false: metrics.json and the HTML pages only, no gnuplot needed)", &O::plots},
       {"plot_runs", "Runs with time-history and loop plots, the largest NRMSE first (-1: every run)", &O::plot_runs,
-       R::at_least(-1)},
+       R::closed(-1, 100000)},
       {"svg", "Every plot as SVG instead of PNG", &O::svg},
       {"gnuplot", "gnuplot executable (a name on PATH or a path)", &O::gnuplot},
-      {"warn_nrmse_pct", "Warning status when a load's NRMSE exceeds this (percent)", &O::warn_nrmse_pct, R::above(0)},
+      {"warn_nrmse_pct", "Warning status when a load's NRMSE exceeds this (percent)", &O::warn_nrmse_pct,
+       R{0, 1000, true, false}},
   };
   return table;
 }
@@ -101,6 +102,8 @@ const OptionTable<ValidateOptions>& validate_options_table() {
 void ValidateOptions::validate() const {
   validate_options(validate_options_table(), *this, "validate options");
   if (output_dir.empty()) throw InputError("", "validate options", "output_dir: no report directory given");
+  if (plots && gnuplot.empty())
+    throw InputError("", "validate options", "gnuplot: no executable given (plots need gnuplot)");
   rom.validate();
 }
 

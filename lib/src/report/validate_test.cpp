@@ -435,19 +435,25 @@ TEST(ReportValidate, OptionsValidated) {
     return std::string();
   };
   EXPECT_EQ(message(ValidateOptions{}), "");
-  // every field named by the library, never a command-line flag
+  // every field named by the library, never a command-line flag; upper bounds against typos
   const double nan = std::nan("");
   const std::vector<std::pair<std::string, std::function<void(ValidateOptions&)>>> bad{
-      {"cycles = 0; expected >= 1", [](ValidateOptions& o) { o.cycles = 0; }},
+      {"cycles = 0; expected [1, 1000]", [](ValidateOptions& o) { o.cycles = 0; }},
+      {"cycles = 1000000000", [](ValidateOptions& o) { o.cycles = 1000000000; }},
       {"skip_fraction = 1; expected [0, 1)", [](ValidateOptions& o) { o.skip_fraction = 1; }},
       {"skip_fraction = -0.1", [](ValidateOptions& o) { o.skip_fraction = -0.1; }},
       {"skip_fraction = nan", [&](ValidateOptions& o) { o.skip_fraction = nan; }},
       {"bode_points = -1", [](ValidateOptions& o) { o.bode_points = -1; }},
+      {"bode_points = 101", [](ValidateOptions& o) { o.bode_points = 101; }},
       {"bode_samples = 9", [](ValidateOptions& o) { o.bode_samples = 9; }},
+      {"bode_samples = 1000000000", [](ValidateOptions& o) { o.bode_samples = 1000000000; }},
       {"plot_runs = -2", [](ValidateOptions& o) { o.plot_runs = -2; }},
-      {"warn_nrmse_pct = 0; expected > 0", [](ValidateOptions& o) { o.warn_nrmse_pct = 0; }},
+      {"plot_runs = 100001", [](ValidateOptions& o) { o.plot_runs = 100001; }},
+      {"warn_nrmse_pct = 0; expected (0, 1000]", [](ValidateOptions& o) { o.warn_nrmse_pct = 0; }},
+      {"warn_nrmse_pct = 1001", [](ValidateOptions& o) { o.warn_nrmse_pct = 1001; }},
       {"warn_nrmse_pct = nan", [&](ValidateOptions& o) { o.warn_nrmse_pct = nan; }},
       {"output_dir: no report directory", [](ValidateOptions& o) { o.output_dir.clear(); }},
+      {"gnuplot: no executable", [](ValidateOptions& o) { o.gnuplot.clear(); }},
       {"SectionRom options: semichord_m = nan", [&](ValidateOptions& o) { o.rom.semichord_m = nan; }}};
   for (const auto& [fragment, change] : bad) {
     ValidateOptions o;
@@ -460,11 +466,12 @@ TEST(ReportValidate, OptionsValidated) {
     EXPECT_EQ(m.find("--"), std::string::npos) << m;
   }
   ValidateOptions edge;  // the ends of the ranges are valid
-  edge.cycles = 1, edge.skip_fraction = 0, edge.bode_points = 0, edge.bode_samples = 10, edge.plot_runs = -1;
+  edge.cycles = 1000, edge.skip_fraction = 0, edge.bode_points = 100, edge.bode_samples = 100000;
+  edge.plot_runs = -1, edge.warn_nrmse_pct = 1000, edge.plots = false, edge.gnuplot.clear();  // no plots: no gnuplot
   EXPECT_EQ(message(edge), "");
   const auto* c = find_option(validate_options_table(), "cycles");
   ASSERT_NE(c, nullptr);
-  EXPECT_NE(help_text(*c).find("(default 2; >= 1)"), std::string::npos) << help_text(*c);
+  EXPECT_NE(help_text(*c).find("(default 2; [1, 1000])"), std::string::npos) << help_text(*c);
 }
 
 // The options table drives EvalOptions::validate: mach and pitch_axis_c range-checked by name,
@@ -488,6 +495,7 @@ TEST(EvalOptionsTable, ValidatesByName) {
       {"mach = -0.1; expected [0, 1)", [](EvalOptions& o) { o.mach = -0.1; }},
       {"mach = 1", [](EvalOptions& o) { o.mach = 1; }},
       {"mach = nan", [&](EvalOptions& o) { o.mach = nan; }},
+      {"pitch_axis_c = 3.5; expected [-2, 3]", [](EvalOptions& o) { o.pitch_axis_c = 3.5; }},
       {"pitch_axis_c = nan", [&](EvalOptions& o) { o.pitch_axis_c = nan; }},
       {"model_path: no file given", [](EvalOptions& o) { o.model_path.clear(); }},
       {"motion_path: no file given", [](EvalOptions& o) { o.motion_path.clear(); }},
@@ -502,6 +510,9 @@ TEST(EvalOptionsTable, ValidatesByName) {
       EXPECT_EQ(m.rfind("eval options: ", 0), 0u) << m;
     }
   }
+  const auto* p = find_option(eval_options_table(), "pitch_axis_c");
+  ASSERT_NE(p, nullptr);
+  EXPECT_NE(help_text(*p).find("(default 0.25; [-2, 3])"), std::string::npos) << help_text(*p);
   const auto* m = find_option(eval_options_table(), "mach");
   ASSERT_NE(m, nullptr);
   EXPECT_NE(help_text(*m).find("(default 0; [0, 1))"), std::string::npos) << help_text(*m);
