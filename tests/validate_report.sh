@@ -48,6 +48,9 @@ for p in j["plots"]:
 for r in j["runs"]:
     for load in ("cl", "cm", "cd"):
         assert "quasi_steady" in r["loads"][load], (r["file"], load)
+o = j["options"]  # the options the report was made with
+assert o["cycles"] == 2 and o["plots"] is True and o["output_dir"] == "report", o
+assert o["rom"]["static_form"] == "nonlinear" and o["rom"]["out_of_grid"] == "clamp", o
 print("worst oscillatory cl/cm NRMSE %.3f %% over %d runs" % (worst, len(j["runs"])))
 PY
 

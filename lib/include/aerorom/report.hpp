@@ -74,6 +74,7 @@ struct ValidateOptions {
   double warn_nrmse_pct = 5.0;  // status warning when any load's NRMSE exceeds this
   SectionRom::Options rom;      // runtime options (static form, out-of-grid policy, ...)
   void validate() const;        // throws InputError naming the field (validate_options_table, then rom)
+  std::string json() const;     // compact JSON text: the table's options and "rom" (metrics.json "options")
 };
 
 /// The options table of ValidateOptions (aerorom/options.hpp), its `rom` excepted.
@@ -109,6 +110,7 @@ struct ValidateReport {
   std::size_t rom_loses = 0;               // run loads where the ROM is worse than the quasi-steady baseline
   std::vector<std::string> warnings;       // each reason for a warning status, one sentence each
   std::optional<SigmaErrorMap> fit_sigma;  // the model's fit error in data sigmas (stored spectra)
+  ValidateOptions options;                 // the options it was made with
   std::string json() const;                // compact JSON text: the content of metrics.json
 };
 

@@ -43,6 +43,7 @@
 #include "aerorom/safety.hpp"
 #include "aerorom/safety.hpp"
 #include "aerorom/timehistory.hpp"
+#include "core/options_json.hpp"
 #include "report/html.hpp"
 
 namespace aerorom {
@@ -105,6 +106,15 @@ void ValidateOptions::validate() const {
   if (plots && gnuplot.empty())
     throw InputError("", "validate options", "gnuplot: no executable given (plots need gnuplot)");
   rom.validate();
+}
+
+std::string ValidateOptions::json() const {
+  nlohmann::json j = options_json(validate_options_table(), *this);
+  nlohmann::json r = options_json(section_rom_options_table(), rom);
+  r["static_form"] = rom.static_form == StaticForm::linear ? "linear" : "nonlinear";
+  r["out_of_grid"] = rom.out_of_grid == OutOfGrid::error ? "error" : "clamp";
+  j["rom"] = r;
+  return j.dump();
 }
 
 bool RunReport::rom_loses(std::size_t i) const {
@@ -171,6 +181,7 @@ std::string ValidateReport::json() const {
       {"format", "aerorom-validate/1"},
       {"status", std::string(name(status))},
       {"message", message},
+      {"options", nlohmann::json::parse(options.json())},
       {"warnings", warnings},
       {"output_dir", output_dir},
       {"runs", runs_j},
@@ -1043,6 +1054,7 @@ ValidateReport validate(const ModelData& model, const Case& c, const ValidateOpt
   auto rm = std::make_shared<const ModelTable>(model, o.rom.out_of_grid);
   ValidateReport rep;
   rep.output_dir = o.output_dir;
+  rep.options = o;
   rep.fit_sigma = sigma_error_map(model);
   PlotScript ps;
   ps.svg = o.svg;

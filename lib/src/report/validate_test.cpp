@@ -257,6 +257,10 @@ TEST(ReportValidate, RomMatchesExactResponseAndWritesReport) {
   for (const char* key : {"mean_error", "amplitude_error_pct", "phase_error_deg", "nrmse_pct", "max_error"})
     EXPECT_TRUE(j["runs"][0]["loads"]["cl"].contains(key)) << key;
   EXPECT_EQ(j["runs"][1]["motion"], "general");
+  // the options the report was made with
+  EXPECT_EQ(j["options"]["bode_points"], 2);
+  EXPECT_EQ(j["options"]["cycles"], o.cycles);
+  EXPECT_EQ(j["options"]["rom"]["static_form"], "linear");
   EXPECT_FALSE(r.plots.empty());
   for (const auto& p : r.plots) {
     EXPECT_GT(fs::file_size(dir / "report" / (p + ".png")), 1000u) << p;
@@ -472,6 +476,22 @@ TEST(ReportValidate, OptionsValidated) {
   const auto* c = find_option(validate_options_table(), "cycles");
   ASSERT_NE(c, nullptr);
   EXPECT_NE(help_text(*c).find("(default 2; [1, 1000])"), std::string::npos) << help_text(*c);
+}
+
+// ValidateOptions::json (metrics.json "options"): every table entry and the runtime options.
+TEST(ReportValidate, OptionsJson) {
+  ValidateOptions o;
+  o.cycles = 3;
+  o.rom.static_form = StaticForm::linear;
+  const auto j = nlohmann::json::parse(o.json());
+  for (const auto& opt : validate_options_table()) EXPECT_TRUE(j.contains(std::string(opt.name))) << opt.name;
+  EXPECT_EQ(j.size(), validate_options_table().size() + 1);
+  EXPECT_EQ(j["cycles"], 3);
+  EXPECT_EQ(j["warn_nrmse_pct"], 5.0);
+  EXPECT_EQ(j["rom"]["static_form"], "linear");
+  EXPECT_EQ(j["rom"]["out_of_grid"], "clamp");
+  EXPECT_EQ(j["rom"]["semichord_m"], 0.0);
+  EXPECT_EQ(j["rom"].size(), section_rom_options_table().size() + 2);
 }
 
 // The options table drives EvalOptions::validate: mach and pitch_axis_c range-checked by name,
