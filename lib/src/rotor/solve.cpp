@@ -8,32 +8,46 @@
 
 #include "aerorom/model_table.hpp"
 #include "aerorom/rotor.hpp"
+#include "core/options_json.hpp"
 #include "rotor/trim.hpp"
 
 namespace aerorom {
 
+const OptionTable<RotorOptions>& rotor_options_table() {
+  using R = OptionRange;
+  static const OptionTable<RotorOptions> table{
+      {"mu", "Advance ratio", &RotorOptions::mu, R::closed(0, 0.5)},
+      {"shaft_angle_deg", "Wind-tunnel trim: shaft angle, deg (forward tilt +)", &RotorOptions::shaft_angle_deg,
+       R::closed(-20, 20)},
+      {"CT", "Wind-tunnel trim: target C_T (unset: automatic, the config's C_W)", &RotorOptions::CT, R::open(0, 0.05)},
+      {"steps_per_rev", "RK4 time steps per revolution, a multiple of the blade count", &RotorOptions::steps_per_rev,
+       R::closed(360, 720)},
+      {"periodicity", "Required revolution-to-revolution change of the blade states", &RotorOptions::periodicity,
+       R::open(0, 1)},
+      {"max_revolutions", "Revolutions per periodic solve at most", &RotorOptions::max_revolutions, R::at_least(2)},
+      {"trim_tolerance", "Trim converged when max |residual| / C_W is at most this", &RotorOptions::trim_tolerance,
+       R::above(0)},
+      {"max_trim_iterations", "Trim iterations at most", &RotorOptions::max_trim_iterations, R::at_least(1)},
+      {"relaxation", "Trim step relaxation factor (Newton / Broyden)", &RotorOptions::relaxation, R{0, 1, true, false}},
+      {"jacobian_refresh", "Broyden iterations before a fresh finite-difference Jacobian",
+       &RotorOptions::jacobian_refresh, R::at_least(1)},
+      {"threads", "Finite-difference Jacobian columns run at once (0 = hardware concurrency)", &RotorOptions::threads,
+       R::closed(0, 64)},
+  };
+  return table;
+}
+
 void RotorOptions::validate(int blades) const {
-  if (!(mu >= 0 && mu <= 0.5)) throw Error(fmt::format("rotor options: mu must be in [0, 0.5] (got {})", mu));
-  if (!(std::abs(shaft_angle_deg) <= 20))
-    throw Error(fmt::format("rotor options: shaft_angle_deg must be in [-20, 20] (got {})", shaft_angle_deg));
-  if (!(CT >= 0 && CT < 0.05)) throw Error(fmt::format("rotor options: CT must be in [0, 0.05) (got {})", CT));
-  if (steps_per_rev < 360 || steps_per_rev > 720 || steps_per_rev % blades != 0)
-    throw Error(fmt::format("rotor options: steps_per_rev must be in [360, 720] and a multiple of {} (got {})", blades,
-                            steps_per_rev));
-  if (!(periodicity > 0 && periodicity < 1)) throw Error("rotor options: periodicity must be in (0, 1)");
-  if (max_revolutions < 2) throw Error("rotor options: max_revolutions must be >= 2");
-  if (!(trim_tolerance > 0)) throw Error("rotor options: trim_tolerance must be > 0");
-  if (max_trim_iterations < 1) throw Error("rotor options: max_trim_iterations must be >= 1");
-  if (!(relaxation > 0 && relaxation <= 1)) throw Error("rotor options: relaxation must be in (0, 1]");
-  if (jacobian_refresh < 1) throw Error("rotor options: jacobian_refresh must be >= 1");
-  if (threads < 0 || threads > 64)
-    throw Error(fmt::format("rotor options: threads must be in [0, 64] (got {})", threads));
+  validate_options(rotor_options_table(), *this, "rotor options");
+  if (blades < 1 || steps_per_rev % blades != 0)
+    throw InputError("", "rotor options",
+                     fmt::format("steps_per_rev = {}; expected a multiple of the {} blades", steps_per_rev, blades));
 }
 
 namespace {
 TrimState initial_trim(const RotorConfig& c, const RotorOptions& o) {
   TrimState t;
-  const double mu = o.mu, W = o.trim == TrimMode::windtunnel && o.CT > 0 ? o.CT : c.CW;
+  const double mu = o.mu, W = o.trim == TrimMode::windtunnel ? o.CT_target(c.CW) : c.CW;
   t.alpha_shaft = o.trim == TrimMode::windtunnel ? o.shaft_angle_deg * std::numbers::pi / 180
                                                  : 0.5 * c.f_cdf * mu * mu / (std::numbers::pi * c.CW);
   t.lambda_i = momentum_inflow(W, mu, mu * std::tan(t.alpha_shaft));
@@ -245,7 +259,8 @@ std::string RotorSolution::json() const {
   const auto& hub_4p = v.hub;
   nlohmann::json j;
   j["modes"] = {{"flap", modes.flap}, {"lag", modes.lag}, {"torsion", modes.torsion}, {"units", "/rev"}};
-  j["trim"] = {{"mode", options.trim == TrimMode::propulsive ? "propulsive" : "windtunnel"},
+  const bool windtunnel = options.trim == TrimMode::windtunnel;
+  j["trim"] = {{"mode", windtunnel ? "windtunnel" : "propulsive"},
                {"mu", options.mu},
                {"alpha_shaft_deg", trim.alpha_shaft * deg},
                {"theta0_deg", trim.theta0 * deg},
@@ -260,6 +275,8 @@ std::string RotorSolution::json() const {
                {"jacobians", v.jacobians},
                {"converged", v.converged},
                {"CT", CT},
+               {"CT_target_requested", options.CT ? nlohmann::json(*options.CT) : nlohmann::json("automatic")},
+               {"CT_target", windtunnel ? nlohmann::json(options.CT_target(config.CW)) : nlohmann::json(nullptr)},
                {"CH", CH},
                {"CY", CY},
                {"CQ", CQ}};
@@ -292,6 +309,9 @@ std::string RotorSolution::json() const {
   }
   j["out_of_grid"] = {{"per_station", og}, {"total", total}, {"samples_per_station", psi.size()}};
   j["air_density_kg_m3"] = rho * config.blade_mass_kg / std::pow(config.radius_m, 3);
+  j["options"] = options_json(rotor_options_table(), options);  // CT null: automatic
+  j["options"]["trim"] = windtunnel ? "windtunnel" : "propulsive";
+  j["options"]["inflow"] = options.inflow == InflowModel::uniform ? "uniform" : "drees";
   return j.dump();
 }
 
