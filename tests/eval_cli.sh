@@ -80,6 +80,19 @@ for c in "nocol.csv:missing column 'alpha_deg'" "nonnum.csv:line 3, column alpha
   grep -qF "$msg" err.txt || { echo "$f: expected '$msg'"; cat err.txt; exit 1; }
   [[ ! -e out.csv && ! -e out.csv.tmp ]]
 done
+# options out of their table's range: exit 1, the message names the flag and the range, nothing written
+for c in "--pitch-axis 5:[-2, 3]" "--pitch-axis nan:--pitch-axis = nan" "--mach 1.5:[0.01, 0.99]" "--mach 0:--mach = 0"; do
+  args=${c%%:*}; msg=${c#*:}
+  set +e; "$AEROROM" eval model.h5 --motion steady_nomach.csv -o out.csv $args 2> err.txt; rc=$?; set -e
+  [[ $rc == 1 ]] || { echo "$args: exit $rc, expected 1"; cat err.txt; exit 1; }
+  grep -qF -- "${args%% *}" err.txt || { echo "$args: message does not name the flag"; cat err.txt; exit 1; }
+  grep -qF -- "$msg" err.txt || { echo "$args: expected '$msg'"; cat err.txt; exit 1; }
+  [[ ! -e out.csv ]]
+done
+# the help comes from the same table: default and range
+"$AEROROM" eval --help > help.txt
+grep -F -- "--pitch-axis" help.txt | grep -qF "(default 0.25; [-2, 3])" || { cat help.txt; exit 1; }
+grep -F -- "--mach" help.txt | grep -qF "(default unset; [0.01, 0.99])" || { cat help.txt; exit 1; }
 if "$AEROROM" eval missing.h5 --motion motion.csv -o out.csv 2> err.txt; then echo "missing model accepted"; exit 1; fi
 grep -q "missing.h5" err.txt; [[ ! -e out.csv ]]
 echo "eval CLI checks passed"

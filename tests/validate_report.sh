@@ -17,6 +17,22 @@ grep -q "apt-get install gnuplot-nox" e.err || { cat e.err; fail "missing-gnuplo
 [ ! -e r0 ] || fail "report directory left behind after an error"
 if ls -a | grep -q '\.partial-'; then fail "temporary report directory left behind after an error"; fi
 
+# options out of their table's range: exit 1 before any work, the message names the flag and the
+# range, no report written; the help shows the same table's defaults and ranges.
+for c in "--cycles 0:[1, 1000]" "--cycles 1000000000:[1, 1000]" "--bode-samples 1000000000:[10, 100000]" \
+         "--bode-points 101:[0, 100]" "--plot-runs -2:[-1, 100000]" "--warn-nrmse nan:--warn-nrmse = nan" \
+         "--skip-fraction 1:[0, 1)"; do
+  args=${c%%:*}; msg=${c#*:}
+  set +e; "$AEROROM" validate model.h5 case.json -o r1 --no-plots $args > e.out 2> e.err; rc=$?; set -e
+  [ "$rc" = 1 ] || { cat e.err; fail "$args: exit $rc, expected 1"; }
+  grep -qF -- "command line: ${args%% *} = " e.err || { cat e.err; fail "$args: message does not name the flag"; }
+  grep -qF -- "$msg" e.err || { cat e.err; fail "$args: expected '$msg'"; }
+  [ ! -e r1 ] || fail "$args: report written"
+done
+"$AEROROM" validate --help > help.txt
+grep -F -- "--cycles" help.txt | grep -qF "(default 2; [1, 1000])" || { cat help.txt; fail "--cycles help"; }
+grep -F -- "--bode-samples" help.txt | grep -qF "(default 200; [10, 100000])" || { cat help.txt; fail "--bode-samples help"; }
+
 "$AEROROM" validate model.h5 case.json -o report --json --quiet > validate.json || { cat validate.json; fail "aerorom validate"; }
 /usr/bin/python3 - <<'PY'
 import json, math, os, sys

@@ -11,6 +11,7 @@ struct Options {
   std::string model, manifest;
   aerorom::ValidateOptions v;
   bool no_plots = false, linear = false, out_of_grid_error = false;
+  aerorom::cli::TableFlags<aerorom::ValidateOptions> flags{aerorom::validate_options_table()};
 };
 const bool registered = aerorom::cli::register_command(
     "validate",
@@ -20,20 +21,23 @@ const bool registered = aerorom::cli::register_command(
       auto o = std::make_shared<Options>();
       sub.add_option("model", o->model, "model table (aerorom-model/1 .h5)")->required();
       sub.add_option("case", o->manifest, "case manifest (aerorom-case/1 JSON)")->required();
-      sub.add_option("-o,--output", o->v.output_dir, "report directory")->required();
-      sub.add_option("--cycles", o->v.cycles, "compare over the last N whole cycles")->default_val(o->v.cycles);
-      sub.add_option("--bode-points", o->v.bode_points, "grid points with Bode plots")->default_val(o->v.bode_points);
-      sub.add_option("--warn-nrmse", o->v.warn_nrmse_pct, "warning status above this NRMSE (%)")
-          ->default_val(o->v.warn_nrmse_pct);
-      sub.add_option("--plot-runs", o->v.plot_runs, "runs with plots, largest NRMSE first (-1: every run)")
-          ->default_val(o->v.plot_runs);
-      sub.add_flag("--svg", o->v.svg, "every plot as SVG instead of PNG");
-      sub.add_option("--gnuplot", o->v.gnuplot, "gnuplot executable")->default_val(o->v.gnuplot);
-      sub.add_flag("--no-plots", o->no_plots, "metrics.json and the table only (no gnuplot)");
+      sub.add_option("-o,--output", o->v.output_dir, "report directory (created if missing)")->required();
+      // Help texts, defaults and ranges from the options table (the library validates with it too).
+      auto& f = o->flags;
+      f.bind(sub, o->v, "--cycles", "cycles");
+      f.bind(sub, o->v, "--skip-fraction", "skip_fraction");
+      f.bind(sub, o->v, "--bode-points", "bode_points");
+      f.bind(sub, o->v, "--bode-samples", "bode_samples");
+      f.bind(sub, o->v, "--warn-nrmse", "warn_nrmse_pct");
+      f.bind(sub, o->v, "--plot-runs", "plot_runs");
+      f.bind(sub, o->v, "--svg", "svg");
+      f.bind(sub, o->v, "--gnuplot", "gnuplot");
+      sub.add_flag("--no-plots", o->no_plots, "metrics.json and the HTML pages only (no gnuplot)");
       sub.add_flag("--linear", o->linear, "linear static form C0 h instead of the static polars");
       sub.add_flag("--out-of-grid-error", o->out_of_grid_error,
                    "fail when a run leaves the model grid (default clamp)");
       return [o, &c]() {
+        o->flags.check(o->v);  // a bad value named by its flag
         o->v.plots = !o->no_plots;
         if (o->linear) o->v.rom.static_form = aerorom::StaticForm::linear;
         if (o->out_of_grid_error) o->v.rom.out_of_grid = aerorom::OutOfGrid::error;

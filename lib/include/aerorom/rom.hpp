@@ -37,6 +37,7 @@
 #include <array>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -176,8 +177,9 @@ struct EvalOptions {
   std::string model_path;   // aerorom-model/1 table
   std::string motion_path;  // CSV: time_s, alpha_deg, plunge_c, [flap_deg | microflap_c], [mach]
   std::string output_path;  // CSV: time_s, cl, cm, cd[, chm], out_of_grid (written atomically)
-  // Mach used when the motion file has no mach column (0 = none given: then the column is required).
-  double mach = 0;
+  // Mach number for a motion file without a mach column (unset: the column is required; a
+  // motion file's own column always wins).
+  std::optional<double> mach;
   // Pitch axis of the recorded alpha / plunge, fraction of chord from the leading edge.
   double pitch_axis_c = 0.25;
   SectionRom::Options rom;

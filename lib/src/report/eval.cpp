@@ -18,14 +18,19 @@
 
 namespace aerorom {
 
+namespace {
+// The ROM's range of a subsonic Mach number: of EvalOptions::mach and of a motion file's column.
+constexpr double kMachMin = 0.01, kMachMax = 0.99;
+}  // namespace
+
 const OptionTable<EvalOptions>& eval_options_table() {
   static const OptionTable<EvalOptions> table{
       {"model_path", "Model table (aerorom-model/1 .h5)", &EvalOptions::model_path},
       {"motion_path", "Motion CSV: time_s, alpha_deg, plunge_c, [flap_deg | microflap_c], [mach]",
        &EvalOptions::motion_path},
       {"output_path", "Loads CSV to write: time_s, cl, cm, cd[, chm], out_of_grid", &EvalOptions::output_path},
-      {"mach", "Mach number for a motion file without a mach column (0: the column is required)", &EvalOptions::mach,
-       OptionRange{0, 1, false, true}},
+      {"mach", "Mach number for a motion file without a mach column (unset: the column is required)",
+       &EvalOptions::mach, OptionRange::closed(kMachMin, kMachMax)},
       {"pitch_axis_c", "Pitch axis of the recorded motion, x/c from the leading edge (as a manifest's)",
        &EvalOptions::pitch_axis_c, OptionRange::closed(-2, 3)},
   };
@@ -60,11 +65,11 @@ EvalSummary eval_motion(const EvalOptions& o) {
     throw InputError(o.motion_path, "",
                      fmt::format("{} samples: a motion needs at least 3 (rates are differenced)", th.time_s.size()));
   for (std::size_t i = 0; i < th.mach.size(); ++i)  // the ROM's range of a subsonic Mach number
-    check_range(th.mach[i], Range::closed(0.01, 0.99), o.motion_path, fmt::format("sample {}, column 'mach'", i + 1),
-                "a subsonic Mach number");
+    check_range(th.mach[i], Range::closed(kMachMin, kMachMax), o.motion_path,
+                fmt::format("sample {}, column 'mach'", i + 1), "a subsonic Mach number");
   if (th.mach.empty()) {
-    if (o.mach <= 0) throw InputError(o.motion_path, "header", "no 'mach' column and no Mach number given");
-    th.mach.assign(th.time_s.size(), o.mach);
+    if (!o.mach) throw InputError(o.motion_path, "header", "no 'mach' column and no Mach number given");
+    th.mach.assign(th.time_s.size(), *o.mach);
   }
   const std::size_t n = th.time_s.size();
   Case section;

@@ -494,8 +494,8 @@ TEST(ReportValidate, OptionsJson) {
   EXPECT_EQ(j["rom"].size(), section_rom_options_table().size() + 2);
 }
 
-// The options table drives EvalOptions::validate: mach and pitch_axis_c range-checked by name,
-// NaN included; the paths must be given.
+// The options table drives EvalOptions::validate: mach (unset or a subsonic Mach number) and
+// pitch_axis_c range-checked by name, NaN included; the paths must be given.
 TEST(EvalOptionsTable, ValidatesByName) {
   const auto message = [](const EvalOptions& o) {
     try {
@@ -512,7 +512,7 @@ TEST(EvalOptionsTable, ValidatesByName) {
   EXPECT_EQ(message(good), "");
   const double nan = std::nan("");
   const std::vector<std::pair<std::string, std::function<void(EvalOptions&)>>> bad{
-      {"mach = -0.1; expected [0, 1)", [](EvalOptions& o) { o.mach = -0.1; }},
+      {"mach = 0; expected [0.01, 0.99]", [](EvalOptions& o) { o.mach = 0; }},
       {"mach = 1", [](EvalOptions& o) { o.mach = 1; }},
       {"mach = nan", [&](EvalOptions& o) { o.mach = nan; }},
       {"pitch_axis_c = 3.5; expected [-2, 3]", [](EvalOptions& o) { o.pitch_axis_c = 3.5; }},
@@ -535,7 +535,7 @@ TEST(EvalOptionsTable, ValidatesByName) {
   EXPECT_NE(help_text(*p).find("(default 0.25; [-2, 3])"), std::string::npos) << help_text(*p);
   const auto* m = find_option(eval_options_table(), "mach");
   ASSERT_NE(m, nullptr);
-  EXPECT_NE(help_text(*m).find("(default 0; [0, 1))"), std::string::npos) << help_text(*m);
+  EXPECT_NE(help_text(*m).find("(default unset; [0.01, 0.99])"), std::string::npos) << help_text(*m);
 }
 
 }  // namespace
