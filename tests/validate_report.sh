@@ -15,7 +15,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 if "$AEROROM" validate model.h5 case.json -o r0 --gnuplot /nonexistent/gnuplot > e.out 2> e.err; then fail "missing gnuplot accepted"; fi
 grep -q "apt-get install gnuplot-nox" e.err || { cat e.err; fail "missing-gnuplot message"; }
 [ ! -e r0 ] || fail "report directory left behind after an error"
-if ls -a | grep -q '\.partial-'; then fail "temporary report directory left behind after an error"; fi
+if ls -a | grep -q '\.tmp-'; then fail "temporary report directory left behind after an error"; fi
 
 # options out of their table's range: exit 1 before any work, the message names the flag and the
 # range, no report written; the help shows the same table's defaults and ranges.
