@@ -9,6 +9,7 @@
 
 #include "aerorom/case.hpp"
 #include "aerorom/model.hpp"
+#include "aerorom/options.hpp"
 #include "aerorom/progress.hpp"
 #include "aerorom/rom.hpp"
 #include "aerorom/types.hpp"
@@ -72,8 +73,12 @@ struct ValidateOptions {
   std::string gnuplot = "gnuplot";
   double warn_nrmse_pct = 5.0;  // status warning when any load's NRMSE exceeds this
   SectionRom::Options rom;      // runtime options (static form, out-of-grid policy, ...)
-  void validate() const;        // throws InputError naming the option
+  void validate() const;        // throws InputError naming the field (validate_options_table, then rom)
+  std::string json() const;     // compact JSON text: the table's options and "rom" (metrics.json "options")
 };
+
+/// The options table of ValidateOptions (aerorom/options.hpp), its `rom` excepted.
+const OptionTable<ValidateOptions>& validate_options_table();
 
 struct RunReport {
   std::string file, motion;
@@ -105,6 +110,7 @@ struct ValidateReport {
   std::size_t rom_loses = 0;               // run loads where the ROM is worse than the quasi-steady baseline
   std::vector<std::string> warnings;       // each reason for a warning status, one sentence each
   std::optional<SigmaErrorMap> fit_sigma;  // the model's fit error in data sigmas (stored spectra)
+  ValidateOptions options;                 // the options it was made with
   std::string json() const;                // compact JSON text: the content of metrics.json
 };
 

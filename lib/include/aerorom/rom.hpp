@@ -37,6 +37,7 @@
 #include <array>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,6 +45,7 @@
 #include "aerorom/error.hpp"
 #include "aerorom/model.hpp"
 #include "aerorom/model_table.hpp"
+#include "aerorom/options.hpp"
 #include "aerorom/types.hpp"
 
 namespace aerorom {
@@ -98,7 +100,7 @@ class AEROROM_API SectionRom {
     // Schedule the coefficients at the effective angle W0/U instead of the pitch angle alpha
     // (default false: pitch angle, as R3.23).
     bool schedule_on_effective_alpha = false;
-    void validate() const;  // throws Error naming the bad setting
+    void validate() const;  // throws InputError naming the field (section_rom_options_table)
   };
 
   /// The table is shared (one per model, any number of sections). Checks that the statics hold
@@ -167,18 +169,25 @@ class AEROROM_API SectionRom {
   unsigned fs_flags_ = 0;
 };
 
+/// The options table of SectionRom::Options (aerorom/options.hpp), the enums static_form and out_of_grid excepted.
+AEROROM_API const OptionTable<SectionRom::Options>& section_rom_options_table();
+
 /// `aerorom eval`: ROM response to a recorded motion.
 struct EvalOptions {
   std::string model_path;   // aerorom-model/1 table
   std::string motion_path;  // CSV: time_s, alpha_deg, plunge_c, [flap_deg | microflap_c], [mach]
   std::string output_path;  // CSV: time_s, cl, cm, cd[, chm], out_of_grid (written atomically)
-  // Mach used when the motion file has no mach column (0 = none given: then the column is required).
-  double mach = 0;
+  // Mach number for a motion file without a mach column (unset: the column is required; a
+  // motion file's own column always wins).
+  std::optional<double> mach;
   // Pitch axis of the recorded alpha / plunge, fraction of chord from the leading edge.
   double pitch_axis_c = 0.25;
   SectionRom::Options rom;
-  void validate() const;  // throws Error naming the bad setting
+  void validate() const;  // throws InputError naming the field (eval_options_table, then the paths)
 };
+
+/// The options table of EvalOptions (aerorom/options.hpp): the paths, mach and pitch_axis_c.
+const OptionTable<EvalOptions>& eval_options_table();
 
 struct EvalSummary {
   Status status = Status::ok;
