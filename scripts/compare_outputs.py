@@ -3,8 +3,9 @@
 dataset and attribute, JSON document and metrics.json must agree to a relative tolerance
 (default 1e-12, scaled by the largest magnitude of the array or of the two values). Timings,
 dates and the software version are skipped. Prints the largest difference per file, and every
-text (string attribute or JSON string) that differs, for information; exit 1 when a number
-exceeds the tolerance or a file, dataset or key is missing on one side.
+text (string attribute or JSON string) that differs and every JSON key only AFTER has, for
+information; exit 1 when a number exceeds the tolerance, or a file, dataset or key of BEFORE is
+missing after.
 
 Usage: /usr/bin/python3 scripts/compare_outputs.py BEFORE AFTER [--rtol 1e-12]
 """
@@ -39,6 +40,7 @@ def numeric(v):
 
 
 TEXTS = []  # (where, before, after) of the texts that differ: reported, not a failure
+ADDED = []  # keys only the second folder has: a new field, reported, not a failure
 ROOTS = []  # the two folders: a path into them is the same text on both sides
 
 
@@ -96,8 +98,11 @@ def walk_json(a, b, path, out, problems):
         for k in sorted(set(a) | set(b)):
             if k in SKIP_KEYS:
                 continue
-            if k not in a or k not in b:
-                problems.append(f"{path}/{k}: on one side only")
+            if k not in b:
+                problems.append(f"{path}/{k}: missing after")
+                continue
+            if k not in a:
+                ADDED.append(f"{path}/{k}")
                 continue
             walk_json(a[k], b[k], f"{path}/{k}", out, problems)
     elif isinstance(a, list) and isinstance(b, list):
@@ -145,6 +150,8 @@ def main():
             print(f"{os.path.relpath(a, args.before)}: largest relative difference {worst:.3g}{flag}")
     for where, x, y in TEXTS:
         print(f"text differs (information): {where}:\n  before: {x[:300]}\n  after:  {y[:300]}")
+    for k in ADDED:
+        print("added (information):", k)
     for p in problems:
         print("problem:", p)
     ok = files > 0 and not problems and worst_all <= args.rtol

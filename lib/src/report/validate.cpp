@@ -212,6 +212,7 @@ struct RunSim {
   std::vector<std::vector<double>> qs_f;   // quasi-steady baseline per loads[l] (empty: polar lacks it)
   double omega = 0;                        // rad/s; 0 without a fundamental
   std::size_t out_of_grid_samples = 0;
+  ImposedFlapMotions imposed;  // a plain flap's D0 or D1 run imposes that flap motion alone
 };
 
 // Periodic start (oscillatory runs): the CFD record is in its periodic state (its start-up is
@@ -267,7 +268,7 @@ void quasi_steady(RunSim& s, const Case& c, const ModelData& model, const ModelT
   std::vector<double> fs(rm.static_count());
   for (std::size_t i = 0; i < n; ++i) {
     const double U = s.g.U[i];
-    const double delta = has_delta ? s.th.delta[i] : st.delta.front();
+    const double delta = !s.imposed.D0 ? 0.0 : has_delta ? s.th.delta[i] : st.delta.front();
     rm.static_loads(U / a, (*s.W0)[i] / U / kDeg, delta, fs);
     for (std::size_t l = 0; l < s.loads.size(); ++l)
       if (idx[l]) s.qs_f[l][i] = fs[*idx[l]];
@@ -297,7 +298,11 @@ RunSim simulate_run(const CaseRun& run, const Case& c, const ModelData& model,
   std::vector<double> delta(n, 0.0);
   for (std::size_t i = 0; i < n && i < th.delta.size(); ++i)
     delta[i] = c.control_surface == ControlSurfaceType::plain_flap ? th.delta[i] * kDeg : th.delta[i];
-  const std::vector<double> deltadot = time_derivative(th.time_s, delta);
+  std::vector<double> deltadot = time_derivative(th.time_s, delta);
+  // as ingest counts the run: a plain flap's D0 run moves D0 = U delta only, a D1 run D1 only
+  s.imposed = imposed_flap_motions(c, run.motion);
+  if (!s.imposed.D1) std::fill(deltadot.begin(), deltadot.end(), 0.0);
+  if (!s.imposed.D0) std::fill(delta.begin(), delta.end(), 0.0);
 
   for (Load l : th.loads)
     if (std::find(model.loads.begin(), model.loads.end(), l) != model.loads.end()) s.loads.push_back(l);
