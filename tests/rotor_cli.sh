@@ -70,9 +70,15 @@ if "$CLI" rotor "$out/bad.json" -o "$out/bad" --quiet 2> "$out/err"; then echo "
 grep -q "rotor.blades" "$out/err"
 if "$CLI" rotor "$cfg" -o "$out/bad" --quiet --table nonsense 2> "$out/err"; then echo "bad --table accepted"; exit 1; fi
 grep -q -- "--table" "$out/err"
-if "$CLI" rotor "$cfg" -o "$out/bad" --quiet --mu 0.9 2> "$out/err"; then echo "mu 0.9 accepted"; exit 1; fi
-grep -q "mu" "$out/err"
-if "$CLI" rotor "$cfg" -o "$out/bad" --quiet --trim windtunnel --ct 0 2> "$out/err"; then echo "--ct 0 accepted"; exit 1; fi
-grep -q "CT = 0" "$out/err"   # automatic is the flag left out
+# A flag out of its range: exit code 1 (as every input error), the flag named.
+rc=0; "$CLI" rotor "$cfg" -o "$out/bad" --quiet --mu 0.9 2> "$out/err" || rc=$?
+[[ $rc == 1 ]] || { echo "--mu 0.9: exit code $rc"; exit 1; }
+grep -q -- "--mu = 0.9; expected \[0, 0.5\]" "$out/err"
+rc=0; "$CLI" rotor "$cfg" -o "$out/bad" --quiet --trim windtunnel --ct 0 2> "$out/err" || rc=$?
+[[ $rc == 1 ]] || { echo "--ct 0: exit code $rc"; exit 1; }
+grep -q -- "--ct = 0" "$out/err"   # automatic is the flag left out
+rc=0; "$CLI" rotor "$cfg" -o "$out/bad" --quiet --steps 362 2> "$out/err" || rc=$?   # in range, not a multiple of 4
+[[ $rc == 1 ]] || { echo "--steps 362: exit code $rc"; exit 1; }
+grep -q "steps_per_rev = 362; expected a multiple of the 4 blades" "$out/err"
 test ! -e "$out/bad"
 echo "rotor_cli: ok"

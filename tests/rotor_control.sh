@@ -124,19 +124,23 @@ print("sweep", [(p["phase_deg"], round(p["reduction_pct"], 1)) for p in pts],
       "saturated J %.1f %%" % s["reduction_pct"])
 PY
 
-# Bad control options are refused naming the field, before any output is written.
+# Bad control options are refused before any output is written, with exit code 1 (an input error):
+# a flag out of its table's range names the flag, a check of the library names the field.
 bad() {
-  if "$CLI" rotor "$cfg" -o "$out/bad" --quiet "${@:2}" 2> "$out/err"; then echo "accepted: ${*:2}"; exit 1; fi
+  local rc=0
+  "$CLI" rotor "$cfg" -o "$out/bad" --quiet "${@:2}" 2> "$out/err" || rc=$?
+  [[ $rc == 1 ]] || { echo "exit code $rc for: ${*:2}"; cat "$out/err"; exit 1; }
   grep -q -- "$1" "$out/err" || { echo "message lacks $1:"; cat "$out/err"; exit 1; }
 }
-bad phase_step_deg --sweep --phase-step 0
+bad "command line: --phase-step = 0; expected \[1, 180\]" --sweep --phase-step 0
 bad amplitude --sweep --amplitude 0.01   # 2 A = 2 % c exceeds the 1.5 % c microflap
 bad harmonics --sweep --harmonics 7
-bad relaxation --hhc --relaxed 1.5
-bad relaxation --hhc --relaxed 0
-bad max_updates --hhc --max-updates 0
-bad microflap_height --hhc --microflap-height 0.2
-bad input_weight --hhc --input-weight -1   # automatic is the flag left out, not a negative weight
+bad "--relaxed = 1.5" --hhc --relaxed 1.5
+bad "--relaxed = 0" --hhc --relaxed 0
+bad "--max-updates = 0" --hhc --max-updates 0
+bad "--microflap-height = 0.2" --hhc --microflap-height 0.2
+bad "--j-tolerance = nan" --hhc --j-tolerance nan
+bad "--input-weight = -1" --hhc --input-weight -1   # automatic is the flag left out, not a negative weight
 test ! -e "$out/bad/sweep.csv" && test ! -e "$out/bad/hhc.csv"
 # A config without a control surface has nothing to sweep or control.
 /usr/bin/python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); j["surfaces"]=[]; json.dump(j,open(sys.argv[2],"w"))' \

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "aerorom/error.hpp"
 #include "aerorom/hhc.hpp"
@@ -11,43 +13,51 @@
 #include "cli.hpp"
 
 namespace {
+using aerorom::cli::TableFlags;
+
 struct Options {
   std::string config, output = "rotor_out", trim = "propulsive", inflow = "drees";
   std::vector<std::string> tables;
   aerorom::RotorOptions r;
   bool no_plots = false, sweep = false, hhc = false;
-  std::optional<double> relaxed;
   std::vector<int> harmonics = {2, 3, 4, 5};
   std::string saturation = "optimize";
   aerorom::PhaseSweepOptions sw;
   aerorom::RotorHhcOptions h;
+  // The flags bound to the options tables: help, default and range from the tables.
+  TableFlags<aerorom::RotorOptions> r_flags{aerorom::rotor_options_table()};
+  TableFlags<aerorom::PhaseSweepOptions> sw_flags{aerorom::phase_sweep_options_table()};
+  TableFlags<aerorom::RotorHhcOptions> h_flags{aerorom::rotor_hhc_options_table()};
+  TableFlags<aerorom::ControlLimits> limit_flags{aerorom::control_limits_table()};
+  /// Every bound value in its range: an InputError naming the flag.
+  void check_flags() const {
+    r_flags.check(r);
+    sw_flags.check(sw);
+    h_flags.check(h);
+    limit_flags.check(h.limits);
+  }
 };
-
-using aerorom::cli::option_help;
 
 void add_control_options(aerorom::cli::Command& sub, Options& o) {
   sub.add_flag("--sweep", o.sweep, "open-loop phase sweep delta = A [1 - cos(n psi + phi_c)] of every control surface");
-  sub.add_option("--amplitude", o.sw.amplitude, option_help(aerorom::phase_sweep_options_table(), "amplitude"));
-  sub.add_option("--phase-step", o.sw.phase_step_deg,
-                 option_help(aerorom::phase_sweep_options_table(), "phase_step_deg"));
+  o.sw_flags.bind(sub, o.sw, "--amplitude", "amplitude");
+  o.sw_flags.bind(sub, o.sw, "--phase-step", "phase_step_deg");
   sub.add_option("--harmonics", o.harmonics, "harmonics of the sweep and of the HHC inputs, per rev")
       ->delimiter(',')
       ->default_str("2,3,4,5");
   sub.add_flag("--hhc", o.hhc, "closed-loop higher-harmonic control of the N_b/rev hub loads");
-  sub.add_option("--relaxed", o.relaxed, "relaxed HHC law with this relaxation factor (default: classical law)");
-  const auto& hhc = aerorom::rotor_hhc_options_table();
-  sub.add_option("--max-updates", o.h.max_updates, option_help(hhc, "max_updates"));
-  sub.add_option("--j-tolerance", o.h.j_tolerance, option_help(hhc, "j_tolerance"));
-  sub.add_option("--reidentify", o.h.reidentify_every, option_help(hhc, "reidentify_every"));
-  sub.add_option("--perturbation", o.h.perturbation, option_help(hhc, "perturbation"));
-  sub.add_option("--input-weight", o.h.input_weight, option_help(hhc, "input_weight"));
+  o.h_flags.bind(sub, o.h, "--relaxed", "relaxation",
+                 "HHC: the relaxed law (Eqs. 6.13-6.15) with this factor; left out, the classical law");
+  o.h_flags.bind(sub, o.h, "--max-updates", "max_updates");
+  o.h_flags.bind(sub, o.h, "--j-tolerance", "j_tolerance");
+  o.h_flags.bind(sub, o.h, "--reidentify", "reidentify_every");
+  o.h_flags.bind(sub, o.h, "--perturbation", "perturbation");
+  o.h_flags.bind(sub, o.h, "--input-weight", "input_weight");
   sub.add_option("--saturation", o.saturation, "HHC limits: optimize (constrained update) | truncate")
       ->check(aerorom::cli::one_of({"optimize", "truncate"}))
       ->default_val(o.saturation);
-  sub.add_option("--microflap-height", o.h.limits.microflap_height,
-                 option_help(aerorom::control_limits_table(), "microflap_height"));
-  sub.add_option("--plain-flap-limit", o.h.limits.plain_flap_limit_deg,
-                 option_help(aerorom::control_limits_table(), "plain_flap_limit_deg"));
+  o.limit_flags.bind(sub, o.h.limits, "--microflap-height", "microflap_height");
+  o.limit_flags.bind(sub, o.h.limits, "--plain-flap-limit", "plain_flap_limit_deg");
 }
 const bool registered = aerorom::cli::register_command(
     "rotor", "Trim the rotor of a config on its model tables: periodic blade response, hub loads, N_b/rev vibration",
@@ -55,29 +65,29 @@ const bool registered = aerorom::cli::register_command(
       auto o = std::make_shared<Options>();
       sub.add_option("config", o->config, "rotor config (aerorom-rotor/1 JSON)")->required();
       sub.add_option("-o,--output", o->output, "output directory (CSV, summary.json, plots/)")->default_val(o->output);
-      const auto& rt = aerorom::rotor_options_table();
-      sub.add_option("--mu", o->r.mu, option_help(rt, "mu"));
+      o->r_flags.bind(sub, o->r, "--mu", "mu");
       sub.add_option("--trim", o->trim, "trim: propulsive | windtunnel")
           ->check(aerorom::cli::one_of({"propulsive", "windtunnel"}))
           ->default_val(o->trim);
       sub.add_option("--inflow", o->inflow, "inflow: drees | uniform")
           ->check(aerorom::cli::one_of({"drees", "uniform"}))
           ->default_val(o->inflow);
-      sub.add_option("--shaft-angle", o->r.shaft_angle_deg, option_help(rt, "shaft_angle_deg"));
-      sub.add_option("--ct", o->r.CT, option_help(rt, "CT"));
-      sub.add_option("--steps", o->r.steps_per_rev, option_help(rt, "steps_per_rev"));
-      sub.add_option("--relaxation", o->r.relaxation, option_help(rt, "relaxation"));
+      o->r_flags.bind(sub, o->r, "--shaft-angle", "shaft_angle_deg");
+      o->r_flags.bind(sub, o->r, "--ct", "CT");
+      o->r_flags.bind(sub, o->r, "--steps", "steps_per_rev");
+      o->r_flags.bind(sub, o->r, "--relaxation", "relaxation");
       sub.add_option("--table", o->tables, "replace a table of the config: NAME=FILE (model .h5)");
       sub.add_flag("--no-plots", o->no_plots, "CSV and summary only (no gnuplot)");
       add_control_options(sub, *o);
-      return [o, &c]() {
+      return [o, &c, &sub]() {
+        o->check_flags();  // a value out of its table's range names the flag
         o->r.trim = o->trim == "windtunnel" ? aerorom::TrimMode::windtunnel : aerorom::TrimMode::propulsive;
         o->r.inflow = o->inflow == "uniform" ? aerorom::InflowModel::uniform : aerorom::InflowModel::drees;
         const auto cfg = aerorom::read_rotor_config(o->config);
         o->r.validate(cfg.blades);
         o->sw.harmonics = o->h.harmonics = o->harmonics;
         o->sw.limits = o->h.limits;
-        if (o->relaxed) o->h.law = aerorom::rotor::HhcLaw::relaxed, o->h.relaxation = *o->relaxed;
+        if (sub.count("--relaxed")) o->h.law = aerorom::rotor::HhcLaw::relaxed;
         o->h.saturation = o->saturation == "truncate" ? aerorom::rotor::HhcSaturation::truncate
                                                       : aerorom::rotor::HhcSaturation::optimize;
         if (o->sweep) o->sw.validate();
