@@ -8,7 +8,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -253,6 +257,10 @@ TEST(ReportValidate, RomMatchesExactResponseAndWritesReport) {
   for (const char* key : {"mean_error", "amplitude_error_pct", "phase_error_deg", "nrmse_pct", "max_error"})
     EXPECT_TRUE(j["runs"][0]["loads"]["cl"].contains(key)) << key;
   EXPECT_EQ(j["runs"][1]["motion"], "general");
+  // the options the report was made with
+  EXPECT_EQ(j["options"]["bode_points"], 2);
+  EXPECT_EQ(j["options"]["cycles"], o.cycles);
+  EXPECT_EQ(j["options"]["rom"]["static_form"], "linear");
   EXPECT_FALSE(r.plots.empty());
   for (const auto& p : r.plots) {
     EXPECT_GT(fs::file_size(dir / "report" / (p + ".png")), 1000u) << p;
@@ -422,15 +430,112 @@ TEST(ReportValidate, ChordMismatchIsSaid) {
 }
 
 TEST(ReportValidate, OptionsValidated) {
+  const auto message = [](const ValidateOptions& o) {
+    try {
+      o.validate();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(ValidateOptions{}), "");
+  // every field named by the library, never a command-line flag; upper bounds against typos
+  const double nan = std::nan("");
+  const std::vector<std::pair<std::string, std::function<void(ValidateOptions&)>>> bad{
+      {"cycles = 0; expected [1, 1000]", [](ValidateOptions& o) { o.cycles = 0; }},
+      {"cycles = 1000000000", [](ValidateOptions& o) { o.cycles = 1000000000; }},
+      {"skip_fraction = 1; expected [0, 1)", [](ValidateOptions& o) { o.skip_fraction = 1; }},
+      {"skip_fraction = -0.1", [](ValidateOptions& o) { o.skip_fraction = -0.1; }},
+      {"skip_fraction = nan", [&](ValidateOptions& o) { o.skip_fraction = nan; }},
+      {"bode_points = -1", [](ValidateOptions& o) { o.bode_points = -1; }},
+      {"bode_points = 101", [](ValidateOptions& o) { o.bode_points = 101; }},
+      {"bode_samples = 9", [](ValidateOptions& o) { o.bode_samples = 9; }},
+      {"bode_samples = 1000000000", [](ValidateOptions& o) { o.bode_samples = 1000000000; }},
+      {"plot_runs = -2", [](ValidateOptions& o) { o.plot_runs = -2; }},
+      {"plot_runs = 100001", [](ValidateOptions& o) { o.plot_runs = 100001; }},
+      {"warn_nrmse_pct = 0; expected (0, 1000]", [](ValidateOptions& o) { o.warn_nrmse_pct = 0; }},
+      {"warn_nrmse_pct = 1001", [](ValidateOptions& o) { o.warn_nrmse_pct = 1001; }},
+      {"warn_nrmse_pct = nan", [&](ValidateOptions& o) { o.warn_nrmse_pct = nan; }},
+      {"output_dir: no report directory", [](ValidateOptions& o) { o.output_dir.clear(); }},
+      {"gnuplot: no executable", [](ValidateOptions& o) { o.gnuplot.clear(); }},
+      {"SectionRom options: semichord_m = nan", [&](ValidateOptions& o) { o.rom.semichord_m = nan; }}};
+  for (const auto& [fragment, change] : bad) {
+    ValidateOptions o;
+    change(o);
+    const std::string m = message(o);
+    EXPECT_NE(m.find(fragment.rfind("SectionRom", 0) == 0 ? "SectionRom options" : "validate options"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find(fragment), std::string::npos) << fragment << ": " << m;
+    EXPECT_EQ(m.find("--"), std::string::npos) << m;
+  }
+  ValidateOptions edge;  // the ends of the ranges are valid
+  edge.cycles = 1000, edge.skip_fraction = 0, edge.bode_points = 100, edge.bode_samples = 100000;
+  edge.plot_runs = -1, edge.warn_nrmse_pct = 1000, edge.plots = false, edge.gnuplot.clear();  // no plots: no gnuplot
+  EXPECT_EQ(message(edge), "");
+  const auto* c = find_option(validate_options_table(), "cycles");
+  ASSERT_NE(c, nullptr);
+  EXPECT_NE(help_text(*c).find("(default 2; [1, 1000])"), std::string::npos) << help_text(*c);
+}
+
+// ValidateOptions::json (metrics.json "options"): every table entry and the runtime options.
+TEST(ReportValidate, OptionsJson) {
   ValidateOptions o;
-  o.cycles = 0;
-  EXPECT_THROW(o.validate(), InputError);
-  o = {};
-  o.output_dir.clear();
-  EXPECT_THROW(o.validate(), InputError);
-  o = {};
-  o.plot_runs = -2;
-  EXPECT_THROW(o.validate(), InputError);
+  o.cycles = 3;
+  o.rom.static_form = StaticForm::linear;
+  const auto j = nlohmann::json::parse(o.json());
+  for (const auto& opt : validate_options_table()) EXPECT_TRUE(j.contains(std::string(opt.name))) << opt.name;
+  EXPECT_EQ(j.size(), validate_options_table().size() + 1);
+  EXPECT_EQ(j["cycles"], 3);
+  EXPECT_EQ(j["warn_nrmse_pct"], 5.0);
+  EXPECT_EQ(j["rom"]["static_form"], "linear");
+  EXPECT_EQ(j["rom"]["out_of_grid"], "clamp");
+  EXPECT_EQ(j["rom"]["semichord_m"], 0.0);
+  EXPECT_EQ(j["rom"].size(), section_rom_options_table().size() + 2);
+}
+
+// The options table drives EvalOptions::validate: mach (unset or a subsonic Mach number) and
+// pitch_axis_c range-checked by name, NaN included; the paths must be given.
+TEST(EvalOptionsTable, ValidatesByName) {
+  const auto message = [](const EvalOptions& o) {
+    try {
+      o.validate();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EvalOptions good;
+  good.model_path = "m.h5", good.motion_path = "motion.csv", good.output_path = "loads.csv";
+  EXPECT_EQ(message(good), "");
+  good.mach = 0.5, good.pitch_axis_c = -2;
+  EXPECT_EQ(message(good), "");
+  const double nan = std::nan("");
+  const std::vector<std::pair<std::string, std::function<void(EvalOptions&)>>> bad{
+      {"mach = 0; expected [0.01, 0.99]", [](EvalOptions& o) { o.mach = 0; }},
+      {"mach = 1", [](EvalOptions& o) { o.mach = 1; }},
+      {"mach = nan", [&](EvalOptions& o) { o.mach = nan; }},
+      {"pitch_axis_c = 3.5; expected [-2, 3]", [](EvalOptions& o) { o.pitch_axis_c = 3.5; }},
+      {"pitch_axis_c = nan", [&](EvalOptions& o) { o.pitch_axis_c = nan; }},
+      {"model_path: no file given", [](EvalOptions& o) { o.model_path.clear(); }},
+      {"motion_path: no file given", [](EvalOptions& o) { o.motion_path.clear(); }},
+      {"output_path: no file given", [](EvalOptions& o) { o.output_path.clear(); }},
+      {"SectionRom options: speed_of_sound_mps = -1", [](EvalOptions& o) { o.rom.speed_of_sound_mps = -1; }}};
+  for (const auto& [fragment, change] : bad) {
+    EvalOptions o = good;
+    change(o);
+    const std::string m = message(o);
+    EXPECT_NE(m.find(fragment), std::string::npos) << fragment << ": " << m;
+    if (fragment.rfind("SectionRom", 0) != 0) {
+      EXPECT_EQ(m.rfind("eval options: ", 0), 0u) << m;
+    }
+  }
+  const auto* p = find_option(eval_options_table(), "pitch_axis_c");
+  ASSERT_NE(p, nullptr);
+  EXPECT_NE(help_text(*p).find("(default 0.25; [-2, 3])"), std::string::npos) << help_text(*p);
+  const auto* m = find_option(eval_options_table(), "mach");
+  ASSERT_NE(m, nullptr);
+  EXPECT_NE(help_text(*m).find("(default unset; [0.01, 0.99])"), std::string::npos) << help_text(*m);
 }
 
 }  // namespace
