@@ -111,6 +111,7 @@ set(AEROROM_REPORT_SOURCES
   src/report/validate.cpp)
 set(AEROROM_REPORT_TESTS
   src/report/export_test.cpp
+  src/report/options_tables_test.cpp
   src/report/validate_test.cpp)
 
 set(AEROROM_ROTOR_SOURCES

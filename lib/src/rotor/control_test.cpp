@@ -9,7 +9,7 @@
 
 #include "aerorom/error.hpp"
 #include "aerorom/hhc.hpp"
-#include "rotor/option_table_checks.hpp"
+#include "core/options_testing.hpp"
 
 namespace aerorom {
 namespace {

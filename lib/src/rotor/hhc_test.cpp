@@ -9,7 +9,7 @@
 #include <numbers>
 
 #include "aerorom/error.hpp"
-#include "rotor/option_table_checks.hpp"
+#include "core/options_testing.hpp"
 
 namespace aerorom::rotor {
 namespace {

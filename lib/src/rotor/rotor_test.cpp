@@ -6,7 +6,7 @@
 
 #include "aerorom/model_table.hpp"
 #include "aerorom/rotor.hpp"
-#include "rotor/option_table_checks.hpp"
+#include "core/options_testing.hpp"
 #include "table/test_model.hpp"
 
 using namespace aerorom;

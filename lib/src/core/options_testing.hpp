@@ -1,6 +1,6 @@
-// Test support for the rotor's options tables (aerorom/options.hpp): every entry of a table, set
-// to a value outside its range, to NaN and to infinity (reals), is refused by the struct's
-// validate() with the table's `where` and the entry's name in the message.
+// Test support for the options tables (aerorom/options.hpp): a property test over a whole table.
+// Every entry, set to a value outside its range, to NaN and to infinity (reals), is refused by
+// the struct's validate() with the table's `where` and the entry's name in the message.
 #pragma once
 #include <gtest/gtest.h>
 
