@@ -9,11 +9,7 @@
 #           J 4.9e-8; out-of-grid 41 samples (0.22 R only)
 #  mu 0.30: alpha_s 7.57, theta0 15.29, theta1c 1.34, theta1s -5.62 deg; residual 3.0e-7 C_W;
 #           4/rev F_HZ 1.7e-3 (445 N); J 8.9e-6; out-of-grid 382 samples (inboard, retreating side)
-set -euo pipefail
-CLI=${AEROROM:-build/bin/aerorom}
-SRC=${SRC:-$(cd "$(dirname "$0")/.." && pwd)}
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+source "$(dirname "$0")/lib/rotor_setup.sh"
 cfg=$SRC/examples/rotor/bo105.json
 
 /usr/bin/python3 - "$SRC" <<'PY'
@@ -29,8 +25,7 @@ assert not v.is_valid(bad)
 PY
 
 # Build the tables once (the rotor builds them from the manifests; reuse for the second run).
-"$CLI" build "$SRC/sample_cfd/naca0012_rotor/airfoil.json" -o "$out/airfoil.h5" --quiet
-"$CLI" build "$SRC/sample_cfd/naca0012_rotor/microflap.json" -o "$out/microflap.h5" --quiet
+build_tables airfoil microflap
 
 "$CLI" rotor "$cfg" -o "$out/mu15" --mu 0.15 --json --quiet --no-plots \
   --table airfoil="$out/airfoil.h5" --table microflap="$out/microflap.h5" > "$out/mu15.json"

@@ -6,25 +6,15 @@
 # microflap example. Checks the behaviour (J falls,
 # the deflection never leaves the device range, saturation is reported), the CSV and JSON keys and
 # the report files, and refusals of bad control options.
-set -euo pipefail
-CLI=${AEROROM:-build/bin/aerorom}
-SRC=${SRC:-$(cd "$(dirname "$0")/.." && pwd)}
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+source "$(dirname "$0")/lib/rotor_setup.sh"
 
-"$CLI" build "$SRC/sample_cfd/naca0012_rotor/airfoil.json" -o "$out/airfoil.h5" --quiet
-"$CLI" build "$SRC/sample_cfd/naca0012_rotor/microflap.json" -o "$out/microflap.h5" --quiet
-/usr/bin/python3 - "$SRC" "$out" <<'PY'
-import json, sys, pathlib, jsonschema
-src, out = pathlib.Path(sys.argv[1]), sys.argv[2]
-v = jsonschema.Draft202012Validator(json.loads((src / "schemas/rotor.schema.json").read_text()))
-for name in ("bo105", "bo105_dual"):
-    j = json.loads((src / f"examples/rotor/{name}.json").read_text())
-    v.validate(j)
-    j["rotor"].update(gauss_points=1, max_segment=0.4)
-    j["blade"]["basis"] = 9
-    j["tables"] = {"airfoil": {"table": out + "/airfoil.h5"}, "microflap": {"table": out + "/microflap.h5"}}
-    json.dump(j, open(f"{out}/{name}.json", "w"), indent=1)
+build_tables airfoil microflap
+for name in bo105 bo105_dual; do
+  reduced_config "$name" "$out/$name.json" airfoil="$out/airfoil.h5" microflap="$out/microflap.h5"
+done
+/usr/bin/python3 - "$SRC" <<'PY'
+import json, sys, pathlib
+src = pathlib.Path(sys.argv[1])
 d = json.loads((src / "examples/rotor/bo105_dual.json").read_text())["surfaces"]
 assert [(s["center"], s["width"]) for s in d] == [(0.72, 0.06), (0.92, 0.06)]
 PY

@@ -6,20 +6,15 @@
 # columns in degrees, a short sweep moves F_HZ4, the closed loop lowers J and keeps the flap within
 # +-4 deg, and a loop whose limit is too small for the commands saturates, says so and never
 # commands past the limit.
-set -euo pipefail
-CLI=${AEROROM:-build/bin/aerorom}
-SRC=${SRC:-$(cd "$(dirname "$0")/.." && pwd)}
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+source "$(dirname "$0")/lib/rotor_setup.sh"
 
-"$CLI" build "$SRC/sample_cfd/naca0012_rotor/airfoil.json" -o "$out/airfoil.h5" --quiet
+build_tables airfoil
 "$CLI" build "$SRC/sample_cfd/naca0012_rotor/plainflap.json" -o "$out/plainflap.h5" --quiet --json > "$out/build.json"
+reduced_config bo105_plainflap "$out/pf.json" airfoil="$out/airfoil.h5" plainflap="$out/plainflap.h5"
 /usr/bin/python3 - "$SRC" "$out" <<'PY'
-import json, sys, pathlib, jsonschema
+import json, sys, pathlib
 src, out = pathlib.Path(sys.argv[1]), sys.argv[2]
-v = jsonschema.Draft202012Validator(json.loads((src / "schemas/rotor.schema.json").read_text()))
 j = json.loads((src / "examples/rotor/bo105_plainflap.json").read_text())
-v.validate(j)
 assert [(s["table"], s["center"], s["width"]) for s in j["surfaces"]] == [("plainflap", 0.75, 0.12)]
 case = json.loads((src / "sample_cfd/naca0012_rotor/plainflap.json").read_text())
 assert case["control_surface"] == {"type": "plain_flap", "x_c": 0.8}
@@ -27,10 +22,6 @@ assert {r["motion"] for r in case["runs"]} == {"steady", "pitch", "plunge", "D0"
 b = json.loads(open(out + "/build.json").read())
 assert b["status"] in ("ok", "warning") and "3 loads x 4 motions" in b["ingest"]["message"], b["ingest"]["message"]
 assert b["ingest"]["warnings"] == [], b["ingest"]["warnings"]
-j["rotor"].update(gauss_points=1, max_segment=0.4)
-j["blade"]["basis"] = 9
-j["tables"] = {"airfoil": {"table": out + "/airfoil.h5"}, "plainflap": {"table": out + "/plainflap.h5"}}
-json.dump(j, open(f"{out}/pf.json", "w"), indent=1)
 PY
 cfg=$out/pf.json
 # The fitted table separates the two flap motions: Q_D0 and Q_D1 at the data frequencies against the
