@@ -154,6 +154,22 @@ class TableFlags {
         opt->member);
   }
 
+  /// A required argument (a positional "model" or an option "-o,--output") bound to the entry
+  /// `name`: its help is the table's sentence alone (there is no default to show).
+  Argument* bind_required(Command& sub, O& target, const std::string& flag, std::string_view name) {
+    const Option<O>* opt = find_option(*table_, name);
+    if (!opt) throw std::logic_error("no option " + std::string(name) + " in its options table");
+    bound_.push_back({long_name(flag), opt});
+    return std::visit(
+        [&](auto m) -> Argument* {
+          auto& v = target.*m;
+          if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>)
+            throw std::logic_error("a flag cannot be a required argument");
+          else return sub.add_option(flag, v, std::string(opt->help))->required();
+        },
+        opt->member);
+  }
+
   /// Checks every bound value of `target` against its entry's range or choices: the first bad one
   /// throws InputError("command line", "<flag>", ...).
   void check(const O& target) const {

@@ -1,9 +1,7 @@
 // `aerorom eval model.h5 --motion MOTION.csv -o loads.csv`: ROM response to a recorded motion.
 #include <cstdio>
 #include <memory>
-#include <stdexcept>
 #include <string>
-#include <string_view>
 
 #include "aerorom/rom.hpp"
 #include "aerorom/safety.hpp"
@@ -15,20 +13,14 @@ struct Options {
   bool linear = false, strict = false;
   aerorom::cli::TableFlags<aerorom::EvalOptions> flags{aerorom::eval_options_table()};
 };
-// The help sentence of a path of the table (a required argument: no default to show).
-std::string path_help(std::string_view name) {
-  const auto* opt = aerorom::find_option(aerorom::eval_options_table(), name);
-  if (!opt) throw std::logic_error("no option " + std::string(name) + " in the eval options table");
-  return std::string(opt->help);
-}
 const bool registered = aerorom::cli::register_command(
     "eval", "ROM loads for a recorded motion (CSV time_s, alpha_deg, plunge_c, [flap_deg|microflap_c], [mach])",
     [](aerorom::cli::Command& sub, const aerorom::cli::Common& c) {
       auto o = std::make_shared<Options>();
       auto& ev = o->eval;
-      sub.add_option("model", ev.model_path, path_help("model_path"))->required();
-      sub.add_option("--motion", ev.motion_path, path_help("motion_path"))->required();
-      sub.add_option("-o,--output", ev.output_path, path_help("output_path"))->required();
+      o->flags.bind_required(sub, ev, "model", "model_path");
+      o->flags.bind_required(sub, ev, "--motion", "motion_path");
+      o->flags.bind_required(sub, ev, "-o,--output", "output_path");
       // Help texts, defaults and ranges from the options table (the library validates with it too).
       o->flags.bind(sub, ev, "--mach", "mach");
       o->flags.bind(sub, ev, "--pitch-axis", "pitch_axis_c");

@@ -21,9 +21,9 @@ const bool registered = aerorom::cli::register_command(
       auto o = std::make_shared<Options>();
       sub.add_option("model", o->model, "model table (aerorom-model/1 .h5)")->required();
       sub.add_option("case", o->manifest, "case manifest (aerorom-case/1 JSON)")->required();
-      sub.add_option("-o,--output", o->v.output_dir, "report directory (created if missing)")->required();
       // Help texts, defaults and ranges from the options table (the library validates with it too).
       auto& f = o->flags;
+      f.bind_required(sub, o->v, "-o,--output", "output_dir");
       f.bind(sub, o->v, "--cycles", "cycles");
       f.bind(sub, o->v, "--skip-fraction", "skip_fraction");
       f.bind(sub, o->v, "--bode-points", "bode_points");
