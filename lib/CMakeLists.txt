@@ -5,10 +5,10 @@
 #   core      errors, enums, NdArray, HDF5 helpers              (runtime part + toolchain part)
 #   roger     Roger basis and evaluator                          (runtime)
 #   schedule  PCHIP 1-D and tensor grids                         (runtime)
-#   table     model table: HDF5 I/O, ModelTable, Q~ at (M, alpha) (runtime part + inspect, sigma)
-#   rom       SectionRom state-space ROM, C API                  (runtime)
 #   spectral  harmonic analysis, Q(ik) assembly (toolchain), HDF5 I/O of spectra (runtime:
 #             tables embed them)
+#   table     model table: HDF5 I/O, ModelTable, Q~ at (M, alpha) (runtime part + inspect, sigma)
+#   rom       SectionRom state-space ROM, C API                  (runtime)
 #   ingest    case manifests, time-history readers, motions, the ingest pipeline (toolchain)
 #   rfa       Roger fit with Ceres                               (toolchain)
 #   report    validation, eval of motions, metrics, plots, exports (toolchain)
