@@ -109,13 +109,13 @@ void print_json(const nlohmann::json& j);
 /// Show progress only when stderr is a terminal or AEROROM_PROGRESS=1, and not --quiet.
 bool show_progress(const Common& c);
 
-/// The help of option `name` of an options table (its help, default and range); a name the table
-/// does not have is a programming error (std::logic_error), never a null dereference.
+/// The entry `name` of an options table; a name the table does not have is a programming error
+/// (std::logic_error), never a null dereference.
 template <class O>
-std::string option_help(const OptionTable<O>& table, std::string_view name) {
+const Option<O>& table_entry(const OptionTable<O>& table, std::string_view name) {
   const Option<O>* opt = find_option(table, name);
   if (!opt) throw std::logic_error("no option " + std::string(name) + " in its options table");
-  return help_text(*opt);
+  return *opt;
 }
 
 /// The finite number `token` (an entry of the flag's list `list`), else InputError("command line",
@@ -139,8 +139,7 @@ class TableFlags {
   /// CLI11's value syntax, "--no-plots{false}". A non-empty `help` replaces the table's help sentence (the
   /// default and range are still appended). A name the table lacks is a std::logic_error.
   Argument* bind(Command& sub, O& target, const std::string& flag, std::string_view name, std::string_view help = {}) {
-    const Option<O>* opt = find_option(*table_, name);
-    if (!opt) throw std::logic_error("no option " + std::string(name) + " in its options table");
+    const Option<O>* opt = &table_entry(*table_, name);
     Option<O> shown = *opt;
     if (!help.empty()) shown.help = help;
     const std::string text = help_text(shown);
@@ -157,8 +156,7 @@ class TableFlags {
   /// A required argument (a positional "model" or an option "-o,--output") bound to the entry
   /// `name`: its help is the table's sentence alone (there is no default to show).
   Argument* bind_required(Command& sub, O& target, const std::string& flag, std::string_view name) {
-    const Option<O>* opt = find_option(*table_, name);
-    if (!opt) throw std::logic_error("no option " + std::string(name) + " in its options table");
+    const Option<O>* opt = &table_entry(*table_, name);
     bound_.push_back({long_name(flag), opt});
     return std::visit(
         [&](auto m) -> Argument* {

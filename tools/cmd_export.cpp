@@ -1,7 +1,6 @@
 // `aerorom export c81|openfast model.h5 -o FILE`: static polars (and the UA block) for downstream codes.
 #include <cstdio>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -25,9 +24,7 @@ struct Options {
 // "<format>: <the table's help sentence>" for the flags that apply to one format only.
 template <class O>
 std::string format_help(std::string_view format, const aerorom::OptionTable<O>& table, std::string_view name) {
-  const auto* opt = aerorom::find_option(table, name);
-  if (!opt) throw std::logic_error("no option " + std::string(name) + " in its options table");
-  return std::string(format) + ": " + std::string(opt->help);
+  return std::string(format) + ": " + std::string(aerorom::cli::table_entry(table, name).help);
 }
 const bool registered = aerorom::cli::register_command(
     "export", "Export a model table: C81 (cl, cd, cm over alpha x Mach) or an OpenFAST AeroDyn airfoil file",
