@@ -33,7 +33,7 @@ struct RunDiagnostics {
   bool periodic = true;       // residual <= tolerance
   bool transient_fitted = false;  // a decaying start transient was fitted and removed
   double nonlinearity = 0;        // max over loads of |harmonics 2..5| / |fundamental|
-  std::string note;               // e.g. "never periodic (allowed by --allow-transient)"
+  std::string note;               // e.g. "never periodic (allowed by allow_transient)"
 };
 
 /// Q(ik): U f = Q h, per (M, alpha, k, load, motion). k[0] == 0 holds Q(0) (steady / polar slopes;

@@ -50,7 +50,7 @@ Trial choose_order(const Setup& S, const Spectra& s, const FitOptions& o, FitSum
                                      S.cons.size(), klist(o.constrain_k), ncons - 1, n));
   };
   Trial best;
-  // Default order (no --poles / --pole-list / target): on spectra that carry uncertainties, the
+  // Default order (no n_poles / pole_list / target): on spectra that carry uncertainties, the
   // fewest poles up to kDefaultPoles (capped to the data) that fit within the data noise
   // (kDefaultWithin2Sigma of the entries within 2 sigma); more poles than that fit the noise and
   // extrapolate wildly above the data band. Without uncertainties: kDefaultPoles, capped.
