@@ -200,8 +200,14 @@ p = j["problems"]
 assert len(p) == 2 and any("wobble" in m for m in p) and any("M0.3_a0_k0.05_pitch.csv" in m for m in p), p
 print("ok   json problems:", p)
 PYEOF
-"$AEROROM" ingest unknown_field/case.json -o one.h5 --json --quiet > one.json 2> /dev/null || true
-$PY -c "import json; j = json.load(open('one.json')); assert j['problems'] == [j['message']], j" || fails=$((fails + 1))
+set +e
+"$AEROROM" ingest unknown_field/case.json -o one.h5 --json --quiet > one.json 2> /dev/null; rc=$?
+set -e
+$PY -c "
+import json, sys
+j = json.load(open('one.json'))
+assert sys.argv[1] == '1' and j['status'] == 'error' and j['problems'] == [j['message']], (sys.argv[1], j)
+" "$rc" || fails=$((fails + 1))
 # allowed transient: the never-periodic run passes with a warning
 "$AEROROM" ingest never_periodic/case.json -o allowed.h5 --allow-transient --json --quiet > allowed.json
 $PY -c "import json; s = json.load(open('allowed.json')); assert s['status'] == 'warning' and s['warnings'], s"
