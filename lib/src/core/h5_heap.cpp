@@ -12,6 +12,9 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "aerorom/error.hpp"
 #include "core/h5.hpp"
@@ -66,9 +69,12 @@ std::string read_bytes(std::ifstream& in, std::uint64_t offset, std::uint64_t n)
                    what + " (file corrupt or truncated; restore or regenerate it)");
 }
 
+// The objects of a collection: (index, size), sorted by index.
+using Objects = std::vector<std::pair<unsigned, std::uint64_t>>;
+
 // Walk one collection the way libhdf5's decoder does, refusing every layout on which it would
-// loop or overrun. Returns object index -> object size.
-std::map<unsigned, std::uint64_t> walk_collection(std::ifstream& in, const Sizes& s, std::uint64_t at,
+// loop or overrun. Returns its objects.
+Objects walk_collection(std::ifstream& in, const Sizes& s, std::uint64_t at,
                                                   const std::string& path) {
   const std::uint64_t hdr = 8 + s.len, objhdr = 8 + s.len;
   if (at > s.file || s.file - at < hdr) corrupt(path, at, "collection header past the end of the file");
@@ -82,7 +88,7 @@ std::map<unsigned, std::uint64_t> walk_collection(std::ifstream& in, const Sizes
   const std::string c = read_bytes(in, at, size);
   if (c.size() != size) corrupt(path, at, "collection cannot be read");
   const auto* u = reinterpret_cast<const unsigned char*>(c.data());
-  std::map<unsigned, std::uint64_t> objects;
+  Objects objects;
   std::uint64_t p = hdr;
   while (p < size && size - p >= objhdr) {
     const unsigned idx = static_cast<unsigned>(decode(u + p, 2));
@@ -91,9 +97,13 @@ std::map<unsigned, std::uint64_t> walk_collection(std::ifstream& in, const Sizes
     const std::uint64_t need = idx > 0 ? objhdr + ((n + 7) & ~std::uint64_t{7}) : n;
     if (need < objhdr || need > size - p)
       corrupt(path, at + p, fmt::format("object {} has an impossible size {}", idx, n));
-    if (idx > 0 && !objects.emplace(idx, n).second) corrupt(path, at + p, fmt::format("object {} stored twice", idx));
+    if (idx > 0) objects.emplace_back(idx, n);
     p += need;
   }
+  std::sort(objects.begin(), objects.end());
+  const auto twice = std::adjacent_find(objects.begin(), objects.end(),
+                                        [](const auto& a, const auto& b) { return a.first == b.first; });
+  if (twice != objects.end()) corrupt(path, at, fmt::format("object {} stored twice", twice->first));
   return objects;
 }
 
@@ -102,15 +112,20 @@ std::map<unsigned, std::uint64_t> walk_collection(std::ifstream& in, const Sizes
 void check_global_heaps(hid_t file, const std::string& path) {
   const Sizes s = sizes_of(file, path, path);
   std::ifstream in(path, std::ios::binary);
+  std::ifstream walk(path, std::ios::binary);  // the collections' reads, apart from the scan's position
   constexpr std::size_t kBlock = std::size_t{1} << 20;
-  std::string buf;
-  std::uint64_t start = 0;  // file offset of buf[0]
+  std::string buf(kBlock + 3, '\0');  // one buffer for the whole scan
+  std::uint64_t start = 0;             // file offset of buf[0]
   while (start < s.file) {
     const std::uint64_t n = std::min<std::uint64_t>(kBlock + 3, s.file - start);
-    buf = read_bytes(in, start, n);
-    if (buf.size() != n) throw InputError(path, "", "cannot be read to its end (file truncated?)");
-    for (std::size_t i = buf.find("GCOL"); i != std::string::npos; i = buf.find("GCOL", i + 1))
-      walk_collection(in, s, start + i, path);  // a signature starting at or past kBlock is in the next block
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(start));
+    in.read(buf.data(), static_cast<std::streamsize>(n));
+    if (static_cast<std::uint64_t>(in.gcount()) != n)
+      throw InputError(path, "", "cannot be read to its end (file truncated?)");
+    const std::string_view block(buf.data(), static_cast<std::size_t>(n));
+    for (std::size_t i = block.find("GCOL"); i != std::string_view::npos; i = block.find("GCOL", i + 1))
+      walk_collection(walk, s, start + i, path);  // a signature starting at or past kBlock is in the next block
     start += kBlock;
   }
 }
@@ -134,7 +149,7 @@ void check_vlen_references(hid_t dataset, std::uint64_t n, const std::string& na
   std::ifstream in(disk, std::ios::binary);
   const std::string raw = read_bytes(in, offset, n * entry);
   if (raw.size() != n * entry) throw InputError(path, "dataset " + name, "string storage cannot be read");
-  std::map<std::uint64_t, std::map<unsigned, std::uint64_t>> seen;
+  std::map<std::uint64_t, Objects> seen;
   const auto* u = reinterpret_cast<const unsigned char*>(raw.data());
   for (std::uint64_t i = 0; i < n; ++i, u += entry) {
     const std::uint64_t len = decode(u, 4), addr = decode(u + 4, s.addr);
@@ -144,8 +159,9 @@ void check_vlen_references(hid_t dataset, std::uint64_t n, const std::string& na
       corrupt(path, addr, fmt::format("string {} of dataset {} points past the file", i, name));
     auto it = seen.find(addr);
     if (it == seen.end()) it = seen.emplace(addr, walk_collection(in, s, s.base + addr, path)).first;
-    const auto obj = it->second.find(idx);
-    if (obj == it->second.end() || obj->second != len)
+    const Objects& objects = it->second;
+    const auto obj = std::lower_bound(objects.begin(), objects.end(), std::pair<unsigned, std::uint64_t>{idx, 0});
+    if (obj == objects.end() || obj->first != idx || obj->second != len)
       corrupt(path, s.base + addr,
               fmt::format("string {} of dataset {} refers to object {} of {} bytes, which the collection does not hold",
                           i, name, idx, len));

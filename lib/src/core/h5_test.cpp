@@ -180,6 +180,15 @@ TEST(H5, ZeroSizedFreeSpaceInAGlobalHeapIsAnErrorNotAHang) {
   std::filesystem::remove(path);
 }
 
+TEST(H5, HeapObjectStoredTwiceIsRefused) {
+  std::size_t g = 0;
+  const std::string path = heap_file("twice", &g);
+  // three 2-byte strings: objects 1, 2, 3 of 16 + 8 bytes at +16, +40, +64; object 2 renumbered 1
+  patch(path, g + 40, 1, 2);
+  EXPECT_NE(read_error(path).find("object 1 stored twice"), std::string::npos) << read_error(path);
+  std::filesystem::remove(path);
+}
+
 TEST(H5, StringLongerThanItsHeapObjectIsRefused) {
   std::size_t g = 0;
   const std::string path = heap_file("len", &g);
