@@ -85,8 +85,9 @@ int main(int argc, char** argv) {
     heaps = std::min(heaps, seconds_since(t0));
   }
   std::filesystem::remove(path);
-  std::printf("model table %.1f MB, %zu run records: read_model %.1f ms, global-heap check %.2f ms (%.1f %% of the "
-              "open; target <= 10 %%), best of %d\n",
-              static_cast<double>(bytes) / 1e6, runs, 1e3 * open, 1e3 * heaps, 100 * heaps / open, repeats);
+  std::printf(
+      "model table %.1f MB, %zu run records: read_model %.1f ms, global-heap check %.2f ms (%.1f %% of the "
+      "open; target <= 10 %%), best of %d\n",
+      static_cast<double>(bytes) / 1e6, runs, 1e3 * open, 1e3 * heaps, 100 * heaps / open, repeats);
   return heaps <= 0.1 * open ? 0 : 1;
 }

@@ -74,8 +74,7 @@ using Objects = std::vector<std::pair<unsigned, std::uint64_t>>;
 
 // Walk one collection the way libhdf5's decoder does, refusing every layout on which it would
 // loop or overrun. Returns its objects.
-Objects walk_collection(std::ifstream& in, const Sizes& s, std::uint64_t at,
-                                                  const std::string& path) {
+Objects walk_collection(std::ifstream& in, const Sizes& s, std::uint64_t at, const std::string& path) {
   const std::uint64_t hdr = 8 + s.len, objhdr = 8 + s.len;
   if (at > s.file || s.file - at < hdr) corrupt(path, at, "collection header past the end of the file");
   const std::string head = read_bytes(in, at, hdr);
@@ -115,7 +114,7 @@ void check_global_heaps(hid_t file, const std::string& path) {
   std::ifstream walk(path, std::ios::binary);  // the collections' reads, apart from the scan's position
   constexpr std::size_t kBlock = std::size_t{1} << 20;
   std::string buf(kBlock + 3, '\0');  // one buffer for the whole scan
-  std::uint64_t start = 0;             // file offset of buf[0]
+  std::uint64_t start = 0;            // file offset of buf[0]
   while (start < s.file) {
     const std::uint64_t n = std::min<std::uint64_t>(kBlock + 3, s.file - start);
     in.clear();
