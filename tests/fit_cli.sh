@@ -149,6 +149,15 @@ set +e
 "$AEROROM" fit spectra.h5 -o bad2.h5 --pole-list 0.05,x 2> bad2.err; rc=$?
 set -e
 [ $rc -eq 1 ] && grep -q -- '--pole-list' bad2.err || fail "bad --pole-list: exit $rc"
+# a command line CLI11 refuses: exit 2, the message prefixed like the other errors, JSON with --json
+set +e
+"$AEROROM" fit spectra.h5 -o badu.h5 --poles abc --json > badu.json 2> badu.err; rc=$?
+"$AEROROM" fit spectra.h5 -o badu.h5 --no-such-flag 2> badu2.err; rc2=$?
+set -e
+[ $rc -eq 2 ] && [ $rc2 -eq 2 ] && grep -q "^aerorom fit: usage error: Could not convert: --poles = abc" badu.err &&
+  grep -q "^aerorom fit: usage error: .*--no-such-flag" badu2.err || fail "usage errors: exit $rc / $rc2"
+$PY -c "import json; j = json.load(open('badu.json')); assert j['status'] == 'error' and j['problems'] == [j['message']], j"
+[ ! -e badu.h5 ] || fail "badu.h5 written"
 # pole merge and restart flags: range checks name the flag, no output; the restarts in the summary
 # (the ranges come from the options table: "--poles = 0; expected [1, 30]")
 for bad in "--merge-pole-ratio 0.5" "--merge-cost-factor 0.9" "--restart-cost-factor 0.99" "--restart-cost-factor nan" \

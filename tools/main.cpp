@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <string_view>
 #include <vector>
 
 #include "aerorom/error.hpp"
@@ -147,6 +148,21 @@ void print_error_json(const aerorom::Error& e) {
 
 }  // namespace aerorom::cli
 
+namespace {
+// A command line CLI11 refuses (unknown flag, missing argument, a value of the wrong type): the
+// message on stderr as the other errors have it, the JSON error with --json, and exit 2.
+template <class Bound>
+int usage_error(const std::string& what, int argc, char** argv, const std::vector<Bound>& bound) {
+  std::string who = "aerorom";
+  for (const auto& b : bound)
+    if (b.sub->parsed()) who += " " + b.sub->get_name();
+  std::fprintf(stderr, "%s: usage error: %s\nRun with --help for more information.\n", who.c_str(), what.c_str());
+  if (std::find(argv + 1, argv + argc, std::string_view("--json")) != argv + argc)
+    aerorom::cli::print_json({{"status", "error"}, {"message", what}, {"problems", {what}}});
+  return 2;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace aerorom::cli;
   CLI::App app{"aerorom: unsteady aerodynamic ROMs from CFD time histories (version " AEROROM_VERSION ")"};
@@ -173,7 +189,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    return usage_error(e.what(), argc, argv, bound);
   }
   for (auto& b : bound) {
     if (!b.sub->parsed()) continue;
@@ -186,7 +203,7 @@ int main(int argc, char** argv) {
       return 1;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "aerorom %s: internal error: %s\n", b.sub->get_name().c_str(), e.what());
-      if (b.common->json) print_json({{"status", "error"}, {"message", e.what()}});
+      if (b.common->json) print_json({{"status", "error"}, {"message", e.what()}, {"problems", {e.what()}}});
       return 3;
     }
   }
