@@ -98,7 +98,7 @@ aerorom::Spectra synthetic(bool slow) {
 int main(int argc, char** argv) {
   const int threads = argc > 1 ? std::atoi(argv[1]) : 2;
   const std::string variant = argc > 2 ? argv[2] : "base";
-  if (variant != "base" && variant != "slow") {
+  if (threads < 1 || threads > 256 || (variant != "base" && variant != "slow")) {
     std::fprintf(stderr, "usage: bench_fit_poles [threads=2] [variant=base|slow]\n");
     return 2;
   }
