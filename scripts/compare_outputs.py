@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Compare two folders written by scripts/reference_outputs.sh: every number of every HDF5
 dataset and attribute, JSON document and metrics.json must agree to a relative tolerance
-(default 1e-12, scaled by the largest magnitude of the array or of the two values). Timings,
+(default 1e-12), scaled by the largest magnitude of the array, or of the two JSON values and 1
+(a JSON number below 1, such as a mean error that is the difference of two O(1) means, is
+compared absolutely: its round-off is that of the loads it comes from). Timings,
 dates and the software version are skipped. Prints the largest difference per file, and every
 text (string attribute or JSON string) that differs and every JSON key only AFTER has, for
 information; exit 1 when a number exceeds the tolerance, or a file, dataset or key of BEFORE is
@@ -112,7 +114,7 @@ def walk_json(a, b, path, out, problems):
         for i, (x, y) in enumerate(zip(a, b)):
             walk_json(x, y, f"{path}[{i}]", out, problems)
     elif isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
-        out.append(0.0 if a == b else abs(a - b) / max(abs(a), abs(b)))
+        out.append(0.0 if a == b else abs(a - b) / max(abs(a), abs(b), 1.0))
     elif isinstance(a, str) and isinstance(b, str):
         if not same_text(a, b):
             TEXTS.append((path, a, b))

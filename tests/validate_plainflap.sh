@@ -2,7 +2,8 @@
 # Plain-flap generalized-motion runs validated as ingest counts them: a D0 run imposes D0 = U delta
 # alone and a D1 run D1 = b deltadot alone (sample_cfd/naca0012_rotor/plainflap.json, whose D0 and
 # D1 runs impose one flap motion each). Driving both flap motions from the recorded deflection
-# put the D1 runs' cl NRMSE near 1000 % on average; driven as imposed it is ~2 %.
+# put the D1 runs' cl NRMSE near 1000 % on average; driven as imposed it is ~2 %. Also the rates
+# the C1 term is given.
 set -euo pipefail
 : "${AEROROM:?}" "${SRC:?}" "${WORK:?}"
 rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK"
@@ -26,5 +27,8 @@ for motion in ("D0", "D1"):
     assert mean[(motion, "cm")] < 3, (motion, mean[(motion, "cm")])
 # the rule is about the flap motions only: the pitch and plunge runs are as accurate as the D runs
 assert mean[("pitch", "cl")] < 5 and mean[("plunge", "cl")] < 5, mean
+# the C1 term gets the inputs' second-order rates (as eval): cm of the pitch and plunge runs
+# 5.3 % and 6.3 %; differencing the generalized motions backwards gave 5.7 % and 7.0 %
+assert mean[("pitch", "cm")] < 5.5 and mean[("plunge", "cm")] < 6.6, mean
 print("validate_plainflap: ok")
 PYEOF

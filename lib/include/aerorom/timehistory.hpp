@@ -96,7 +96,12 @@ struct SectionKinematics {
   std::vector<double> Udot, alphaddot, hddot, deltaddot;          // per sample
 };
 /// th needs time_s, alpha_deg, plunge_c, mach (and delta with a control surface), >= 3 samples.
-SectionKinematics section_kinematics(const TimeHistory& th, const Case& c, double pitch_axis_c);
+/// `run_motion`: the manifest motion of a case run; a plain flap's D0 run has no flap rates and a
+/// D1 run no deflection (imposed_flap_motions). The inputs of such a run carry one flap motion,
+/// while a SectionRom derives the rates of both from deltadot: step it without accelerations
+/// there (it then differences the generalized motions themselves).
+SectionKinematics section_kinematics(const TimeHistory& th, const Case& c, double pitch_axis_c,
+                                     MotionKind run_motion = MotionKind::general);
 
 /// d f / d t, second order on a non-uniform grid (central inside, one-sided at both ends).
 /// Needs at least 3 samples and strictly increasing t.

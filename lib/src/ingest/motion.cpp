@@ -1,5 +1,6 @@
 // Generalized motions (design §3): W0 = U alpha + hdot, W1 = b alphadot, D0 = U delta,
 // D1 = b deltadot, from recorded pitch / plunge / control-surface signals.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -132,7 +133,7 @@ GeneralizedMotions generalized_motions(const TimeHistory& th, const Case& c, dou
   return g;
 }
 
-SectionKinematics section_kinematics(const TimeHistory& th, const Case& c, double pitch_axis_c) {
+SectionKinematics section_kinematics(const TimeHistory& th, const Case& c, double pitch_axis_c, MotionKind run_motion) {
   const std::size_t n = th.time_s.size();
   check_samples(th, th.alpha_deg, "alpha_deg");
   check_samples(th, th.plunge_c, "plunge_c");
@@ -169,6 +170,10 @@ SectionKinematics section_kinematics(const TimeHistory& th, const Case& c, doubl
     s.deltadot[i] = d_per_q * qd_dot[i];
     s.deltaddot[i] = d_per_q * qd_ddot[i];
   }
+  const ImposedFlapMotions imposed = imposed_flap_motions(c, run_motion);
+  if (!imposed.D1)
+    std::fill(s.deltadot.begin(), s.deltadot.end(), 0.0), std::fill(s.deltaddot.begin(), s.deltaddot.end(), 0.0);
+  if (!imposed.D0) std::fill(s.delta.begin(), s.delta.end(), 0.0);
   return s;
 }
 

@@ -279,7 +279,6 @@ RunSim simulate_run(const CaseRun& run, const Case& c, const ModelData& model,
                     const std::shared_ptr<const ModelTable>& rm, const ValidateOptions& o) {
   const double a_snd = c.speed_of_sound_mps > 0 ? c.speed_of_sound_mps : model.speed_of_sound_mps;
   const double chord = c.chord_m > 0 ? c.chord_m : model.chord_m;
-  const double b = chord / 2;
   RunSim s;
   s.th = read_run(run, c);
   s.g = generalized_motions(s.th, c, run.pitch_axis_c);
@@ -295,14 +294,10 @@ RunSim simulate_run(const CaseRun& run, const Case& c, const ModelData& model,
   const auto* W1 = find_h(Motion::W1);
   if (!W0 || !W1 || g.U.size() != n) throw Error(fmt::format("{}: generalized motions W0 / W1 missing", run.file));
   s.W0 = W0;
-  std::vector<double> delta(n, 0.0);
-  for (std::size_t i = 0; i < n && i < th.delta.size(); ++i)
-    delta[i] = c.control_surface == ControlSurfaceType::plain_flap ? th.delta[i] * kDeg : th.delta[i];
-  std::vector<double> deltadot = time_derivative(th.time_s, delta);
-  // as ingest counts the run: a plain flap's D0 run moves D0 = U delta only, a D1 run D1 only
+  // the section inputs, as eval has them (a plain flap's D0 or D1 run imposes that flap motion
+  // alone, as ingest counts it)
   s.imposed = imposed_flap_motions(c, run.motion);
-  if (!s.imposed.D1) std::fill(deltadot.begin(), deltadot.end(), 0.0);
-  if (!s.imposed.D0) std::fill(delta.begin(), delta.end(), 0.0);
+  const SectionKinematics k = section_kinematics(th, c, run.pitch_axis_c, run.motion);
 
   for (Load l : th.loads)
     if (std::find(model.loads.begin(), model.loads.end(), l) != model.loads.end()) s.loads.push_back(l);
@@ -310,27 +305,28 @@ RunSim simulate_run(const CaseRun& run, const Case& c, const ModelData& model,
 
   SectionRom rom(rm, o.rom);
   const auto inputs = [&](std::size_t i) {
-    SectionInputs in;
-    in.U = g.U[i];
-    in.alpha = th.alpha_deg[i] * kDeg;
-    in.alphadot = (*W1)[i] / b;
-    in.hdot = (*W0)[i] - in.U * in.alpha;
-    in.delta = delta[i];
-    in.deltadot = deltadot[i];
-    return in;
+    return SectionInputs{k.U[i], k.alpha[i], k.alphadot[i], k.hdot[i], k.delta[i], k.deltadot[i]};
   };
   if (run.k && *run.k > 0 && run.motion != MotionKind::steady) s.omega = 2 * *run.k * run.mach * a_snd / chord;
   const std::vector<double> x0 = periodic_start(rom, th.time_s, s.omega, inputs);
 
   SectionLoads sl;
+  const bool both_flap_motions = s.imposed.D0 && s.imposed.D1;
   for (std::size_t i = 0; i < n; ++i) {
     const SectionInputs in = inputs(i);
+    // The inputs' rates for the C1 term, second order as eval gives them (without them a step
+    // differences the generalized motions backwards over one sample). A plain flap's D0 or D1
+    // run is the exception: its inputs hold one flap motion while the rates of both follow from
+    // deltadot, so there the step differences D0 and D1 themselves.
+    const SectionAccelerations acc = both_flap_motions
+                                         ? SectionAccelerations{k.Udot[i], k.alphaddot[i], k.hddot[i], k.deltaddot[i]}
+                                         : SectionAccelerations{};
     if (i == 0) {
       rom.reset(in);
       rom.set_states(x0);
-      rom.loads(rom.states(), in, SectionAccelerations{}, sl);
+      rom.loads(rom.states(), in, acc, sl);
     } else {
-      rom.step(th.time_s[i] - th.time_s[i - 1], in, sl);
+      rom.step(th.time_s[i] - th.time_s[i - 1], in, sl, both_flap_motions ? &acc : nullptr);
     }
     if (sl.out_of_grid) ++s.out_of_grid_samples;
     for (std::size_t l = 0; l < s.loads.size(); ++l) s.rom_f[l][i] = sl[s.loads[l]];
