@@ -18,6 +18,18 @@
 
 namespace aerorom::testing {
 
+/// The message o.validate() throws as an InputError ("" when it accepts o; any other exception
+/// propagates, and fails the test).
+template <class O>
+std::string validate_message(const O& o) {
+  try {
+    o.validate();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 /// The message validate(o) throws ("" when it accepts o).
 template <class O, class Validate>
 std::string refusal(const O& o, const Validate& validate) {

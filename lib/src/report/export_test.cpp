@@ -12,6 +12,7 @@
 #include "aerorom/error.hpp"
 #include "aerorom/export.hpp"
 #include "aerorom/options.hpp"
+#include "core/options_testing.hpp"
 
 namespace aerorom {
 namespace {
@@ -296,7 +297,7 @@ TEST(ReportExport, OpenFastUaFallsBackToDefaultsWithAWarning) {
   EXPECT_DOUBLE_EQ(u.b1, 0.14);
   EXPECT_DOUBLE_EQ(u.A2, 0.7);
   EXPECT_DOUBLE_EQ(u.b2, 0.53);
-  const auto path = testing::TempDir() + "ua_fallback.dat";
+  const auto path = ::testing::TempDir() + "ua_fallback.dat";
   const ExportSummary s = export_openfast(m, path, o);
   std::remove(path.c_str());
   EXPECT_EQ(s.status, Status::warning);
@@ -396,14 +397,7 @@ TEST(ReportExport, OpenFastOptionsValidated) {
 // The options tables drive validation: each bad field is named, with its valid range.
 namespace aerorom {
 TEST(ExportOptions, TablesValidateEveryFieldByName) {
-  const auto message = [](const auto& o) {
-    try {
-      o.validate();
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto message = [](const auto& o) { return testing::validate_message(o); };
   OpenFastOptions o;
   EXPECT_NE(message(o).find("mach = -1; expected (0, 1)"), std::string::npos) << message(o);  // required
   o.mach = 0.4;

@@ -21,6 +21,7 @@
 #include "aerorom/error.hpp"
 #include "aerorom/report.hpp"
 #include "table/test_model.hpp"
+#include "core/options_testing.hpp"
 
 namespace aerorom {
 namespace {
@@ -430,14 +431,7 @@ TEST(ReportValidate, ChordMismatchIsSaid) {
 }
 
 TEST(ReportValidate, OptionsValidated) {
-  const auto message = [](const ValidateOptions& o) {
-    try {
-      o.validate();
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto message = [](const auto& o) { return testing::validate_message(o); };
   EXPECT_EQ(message(ValidateOptions{}), "");
   // every field named by the library, never a command-line flag; upper bounds against typos
   const double nan = std::nan("");
@@ -497,14 +491,7 @@ TEST(ReportValidate, OptionsJson) {
 // The options table drives EvalOptions::validate: mach (unset or a subsonic Mach number) and
 // pitch_axis_c range-checked by name, NaN included; the paths must be given.
 TEST(EvalOptionsTable, ValidatesByName) {
-  const auto message = [](const EvalOptions& o) {
-    try {
-      o.validate();
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto message = [](const auto& o) { return testing::validate_message(o); };
   EvalOptions good;
   good.model_path = "m.h5", good.motion_path = "motion.csv", good.output_path = "loads.csv";
   EXPECT_EQ(message(good), "");

@@ -812,6 +812,7 @@ TEST(RfaSchedule, FrequencyResponseIsPchipOfCoefficients) {
 }  // namespace aerorom
 
 #include "rfa/fit_internal.hpp"
+#include "core/options_testing.hpp"
 
 namespace aerorom {
 namespace {
@@ -905,14 +906,7 @@ namespace {
 // The options table drives FitOptions::validate and json: every scalar setting is range-checked
 // with its name (NaN tolerances too), the JSON carries every table entry and the list settings.
 TEST(FitOptionsTable, ValidatesByNameAndDrivesTheJson) {
-  const auto message = [](const FitOptions& o) {
-    try {
-      o.validate();
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto message = [](const auto& o) { return testing::validate_message(o); };
   EXPECT_EQ(message(FitOptions{}), "");
   const std::vector<std::pair<std::string, std::function<void(FitOptions&)>>> bad{
       {"n_poles = 31", [](FitOptions& o) { o.n_poles = 31; }},
