@@ -33,17 +33,12 @@ struct Common {
   bool quiet = false;  // --quiet: no progress on stderr
 };
 
-/// A check on the value of an argument (CLI11's IsMember, Range, PositiveNumber).
+/// A check on the value of an argument: one of a list of words (CLI11's IsMember). Numbers are
+/// checked by their options table (TableFlags).
 struct Check {
-  enum class Kind { one_of, range, positive } kind = Kind::positive;
-  std::vector<std::string> choices;  // one_of
-  double lower = 0, upper = 0;       // range, closed
-  bool integer = false;              // range: of integers (the help says INT, not FLOAT)
+  std::vector<std::string> choices;
 };
 Check one_of(std::vector<std::string> choices);
-Check in_range(int lower, int upper);
-Check in_range(double lower, double upper);
-Check positive();
 
 /// One argument of a command: the methods chain as CLI11's Option methods do.
 class Argument {

@@ -29,10 +29,7 @@ std::vector<Entry>& registry() {
 }
 }  // namespace
 
-Check one_of(std::vector<std::string> choices) { return {Check::Kind::one_of, std::move(choices)}; }
-Check in_range(int lower, int upper) { return {Check::Kind::range, {}, double(lower), double(upper), true}; }
-Check in_range(double lower, double upper) { return {Check::Kind::range, {}, lower, upper, false}; }
-Check positive() { return {}; }
+Check one_of(std::vector<std::string> choices) { return {std::move(choices)}; }
 
 Argument* Argument::required() {
   o_->required();
@@ -40,14 +37,7 @@ Argument* Argument::required() {
 }
 
 Argument* Argument::check(const Check& c) {
-  switch (c.kind) {
-    case Check::Kind::one_of: o_->check(CLI::IsMember(c.choices)); break;
-    case Check::Kind::range:
-      if (c.integer) o_->check(CLI::Range(static_cast<int>(c.lower), static_cast<int>(c.upper)));
-      else o_->check(CLI::Range(c.lower, c.upper));
-      break;
-    case Check::Kind::positive: o_->check(CLI::PositiveNumber); break;
-  }
+  o_->check(CLI::IsMember(c.choices));
   return this;
 }
 
