@@ -2,12 +2,8 @@
 // escaping, gnuplot labels through the core sanitiser, the gnuplot script of a report's plots and
 // the staged report directory swapped in at the end.
 #pragma once
-#include <stdio.h>
-#include <stdlib.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>

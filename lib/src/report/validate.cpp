@@ -3,10 +3,10 @@
 // effective angle and deflection); metrics.json, gnuplot plots and two HTML pages in the output dir.
 //
 // Per run: the time history is read with the case's reader (read_run) and converted to the
-// generalized motions of design §3 (generalized_motions, the same conversion the fit's data came
-// through: pitch axis -> quarter chord, varying Mach column -> U(t)). The section inputs are
-// alpha (recorded), alphadot = W1 / b, hdot = W0 - U alpha, delta (recorded; plain flap in rad)
-// and deltadot (time_derivative, the one of the generalized motions). Oscillatory runs start the
+// section inputs by section_kinematics, as eval does (the kinematics of design §3 the fit's data
+// came through: pitch axis -> quarter chord, varying Mach column -> U(t); rates and the C1 term's
+// accelerations by time_derivative; a plain flap's D0 or D1 run imposes that flap motion alone,
+// as ingest counts it). Oscillatory runs start the
 // ROM in its periodic state (lag states from two passes over the first period, see below); other
 // runs start at rest (reset). The comparison window is the last `cycles` whole periods
 // (period 2 pi / omega, omega = 2 k U / c at the run's Mach) of oscillatory runs and of general
@@ -202,11 +202,11 @@ namespace {
 
 // ------------------------------------------------------------------------------ simulate
 
-// One run stepped through the ROM: the CFD record, its generalized motions and the ROM loads.
+// One run stepped through the ROM: the CFD record, its section inputs and the ROM loads.
 struct RunSim {
   TimeHistory th;
-  GeneralizedMotions g;
-  const std::vector<double>* W0 = nullptr;
+  SectionKinematics k;                     // the section inputs per sample, their rates and accelerations
+  std::vector<double> W0;                  // U alpha + hdot per sample: U times the effective angle
   std::vector<Load> loads;                 // compared: recorded by the run and in the model
   std::vector<std::vector<double>> rom_f;  // per loads[l], per sample
   std::vector<std::vector<double>> qs_f;   // quasi-steady baseline per loads[l] (empty: polar lacks it)
@@ -267,9 +267,9 @@ void quasi_steady(RunSim& s, const Case& c, const ModelData& model, const ModelT
                          model.control_surface != ControlSurfaceType::none && s.th.delta.size() == n;
   std::vector<double> fs(rm.static_count());
   for (std::size_t i = 0; i < n; ++i) {
-    const double U = s.g.U[i];
+    const double U = s.k.U[i];
     const double delta = !s.imposed.D0 ? 0.0 : has_delta ? s.th.delta[i] : st.delta.front();
-    rm.static_loads(U / a, (*s.W0)[i] / U / kDeg, delta, fs);
+    rm.static_loads(U / a, s.W0[i] / U / kDeg, delta, fs);
     for (std::size_t l = 0; l < s.loads.size(); ++l)
       if (idx[l]) s.qs_f[l][i] = fs[*idx[l]];
   }
@@ -281,23 +281,13 @@ RunSim simulate_run(const CaseRun& run, const Case& c, const ModelData& model,
   const double chord = c.chord_m > 0 ? c.chord_m : model.chord_m;
   RunSim s;
   s.th = read_run(run, c);
-  s.g = generalized_motions(s.th, c, run.pitch_axis_c);
   const TimeHistory& th = s.th;
-  const GeneralizedMotions& g = s.g;
   const std::size_t n = th.time_s.size();
-  const auto find_h = [&](Motion m) -> const std::vector<double>* {
-    for (std::size_t i = 0; i < g.motions.size(); ++i)
-      if (g.motions[i] == m) return &g.h[i];
-    return nullptr;
-  };
-  const auto* W0 = find_h(Motion::W0);
-  const auto* W1 = find_h(Motion::W1);
-  if (!W0 || !W1 || g.U.size() != n) throw Error(fmt::format("{}: generalized motions W0 / W1 missing", run.file));
-  s.W0 = W0;
-  // the section inputs, as eval has them (a plain flap's D0 or D1 run imposes that flap motion
-  // alone, as ingest counts it)
   s.imposed = imposed_flap_motions(c, run.motion);
-  const SectionKinematics k = section_kinematics(th, c, run.pitch_axis_c, run.motion);
+  s.k = section_kinematics(th, c, run.pitch_axis_c, run.motion);
+  const SectionKinematics& k = s.k;
+  s.W0.resize(n);
+  for (std::size_t i = 0; i < n; ++i) s.W0[i] = k.U[i] * k.alpha[i] + k.hdot[i];
 
   for (Load l : th.loads)
     if (std::find(model.loads.begin(), model.loads.end(), l) != model.loads.end()) s.loads.push_back(l);
@@ -385,7 +375,7 @@ void add_run_plots(std::size_t ir, const CaseRun& run, const Case& c, const RunS
   for (auto l : loads) d += fmt::format(" cfd_{0} rom_{0} quasi_steady_{0}", name(l));
   d += '\n';
   for (std::size_t i = w.begin; i < w.end; ++i) {
-    const double x = dmot ? th.delta[i] : plunge ? (*s.W0)[i] / s.g.U[i] / kDeg : th.alpha_deg[i];
+    const double x = dmot ? th.delta[i] : plunge ? s.W0[i] / s.k.U[i] / kDeg : th.alpha_deg[i];
     d += pnum(th.time_s[i]) + ' ' + pnum(th.alpha_deg[i]) + ' ' + pnum(x);
     for (std::size_t l = 0; l < loads.size(); ++l)
       d += ' ' + pnum(th.of(loads[l])[i]) + ' ' + pnum(s.rom_f[l][i]) + ' ' +
