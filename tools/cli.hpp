@@ -134,33 +134,15 @@ class TableFlags {
   /// CLI11's value syntax, "--no-plots{false}". A non-empty `help` replaces the table's help sentence (the
   /// default and range are still appended). A name the table lacks is a std::logic_error.
   Argument* bind(Command& sub, O& target, const std::string& flag, std::string_view name, std::string_view help = {}) {
-    const Option<O>* opt = &table_entry(*table_, name);
-    Option<O> shown = *opt;
+    Option<O> shown = table_entry(*table_, name);
     if (!help.empty()) shown.help = help;
-    const std::string text = help_text(shown);
-    bound_.push_back({long_name(flag), opt});
-    return std::visit(
-        [&](auto m) -> Argument* {
-          auto& v = target.*m;
-          if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>) return sub.add_flag(flag, v, text);
-          else return sub.add_option(flag, v, text);
-        },
-        opt->member);
+    return add(sub, target, flag, name, help_text(shown), false);
   }
 
   /// A required argument (a positional "model" or an option "-o,--output") bound to the entry
   /// `name`: its help is the table's sentence alone (there is no default to show).
   Argument* bind_required(Command& sub, O& target, const std::string& flag, std::string_view name) {
-    const Option<O>* opt = &table_entry(*table_, name);
-    bound_.push_back({long_name(flag), opt});
-    return std::visit(
-        [&](auto m) -> Argument* {
-          auto& v = target.*m;
-          if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>)
-            throw std::logic_error("a flag cannot be a required argument");
-          else return sub.add_option(flag, v, std::string(opt->help))->required();
-        },
-        opt->member);
+    return add(sub, target, flag, name, std::string(table_entry(*table_, name).help), true)->required();
   }
 
   /// Checks every bound value of `target` against its entry's range or choices: the first bad one
@@ -175,6 +157,22 @@ class TableFlags {
     std::string flag;  // the long name, e.g. "--cycles"
     const Option<O>* option;
   };
+  Argument* add(Command& sub, O& target, const std::string& flag, std::string_view name, const std::string& text,
+                bool required) {
+    const Option<O>& opt = table_entry(*table_, name);
+    bound_.push_back({long_name(flag), &opt});
+    return std::visit(
+        [&](auto m) -> Argument* {
+          auto& v = target.*m;
+          if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>) {
+            if (required) throw std::logic_error("a flag cannot be a required argument");
+            return sub.add_flag(flag, v, text);
+          } else {
+            return sub.add_option(flag, v, text);
+          }
+        },
+        opt.member);
+  }
   static std::string long_name(const std::string& flag) {  // "-n,--no-plots{false}" -> "--no-plots"
     const std::size_t comma = flag.rfind(',');
     std::string s = comma == std::string::npos ? flag : flag.substr(comma + 1);
